@@ -1,0 +1,34 @@
+cmake_minimum_required(VERSION 3.25)
+project(flowarrest VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+option(FLOWARREST_NATIVE "Optimise for this machine's CPU (-march=native); results may then differ in the last bits from other builds" OFF)
+option(FLOWARREST_BUILD_TESTS "Build the GoogleTest suite" ON)
+
+# Every dependency is a Debian package; nothing is downloaded at build time.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(FLOWARREST_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+add_subdirectory(engine)
+add_subdirectory(campaign)
+
+if(FLOWARREST_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

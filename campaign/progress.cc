@@ -1,0 +1,43 @@
+#include "campaign/progress.h"
+
+#include <cstdio>
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+namespace flowarrest {
+
+ProgressReporter::ProgressReporter(bool enabled, double collision_time)
+    : enabled_(enabled),
+      terminal_(isatty(STDERR_FILENO) != 0),
+      collision_time_(collision_time),
+      start_(std::chrono::steady_clock::now()),
+      last_draw_(start_) {}
+
+void ProgressReporter::update(const Sample& s, long total_steps) {
+  if (!enabled_ || total_steps <= 0) return;
+  const auto now = std::chrono::steady_clock::now();
+  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  const double fraction = static_cast<double>(s.step) / static_cast<double>(total_steps);
+  const double eta = fraction > 0 ? elapsed * (1 - fraction) / fraction : 0;
+  const std::string line = fmt::format(
+      "step {}/{} ({:.0f}%)  t = {:.4g} t_c  phi = {:.4f}  Z = {:.3f}  p = {:.3e}  mu = {:.3f}  "
+      "ETA {:.0f} s",
+      s.step, total_steps, 100 * fraction, s.time / collision_time_, s.phi, s.coordination,
+      s.pressure, s.stress_ratio, eta);
+  if (terminal_) {
+    if (std::chrono::duration<double>(now - last_draw_).count() < 0.2 && s.step != total_steps) return;
+    last_draw_ = now;
+    std::fprintf(stderr, "\r\033[K%s", line.c_str());
+    std::fflush(stderr);
+  } else if (s.step >= next_log_step_) {
+    spdlog::info("{}", line);
+    next_log_step_ = s.step + std::max(1L, total_steps / 10);
+  }
+}
+
+void ProgressReporter::finish() {
+  if (enabled_ && terminal_) std::fprintf(stderr, "\n");
+}
+
+}  // namespace flowarrest

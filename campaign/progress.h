@@ -1,0 +1,24 @@
+#pragma once
+// Progress of a long run on stderr: a live line that rewrites itself on a terminal, and a
+// plain log line every tenth of the run otherwise (logs, CI, batch jobs).
+#include <chrono>
+
+#include "engine/observables.h"
+
+namespace flowarrest {
+
+class ProgressReporter {
+ public:
+  ProgressReporter(bool enabled, double collision_time);
+  void update(const Sample& s, long total_steps);
+  void finish();
+
+ private:
+  bool enabled_;
+  bool terminal_;
+  double collision_time_;
+  long next_log_step_ = 0;
+  std::chrono::steady_clock::time_point start_, last_draw_;
+};
+
+}  // namespace flowarrest

@@ -1,0 +1,97 @@
+#include "campaign/run_command.h"
+
+#include <fmt/format.h>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "campaign/demo_config.h"
+#include "campaign/progress.h"
+#include "engine/lammps_data.h"
+#include "engine/neighbor_list.h"
+#include "engine/random_start.h"
+#include "engine/run.h"
+#include "engine/run_config.h"
+
+namespace flowarrest {
+
+void add_run_command(CLI::App& app, RunCommandOptions& o) {
+  CLI::App* run = app.add_subcommand(
+      "run",
+      "Run one simulation from a JSON config and write config.json, summary.json, "
+      "timeseries.csv and (with dump_every > 0) dump.lammpstrj into the output directory. "
+      "Without CONFIG it runs the embedded default, configs/demo.json.");
+  run->add_option("CONFIG", o.config_path,
+                  "Run config (JSON; fields documented in README.md). Default: the embedded "
+                  "configs/demo.json");
+  run->add_option("--out,-o", o.out_dir,
+                  "Output directory; it must not exist yet (see --force). Written as "
+                  "DIR.partial and renamed when the run completes");
+  run->add_flag("--force", o.force, "Replace an existing output directory once the run completes");
+  run->add_flag("--quiet,-q", o.quiet, "No progress output");
+  run->add_flag("--print-config", o.print_config,
+                "Print the resolved config (every default filled in) and exit without running");
+}
+
+namespace {
+
+RunConfig load(const RunCommandOptions& o) {
+  if (o.config_path.empty()) return parse_run_config(kDemoConfig, "configs/demo.json (embedded)");
+  return load_run_config(o.config_path);
+}
+
+void print_summary(const RunResult& r, const std::string& out_dir) {
+  const Sample& s = r.final;
+  std::cout << fmt::format(
+      "completed {} steps (t = {:.6g}) in {:.2f} s, {:.3g} particle-steps/s\n"
+      "  phi = {:.5f}  Z = {:.3f}  contacts = {} (sliding {})\n"
+      "  p = {:.6e}  tau = {:.6e}  mu = {:.4f}\n"
+      "  kinetic energy = {:.6e} (rotational {:.6e})  flips = {}  neighbour builds = {}\n"
+      "  results in {}/\n",
+      s.step, s.time, r.wall_seconds, r.particle_steps_per_second, s.phi, s.coordination,
+      s.contacts, s.sliding, s.pressure, s.shear_stress, s.stress_ratio,
+      s.kinetic_translational + s.kinetic_rotational, s.kinetic_rotational, s.flips,
+      s.neighbor_builds, out_dir);
+}
+
+}  // namespace
+
+int run_command(const RunCommandOptions& o) {
+  try {
+    const RunConfig config = load(o);
+    if (o.print_config) {
+      std::cout << to_json(config).dump(2) << "\n";
+      return 0;
+    }
+    if (o.out_dir.empty()) {
+      std::cerr << "error: run: --out DIR is required\n";
+      return 2;
+    }
+    ProgressReporter progress(!o.quiet, collision_time(config.contact));
+    RunOptions options;
+    options.overwrite = o.force;
+    options.on_sample = [&](const Sample& s, long total) { progress.update(s, total); };
+    const RunResult result = run_to_directory(config, o.out_dir, options);
+    progress.finish();
+    print_summary(result, o.out_dir);
+    return 0;
+  } catch (const ConfigError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+  } catch (const DataFileError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+  } catch (const PlacementError& e) {
+    std::cerr << "error: " << (o.config_path.empty() ? "embedded config" : o.config_path)
+              << ": field 'start.phi': " << e.what() << "\n";
+  } catch (const CellTooSmallError& e) {
+    std::cerr << "error: " << (o.config_path.empty() ? "embedded config" : o.config_path)
+              << ": initial state: " << e.what() << "\n";
+  } catch (const OutputError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+  } catch (const RunFailure& e) {
+    std::cerr << "\nerror: run failed: " << e.what() << "\n";
+    return 1;
+  }
+  return 2;
+}
+
+}  // namespace flowarrest

@@ -1,0 +1,20 @@
+#pragma once
+// `flowarrest run`: one simulation from a JSON config to an output directory.
+#include <CLI/CLI.hpp>
+#include <string>
+
+namespace flowarrest {
+
+struct RunCommandOptions {
+  std::string config_path;  // empty: the embedded default (configs/demo.json)
+  std::string out_dir;
+  bool force = false;
+  bool quiet = false;
+  bool print_config = false;
+};
+
+void add_run_command(CLI::App& app, RunCommandOptions& options);
+// Returns the process exit status: 0 done, 1 the run failed, 2 bad input.
+int run_command(const RunCommandOptions& options);
+
+}  // namespace flowarrest

@@ -1,0 +1,17 @@
+configure_file(version.h.in ${PROJECT_BINARY_DIR}/generated/engine/version.h @ONLY)
+
+add_library(flowarrest_engine
+  box.cc
+  contact_forces.cc
+  lammps_data.cc
+  lammps_dump.cc
+  neighbor_list.cc
+  observables.cc
+  particles.cc
+  random_start.cc
+  run.cc
+  run_config.cc
+  simulation.cc
+)
+target_include_directories(flowarrest_engine PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
+target_link_libraries(flowarrest_engine PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json)

@@ -1,0 +1,133 @@
+#pragma once
+// The per-pair contact law, kept apart from the neighbour loop (HOOMD-blue's evaluator style):
+// a linear spring-dashpot with tangential history and a Coulomb cap, at parity with LAMMPS
+// `pair gran/hooke/history` with dampflag 1. The arithmetic follows LAMMPS's
+// pair_gran_hooke_history.cpp term by term and in the same order, so the two agree to
+// round-off (method-notes section 2 and 2a).
+#include <cmath>
+#include <string>
+
+namespace flowarrest {
+
+// Relative velocity at a contact. "full" adds the affine part L (x_i - x_j) of a deforming
+// cell to the peculiar velocities; "peculiar" drops it, as stock LAMMPS does under its
+// barostat. In a fixed cell the two agree.
+enum class ContactVelocity { kFull, kPeculiar };
+
+struct ContactParams {
+  double k_n = 1.0;    // normal stiffness
+  double k_t = 1.0;    // tangential stiffness
+  double nu_n = 0.5;   // normal damping rate (dashpot on the effective mass)
+  double nu_t = 0.25;  // tangential damping rate
+  double mu_s = 0.3;   // Coulomb friction coefficient
+  ContactVelocity contact_velocity = ContactVelocity::kFull;
+};
+
+// Geometry and kinematics of one touching pair, i and j: del = x_i - x_j (nearest image),
+// v = relative translational velocity v_i - v_j (plus the affine part in "full" mode).
+struct ContactInput {
+  double delx, dely, delz, rsq;
+  double radi, radj;
+  double meff;
+  double vr1, vr2, vr3;
+  double wi1, wi2, wi3, wj1, wj2, wj3;
+};
+
+struct ContactOutput {
+  double fx, fy, fz;        // force on i (j receives the opposite)
+  double tor1, tor2, tor3;  // torque arm term: torque_i -= radi*tor, torque_j -= radj*tor
+  double ccel;              // normal force magnitude over r (k_n delta - damping)/r
+};
+
+class HookeHistoryEvaluator {
+ public:
+  // update_history is false only in the set-up force call before step 1, as in LAMMPS.
+  HookeHistoryEvaluator(const ContactParams& p, double dt, bool update_history)
+      : kn_(p.k_n), kt_(p.k_t), gamman_(p.nu_n), gammat_(p.nu_t), xmu_(p.mu_s), dt_(dt),
+        update_(update_history) {}
+
+  void operator()(const ContactInput& c, double* shear, ContactOutput& out) const {
+    const double r = std::sqrt(c.rsq);
+    const double rinv = 1.0 / r;
+    const double rsqinv = 1.0 / c.rsq;
+    const double radsum = c.radi + c.radj;
+
+    const double vnnr = c.vr1 * c.delx + c.vr2 * c.dely + c.vr3 * c.delz;
+    const double vn1 = c.delx * vnnr * rsqinv;
+    const double vn2 = c.dely * vnnr * rsqinv;
+    const double vn3 = c.delz * vnnr * rsqinv;
+    const double vt1 = c.vr1 - vn1;
+    const double vt2 = c.vr2 - vn2;
+    const double vt3 = c.vr3 - vn3;
+
+    const double wr1 = (c.radi * c.wi1 + c.radj * c.wj1) * rinv;
+    const double wr2 = (c.radi * c.wi2 + c.radj * c.wj2) * rinv;
+    const double wr3 = (c.radi * c.wi3 + c.radj * c.wj3) * rinv;
+
+    const double damp = c.meff * gamman_ * vnnr * rsqinv;
+    const double ccel = kn_ * (radsum - r) * rinv - damp;
+
+    const double vtr1 = vt1 - (c.delz * wr2 - c.dely * wr3);
+    const double vtr2 = vt2 - (c.delx * wr3 - c.delz * wr1);
+    const double vtr3 = vt3 - (c.dely * wr1 - c.delx * wr2);
+
+    if (update_) {
+      shear[0] += vtr1 * dt_;
+      shear[1] += vtr2 * dt_;
+      shear[2] += vtr3 * dt_;
+    }
+    // LAMMPS measures the history before projecting it: a zero history means "no spring yet".
+    const double shrmag =
+        std::sqrt(shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2]);
+    if (update_) {
+      const double rsht = (shear[0] * c.delx + shear[1] * c.dely + shear[2] * c.delz) * rsqinv;
+      shear[0] -= rsht * c.delx;
+      shear[1] -= rsht * c.dely;
+      shear[2] -= rsht * c.delz;
+    }
+
+    double fs1 = -(kt_ * shear[0] + c.meff * gammat_ * vtr1);
+    double fs2 = -(kt_ * shear[1] + c.meff * gammat_ * vtr2);
+    double fs3 = -(kt_ * shear[2] + c.meff * gammat_ * vtr3);
+
+    // The cap uses the total normal force, damping included.
+    const double fs = std::sqrt(fs1 * fs1 + fs2 * fs2 + fs3 * fs3);
+    const double fn = xmu_ * std::fabs(ccel * r);
+    if (fs > fn) {
+      if (shrmag != 0.0) {
+        const double ratio = fn / fs;
+        const double mg = c.meff * gammat_;
+        shear[0] = ratio * (shear[0] + mg * vtr1 / kt_) - mg * vtr1 / kt_;
+        shear[1] = ratio * (shear[1] + mg * vtr2 / kt_) - mg * vtr2 / kt_;
+        shear[2] = ratio * (shear[2] + mg * vtr3 / kt_) - mg * vtr3 / kt_;
+        fs1 *= ratio;
+        fs2 *= ratio;
+        fs3 *= ratio;
+      } else {
+        fs1 = fs2 = fs3 = 0.0;
+      }
+    }
+
+    out.fx = c.delx * ccel + fs1;
+    out.fy = c.dely * ccel + fs2;
+    out.fz = c.delz * ccel + fs3;
+    out.tor1 = rinv * (c.dely * fs3 - c.delz * fs2);
+    out.tor2 = rinv * (c.delz * fs1 - c.delx * fs3);
+    out.tor3 = rinv * (c.delx * fs2 - c.dely * fs1);
+    out.ccel = ccel;
+  }
+
+ private:
+  double kn_, kt_, gamman_, gammat_, xmu_, dt_;
+  bool update_;
+};
+
+// Binary collision time of two particles of mass m (m_eff = m/2):
+// t_c = pi (2 k_n/m - nu_n^2/4)^(-1/2). For the defaults, t_c = 2.257 sqrt(m/k_n).
+inline double collision_time(const ContactParams& p, double mass = 1.0) {
+  return M_PI / std::sqrt(2.0 * p.k_n / mass - p.nu_n * p.nu_n / 4.0);
+}
+
+std::string to_string(ContactVelocity v);
+
+}  // namespace flowarrest

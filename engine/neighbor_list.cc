@@ -1,0 +1,179 @@
+#include "engine/neighbor_list.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+
+namespace flowarrest {
+
+namespace {
+
+// Distinct cells within one step of c along an axis with n cells (fewer than three when the
+// axis has fewer than three cells, so no cell is visited twice).
+int neighbour_cells(int c, int n, int out[3]) {
+  if (n == 1) {
+    out[0] = 0;
+    return 1;
+  }
+  if (n == 2) {
+    out[0] = 0;
+    out[1] = 1;
+    return 2;
+  }
+  out[0] = (c + n - 1) % n;
+  out[1] = c;
+  out[2] = (c + 1) % n;
+  return 3;
+}
+
+int bin_of(double s, int n) {
+  int b = static_cast<int>(s * n);
+  return std::clamp(b, 0, n - 1);
+}
+
+}  // namespace
+
+std::array<Vec3, 27> NeighborList::image_shifts(const TriclinicBox& box) {
+  std::array<Vec3, 27> shifts;
+  for (int nz = -1; nz <= 1; ++nz)
+    for (int ny = -1; ny <= 1; ++ny)
+      for (int nx = -1; nx <= 1; ++nx) shifts[image_code(nx, ny, nz)] = box.lattice_vector(nx, ny, nz);
+  return shifts;
+}
+
+void NeighborList::build(Particles& p, const TriclinicBox& box) {
+  double rmax = 0;
+  for (double r : p.radius) rmax = std::max(rmax, r);
+  range_ = 2 * rmax + skin_;
+  const double width = box.min_width();
+  if (width < 2 * range_) {
+    throw CellTooSmallError(fmt::format(
+        "cell too small: its thinnest width {:.6g} is less than twice the interaction range "
+        "{:.6g} (2 x (largest diameter + skin))",
+        width, range_));
+  }
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec3 shift = box.wrap_shift(Vec3(p.x[i], p.y[i], p.z[i]));
+    if (shift.squaredNorm() != 0) {
+      p.x[i] -= shift[0];
+      p.y[i] -= shift[1];
+      p.z[i] -= shift[2];
+    }
+  }
+  bin_particles(p, box);
+  old_offsets_.swap(offsets_);
+  old_neighbors_.swap(neighbors_);
+  old_shear_.swap(shear_);
+  find_pairs(p, box);
+  carry_history();
+  x0_ = p.x;
+  y0_ = p.y;
+  z0_ = p.z;
+  box0_ = box;
+  ++builds_;
+}
+
+void NeighborList::bin_particles(const Particles& p, const TriclinicBox& box) {
+  const Vec3 w = box.perpendicular_widths();
+  for (int k = 0; k < 3; ++k) ncell_[k] = std::max(1, static_cast<int>(w[k] / range_));
+  const std::size_t n = p.size();
+  sx_.resize(n);
+  sy_.resize(n);
+  sz_.resize(n);
+  cell_of_.resize(n);
+  const int total = ncell_[0] * ncell_[1] * ncell_[2];
+  cell_start_.assign(total + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 s = box.to_reduced(Vec3(p.x[i], p.y[i], p.z[i]));
+    sx_[i] = s[0];
+    sy_[i] = s[1];
+    sz_[i] = s[2];
+    const int c = bin_of(s[0], ncell_[0]) +
+                  ncell_[0] * (bin_of(s[1], ncell_[1]) + ncell_[1] * bin_of(s[2], ncell_[2]));
+    cell_of_[i] = c;
+    ++cell_start_[c + 1];
+  }
+  for (int c = 0; c < total; ++c) cell_start_[c + 1] += cell_start_[c];
+  cell_particles_.resize(n);
+  std::vector<int> fill(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) cell_particles_[fill[cell_of_[i]]++] = static_cast<int>(i);
+}
+
+void NeighborList::find_pairs(const Particles& p, const TriclinicBox& box) {
+  const std::size_t n = p.size();
+  const Mat3& h = box.h();
+  offsets_.assign(1, 0);
+  offsets_.reserve(n + 1);
+  neighbors_.clear();
+  images_.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    const int c = cell_of_[i];
+    const int cx = c % ncell_[0];
+    const int cy = (c / ncell_[0]) % ncell_[1];
+    const int cz = c / (ncell_[0] * ncell_[1]);
+    int nbx[3], nby[3], nbz[3];
+    const int mx = neighbour_cells(cx, ncell_[0], nbx);
+    const int my = neighbour_cells(cy, ncell_[1], nby);
+    const int mz = neighbour_cells(cz, ncell_[2], nbz);
+    for (int a = 0; a < mz; ++a)
+      for (int b = 0; b < my; ++b)
+        for (int d = 0; d < mx; ++d) {
+          const int cell = nbx[d] + ncell_[0] * (nby[b] + ncell_[1] * nbz[a]);
+          for (int k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
+            const int j = cell_particles_[k];
+            if (j <= static_cast<int>(i)) continue;
+            double ds[3] = {sx_[i] - sx_[j], sy_[i] - sy_[j], sz_[i] - sz_[j]};
+            int img[3];
+            for (int q = 0; q < 3; ++q) {
+              img[q] = static_cast<int>(std::nearbyint(ds[q]));
+              ds[q] -= img[q];
+            }
+            const double dx = h(0, 0) * ds[0] + h(0, 1) * ds[1] + h(0, 2) * ds[2];
+            const double dy = h(1, 1) * ds[1] + h(1, 2) * ds[2];
+            const double dz = h(2, 2) * ds[2];
+            const double cut = p.radius[i] + p.radius[j] + skin_;
+            if (dx * dx + dy * dy + dz * dz < cut * cut) {
+              neighbors_.push_back(j);
+              images_.push_back(static_cast<std::uint8_t>(image_code(img[0], img[1], img[2])));
+            }
+          }
+        }
+    offsets_.push_back(static_cast<int>(neighbors_.size()));
+  }
+}
+
+void NeighborList::carry_history() {
+  shear_.assign(3 * neighbors_.size(), 0.0);
+  if (old_offsets_.size() != offsets_.size()) return;  // first build or a new particle set
+  const std::size_t n = offsets_.size() - 1;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int k = offsets_[i]; k < offsets_[i + 1]; ++k) {
+      for (int q = old_offsets_[i]; q < old_offsets_[i + 1]; ++q) {
+        if (old_neighbors_[q] == neighbors_[k]) {
+          std::copy_n(&old_shear_[3 * static_cast<std::size_t>(q)], 3,
+                      &shear_[3 * static_cast<std::size_t>(k)]);
+          break;
+        }
+      }
+    }
+  }
+}
+
+bool NeighborList::needs_rebuild(const Particles& p, const TriclinicBox& box) const {
+  if (x0_.size() != p.size()) return true;
+  const Mat3 f = box.h() * box0_.h_inverse();
+  const double strain = (f - Mat3::Identity()).norm();  // Frobenius >= spectral norm
+  const Vec3 lo = box.lo(), lo0 = box0_.lo();
+  const bool affine = strain != 0 || lo != lo0;
+  double max_sq = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    Vec3 d(p.x[i] - x0_[i], p.y[i] - y0_[i], p.z[i] - z0_[i]);
+    if (affine) {
+      d = Vec3(p.x[i], p.y[i], p.z[i]) - lo - f * (Vec3(x0_[i], y0_[i], z0_[i]) - lo0);
+    }
+    max_sq = std::max(max_sq, d.squaredNorm());
+  }
+  return 2 * std::sqrt(max_sq) + strain * range_ > skin_;
+}
+
+}  // namespace flowarrest

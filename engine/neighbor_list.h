@@ -1,0 +1,86 @@
+#pragma once
+// NeighborList: a half Verlet list with skin, built from a cell list over reduced
+// coordinates, that also owns the per-pair contact history.
+//
+// Each entry (i, j) with j > i stores the periodic image of j it refers to, as a code for the
+// lattice shift n in {-1,0,1}^3: the separation is x_i - x_j - H n. Storing the image, rather
+// than searching for it every step, keeps the pair loop free of rounding and branches, and it
+// stays valid while the cell deforms because positions move with the cell between builds.
+//
+// Rebuild criterion: every pair that can touch before the next build is in the list if
+//     2 max_i |d_i| + ||F - 1|| r_list <= skin,
+// where d_i is particle i's displacement since the build net of the cell's affine map
+// F = H H_build^-1, and r_list = d_max + skin is the list range. So the criterion counts the
+// cell's deformation as well as the particles' motion.
+//
+// Contact history (the tangential spring) is kept per entry and carried across rebuilds by
+// matching (i, j); flips change only the basis of the lattice, so the history, being a
+// Cartesian vector of the pair, passes through unchanged.
+#include <array>
+#include <cstdint>
+#include <stdexcept>
+#include <vector>
+
+#include "engine/box.h"
+#include "engine/particles.h"
+
+namespace flowarrest {
+
+class CellTooSmallError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class NeighborList {
+ public:
+  explicit NeighborList(double skin = 0.2) : skin_(skin) {}
+
+  // Wraps every particle into the primary cell (points already inside are untouched), then
+  // lists all pairs closer than r_i + r_j + skin and carries their history over.
+  // Throws CellTooSmallError when the cell is thinner than twice the list range.
+  void build(Particles& p, const TriclinicBox& box);
+  bool needs_rebuild(const Particles& p, const TriclinicBox& box) const;
+
+  std::size_t num_particles() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
+  std::size_t num_pairs() const { return neighbors_.size(); }
+  int begin(std::size_t i) const { return offsets_[i]; }
+  int end(std::size_t i) const { return offsets_[i + 1]; }
+  int neighbor(int k) const { return neighbors_[k]; }
+  int image(int k) const { return images_[k]; }
+  double* shear(int k) { return &shear_[3 * static_cast<std::size_t>(k)]; }
+  const double* shear(int k) const { return &shear_[3 * static_cast<std::size_t>(k)]; }
+  // Lattice shift H n for each image code, to subtract from x_i - x_j.
+  static std::array<Vec3, 27> image_shifts(const TriclinicBox& box);
+  static int image_code(int nx, int ny, int nz) { return (nx + 1) + 3 * (ny + 1) + 9 * (nz + 1); }
+
+  double skin() const { return skin_; }
+  double list_range() const { return range_; }
+  long builds() const { return builds_; }
+
+ private:
+  void bin_particles(const Particles& p, const TriclinicBox& box);
+  void find_pairs(const Particles& p, const TriclinicBox& box);
+  void carry_history();
+
+  double skin_;
+  double range_ = 0;
+  long builds_ = 0;
+
+  std::vector<int> offsets_, neighbors_;
+  std::vector<std::uint8_t> images_;
+  std::vector<double> shear_;
+  // The previous build, kept to carry the history over.
+  std::vector<int> old_offsets_, old_neighbors_;
+  std::vector<double> old_shear_;
+
+  // Cell list over reduced coordinates.
+  std::array<int, 3> ncell_{1, 1, 1};
+  std::vector<int> cell_of_, cell_start_, cell_particles_;
+  std::vector<double> sx_, sy_, sz_;
+
+  // State at the last build, for the rebuild criterion.
+  std::vector<double> x0_, y0_, z0_;
+  TriclinicBox box0_;
+};
+
+}  // namespace flowarrest

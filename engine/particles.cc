@@ -1,0 +1,67 @@
+#include "engine/particles.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace flowarrest {
+
+void Particles::resize(std::size_t n) {
+  id.resize(n);
+  type.resize(n, 1);
+  for (auto* v : {&radius, &mass, &x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx,
+                  &ty, &tz}) {
+    v->resize(n, 0.0);
+  }
+}
+
+void Particles::add(std::int64_t label, int kind, double r, double density, double px, double py,
+                    double pz) {
+  const std::size_t i = size();
+  resize(i + 1);
+  id[i] = label;
+  type[i] = kind;
+  radius[i] = r;
+  // LAMMPS's own expression (atom_vec_sphere): mass = 4 pi/3 r^3 density.
+  mass[i] = 4.0 * std::numbers::pi / 3.0 * r * r * r * density;
+  x[i] = px;
+  y[i] = py;
+  z[i] = pz;
+}
+
+void Particles::zero_forces() {
+  for (auto* v : {&fx, &fy, &fz, &tx, &ty, &tz}) {
+    std::fill(v->begin(), v->end(), 0.0);
+  }
+}
+
+double Particles::total_mass() const {
+  double m = 0;
+  for (double mi : mass) m += mi;
+  return m;
+}
+
+double Particles::solid_volume() const {
+  double v = 0;
+  for (double r : radius) v += 4.0 * std::numbers::pi / 3.0 * r * r * r;
+  return v;
+}
+
+double Particles::translational_kinetic_energy() const {
+  double e = 0;
+  for (std::size_t i = 0; i < size(); ++i) {
+    e += mass[i] * (vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i]);
+  }
+  return 0.5 * e;
+}
+
+double Particles::rotational_kinetic_energy() const {
+  double e = 0;
+  for (std::size_t i = 0; i < size(); ++i) {
+    const double inertia = kInertiaFactor * mass[i] * radius[i] * radius[i];
+    e += inertia * (wx[i] * wx[i] + wy[i] * wy[i] + wz[i] * wz[i]);
+  }
+  return 0.5 * e;
+}
+
+}  // namespace flowarrest

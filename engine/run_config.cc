@@ -1,0 +1,259 @@
+#include "engine/run_config.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "engine/version.h"
+
+namespace flowarrest {
+
+using nlohmann::json;
+
+ConfigError::ConfigError(const std::string& file, const std::string& field,
+                         const std::string& message)
+    : std::runtime_error(file + ": " + (field.empty() ? "" : "field '" + field + "': ") + message),
+      file_(file),
+      field_(field) {}
+
+namespace {
+
+// Reads one JSON object, remembering the path of each field for error messages and refusing
+// fields it was never asked about.
+class ObjectReader {
+ public:
+  ObjectReader(const json& object, std::string file, std::string prefix)
+      : object_(object), file_(std::move(file)), prefix_(std::move(prefix)) {
+    if (!object_.is_object()) fail("", "must be a JSON object");
+  }
+
+  double number(const std::string& key, double fallback) {
+    const json* v = find(key);
+    if (!v) return fallback;
+    if (!v->is_number()) fail(key, "must be a number");
+    const double d = v->get<double>();
+    if (!std::isfinite(d)) fail(key, "must be finite");
+    return d;
+  }
+  long integer(const std::string& key, long fallback) {
+    const json* v = find(key);
+    if (!v) return fallback;
+    if (!v->is_number_integer()) fail(key, "must be an integer");
+    return v->get<long>();
+  }
+  std::string text(const std::string& key, const std::string& fallback) {
+    const json* v = find(key);
+    if (!v) return fallback;
+    if (!v->is_string()) fail(key, "must be a string");
+    return v->get<std::string>();
+  }
+  const json* object(const std::string& key) {
+    const json* v = find(key);
+    if (v && !v->is_object()) fail(key, "must be a JSON object");
+    return v;
+  }
+  bool has(const std::string& key) const { return object_.contains(key); }
+  std::string path(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
+  const std::string& file() const { return file_; }
+
+  [[noreturn]] void fail(const std::string& key, const std::string& message) const {
+    throw ConfigError(file_, key.empty() ? prefix_ : path(key), message);
+  }
+  void require(bool ok, const std::string& key, const std::string& message) const {
+    if (!ok) fail(key, message);
+  }
+  // Call last: every field must have been read.
+  void reject_unknown() const {
+    for (const auto& [key, value] : object_.items()) {
+      if (!seen_.count(key)) fail(key, "unknown field");
+    }
+  }
+  void ignore(const std::string& key) { seen_.insert(key); }
+
+ private:
+  const json* find(const std::string& key) {
+    seen_.insert(key);
+    auto it = object_.find(key);
+    return it == object_.end() ? nullptr : &*it;
+  }
+
+  const json& object_;
+  std::string file_, prefix_;
+  std::set<std::string> seen_;
+};
+
+ContactVelocity parse_contact_velocity(ObjectReader& r) {
+  const std::string v = r.text("contact_velocity", "full");
+  if (v == "full") return ContactVelocity::kFull;
+  if (v == "peculiar") return ContactVelocity::kPeculiar;
+  r.fail("contact_velocity", "must be \"full\" or \"peculiar\" (got \"" + v + "\")");
+}
+
+ContactParams parse_contact(const json* node, const std::string& file) {
+  ContactParams c;
+  if (!node) return c;
+  ObjectReader r(*node, file, "contact");
+  c.k_n = r.number("k_n", c.k_n);
+  c.k_t = r.number("k_t", c.k_t);
+  c.nu_n = r.number("nu_n", c.nu_n);
+  c.nu_t = r.number("nu_t", c.nu_t);
+  c.mu_s = r.number("mu_s", c.mu_s);
+  c.contact_velocity = parse_contact_velocity(r);
+  r.reject_unknown();
+  r.require(c.k_n > 0, "k_n", "must be positive");
+  r.require(c.k_t >= 0, "k_t", "must be >= 0");
+  r.require(c.nu_n >= 0, "nu_n", "must be >= 0");
+  r.require(c.nu_t >= 0, "nu_t", "must be >= 0");
+  r.require(c.mu_s >= 0, "mu_s", "must be >= 0");
+  r.require(2 * c.k_n - c.nu_n * c.nu_n / 4 > 0, "nu_n",
+            "overdamped contact: the collision time needs 2 k_n/m > nu_n^2/4");
+  return c;
+}
+
+StartSpec parse_start(ObjectReader& top, const std::string& file) {
+  const json* node = top.object("start");
+  const bool has_n = top.has("N");
+  const long n = top.integer("N", 1000);
+  const long seed = top.integer("seed", 1);
+  std::string kind = "random";
+  if (node) {
+    ObjectReader peek(*node, file, "start");
+    kind = peek.text("kind", kind);
+  }
+  if (kind == "random") {
+    RandomStartSpec s;
+    s.n = n;
+    s.seed = static_cast<std::uint64_t>(seed);
+    top.require(n >= 2, "N", "must be at least 2");
+    top.require(seed >= 0, "seed", "must be >= 0");
+    if (!node) return s;
+    ObjectReader r(*node, file, "start");
+    r.text("kind", "random");
+    s.phi = r.number("phi", s.phi);
+    s.diameter_min = r.number("diameter_min", s.diameter_min);
+    s.diameter_max = r.number("diameter_max", s.diameter_max);
+    r.reject_unknown();
+    r.require(s.phi > 0 && s.phi <= 0.5, "phi", "must be in (0, 0.5] for a random start");
+    r.require(s.diameter_min > 0, "diameter_min", "must be positive");
+    r.require(s.diameter_max >= s.diameter_min, "diameter_max", "must be >= diameter_min");
+    return s;
+  }
+  ObjectReader r(*node, file, "start");
+  r.ignore("kind");
+  if (kind != "data_file") r.fail("kind", "must be \"random\" or \"data_file\" (got \"" + kind + "\")");
+  top.require(!has_n, "N", "must be omitted with a data_file start (the file sets N)");
+  const std::string path = r.text("path", "");
+  r.require(!path.empty(), "path", "is required with kind \"data_file\"");
+  r.reject_unknown();
+  const std::filesystem::path p(path);
+  const auto base = std::filesystem::path(file).parent_path();
+  // Absolute, so that the resolved config written next to the results still finds the file.
+  return DataFileStart{std::filesystem::absolute(base / p).lexically_normal().string()};
+}
+
+Protocol parse_protocol(const json* node, const std::string& file) {
+  if (!node) return FixedCell{};
+  ObjectReader r(*node, file, "protocol");
+  const std::string kind = r.text("kind", "nve");
+  Protocol protocol;
+  if (kind == "nve") {
+    protocol = FixedCell{};
+  } else if (kind == "shear_rate") {
+    RateControlledShear s;
+    s.shear_rate = r.number("shear_rate", s.shear_rate);
+    protocol = s;
+  } else {
+    r.fail("kind", "must be \"nve\" or \"shear_rate\" (got \"" + kind + "\")");
+  }
+  r.reject_unknown();
+  return protocol;
+}
+
+}  // namespace
+
+RunConfig parse_run_config(const std::string& text, const std::string& file) {
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::parse_error& e) {
+    std::string message = e.what();
+    std::replace(message.begin(), message.end(), '\n', ' ');
+    throw ConfigError(file, "", "malformed JSON: " + message);
+  }
+  ObjectReader top(doc, file, "");
+  RunConfig c;
+  top.ignore("engine_version");  // written into resolved configs; informational on input
+  c.start = parse_start(top, file);
+  c.contact = parse_contact(top.object("contact"), file);
+  c.dt_tc = top.number("dt_tc", c.dt_tc);
+  c.skin = top.number("skin", c.skin);
+  c.protocol = parse_protocol(top.object("protocol"), file);
+  c.steps = top.integer("steps", c.steps);
+  c.sample_every = top.integer("sample_every", c.sample_every);
+  c.dump_every = top.integer("dump_every", c.dump_every);
+  top.reject_unknown();
+  top.require(c.dt_tc > 0, "dt_tc", "must be positive");
+  top.require(c.dt_tc <= 0.2, "dt_tc", "must be <= 0.2 (a contact needs several steps)");
+  top.require(c.skin > 0, "skin", "must be positive");
+  top.require(c.steps >= 0, "steps", "must be >= 0");
+  top.require(c.sample_every >= 1, "sample_every", "must be >= 1");
+  top.require(c.dump_every >= 0, "dump_every", "must be >= 0 (0 disables dumps)");
+  return c;
+}
+
+RunConfig load_run_config(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path, "", "cannot open the file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_run_config(text.str(), path);
+}
+
+json to_json(const RunConfig& c) {
+  json j;
+  j["engine_version"] = kEngineVersion;
+  std::visit(
+      [&](const auto& s) {
+        using T = std::decay_t<decltype(s)>;
+        if constexpr (std::is_same_v<T, RandomStartSpec>) {
+          j["N"] = s.n;
+          j["seed"] = s.seed;
+          j["start"] = {{"kind", "random"},
+                        {"phi", s.phi},
+                        {"diameter_min", s.diameter_min},
+                        {"diameter_max", s.diameter_max}};
+        } else {
+          j["start"] = {{"kind", "data_file"}, {"path", s.path}};
+        }
+      },
+      c.start);
+  j["contact"] = {{"k_n", c.contact.k_n},   {"k_t", c.contact.k_t},
+                  {"nu_n", c.contact.nu_n}, {"nu_t", c.contact.nu_t},
+                  {"mu_s", c.contact.mu_s}, {"contact_velocity", to_string(c.contact.contact_velocity)}};
+  j["dt_tc"] = c.dt_tc;
+  j["skin"] = c.skin;
+  std::visit(
+      [&](const auto& p) {
+        using T = std::decay_t<decltype(p)>;
+        if constexpr (std::is_same_v<T, FixedCell>) {
+          j["protocol"] = {{"kind", "nve"}};
+        } else {
+          j["protocol"] = {{"kind", "shear_rate"}, {"shear_rate", p.shear_rate}};
+        }
+      },
+      c.protocol);
+  j["steps"] = c.steps;
+  j["sample_every"] = c.sample_every;
+  j["dump_every"] = c.dump_every;
+  return j;
+}
+
+std::string to_string(ContactVelocity v) {
+  return v == ContactVelocity::kFull ? "full" : "peculiar";
+}
+
+}  // namespace flowarrest

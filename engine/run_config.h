@@ -1,0 +1,54 @@
+#pragma once
+// RunConfig: one simulation as a user writes it in JSON, with every default filled in.
+// Parsing is strict: an unknown field, a wrong type or a non-physical value is a ConfigError
+// naming the file and the field, so that a typo never silently falls back to a default.
+#include <cstdint>
+#include <nlohmann/json_fwd.hpp>
+#include <stdexcept>
+#include <string>
+#include <variant>
+
+#include "engine/contact_law.h"
+#include "engine/protocol.h"
+#include "engine/random_start.h"
+
+namespace flowarrest {
+
+class ConfigError : public std::runtime_error {
+ public:
+  ConfigError(const std::string& file, const std::string& field, const std::string& message);
+  const std::string& file() const { return file_; }
+  const std::string& field() const { return field_; }
+
+ private:
+  std::string file_, field_;
+};
+
+// Start from a LAMMPS data file (atom_style sphere); path is relative to the config file.
+struct DataFileStart {
+  std::string path;
+};
+using StartSpec = std::variant<RandomStartSpec, DataFileStart>;
+
+struct RunConfig {
+  StartSpec start = RandomStartSpec{};
+  ContactParams contact;
+  double dt_tc = 0.02;  // time step in units of the binary collision time t_c
+  double skin = 0.2;
+  Protocol protocol = FixedCell{};
+  long steps = 10000;
+  long sample_every = 100;
+  long dump_every = 0;  // 0: no dumps
+
+  // The time step in simulation units: dt_tc * t_c.
+  double dt() const { return dt_tc * collision_time(contact); }
+};
+
+// Parses and validates a config. `file` names the source in error messages and anchors
+// relative data-file paths.
+RunConfig parse_run_config(const std::string& text, const std::string& file);
+RunConfig load_run_config(const std::string& path);
+// The resolved config, every default present, as written to DIR/config.json.
+nlohmann::json to_json(const RunConfig& config);
+
+}  // namespace flowarrest

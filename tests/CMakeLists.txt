@@ -1,0 +1,14 @@
+add_executable(flowarrest_tests
+  box_test.cc
+  collision_test.cc
+  conservation_test.cc
+  lammps_parity_test.cc
+  neighbor_list_test.cc
+)
+target_link_libraries(flowarrest_tests PRIVATE flowarrest_engine GTest::gtest_main)
+target_compile_definitions(flowarrest_tests PRIVATE
+  FLOWARREST_BINARY="$<TARGET_FILE:flowarrest>"
+  FLOWARREST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(flowarrest_tests flowarrest)
+include(GoogleTest)
+gtest_discover_tests(flowarrest_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,159 @@
+#include "engine/neighbor_list.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <set>
+#include <utility>
+
+#include "engine/contact_forces.h"
+#include "engine/random.h"
+#include "engine/simulation.h"
+#include "tests/test_support.h"
+
+namespace flowarrest {
+namespace {
+
+using PairSet = std::set<std::pair<int, int>>;
+
+// Random positions (overlaps allowed) with polydisperse radii in a cell with the given tilts.
+Particles random_cloud(int n, const TriclinicBox& box, std::uint64_t seed) {
+  Random rng(seed);
+  Particles p;
+  for (int i = 0; i < n; ++i) {
+    // Some points outside the primary cell, to exercise the wrap.
+    const Vec3 r = box.to_cartesian(Vec3(rng.uniform(-0.5, 1.5), rng.uniform(-0.5, 1.5), rng.uniform(-0.5, 1.5)));
+    p.add(i + 1, 1, rng.uniform(0.45, 0.55), kUnitDensity, r[0], r[1], r[2]);
+  }
+  return p;
+}
+
+// All pairs closer than r_i + r_j + skin over every image in [-2, 2]^3.
+PairSet brute_force_pairs(const Particles& p, const TriclinicBox& box, double skin) {
+  PairSet pairs;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t j = i + 1; j < p.size(); ++j) {
+      const Vec3 d = testing::position(p, i) - testing::position(p, j);
+      const double cut = p.radius[i] + p.radius[j] + skin;
+      for (int a = -2; a <= 2; ++a)
+        for (int b = -2; b <= 2; ++b)
+          for (int c = -2; c <= 2; ++c)
+            if ((d - box.lattice_vector(a, b, c)).norm() < cut) pairs.insert({int(i), int(j)});
+    }
+  return pairs;
+}
+
+PairSet listed_pairs(const NeighborList& list, const Particles& p, const TriclinicBox& box) {
+  PairSet pairs;
+  const auto shifts = NeighborList::image_shifts(box);
+  for (std::size_t i = 0; i < list.num_particles(); ++i)
+    for (int k = list.begin(i); k < list.end(i); ++k) {
+      const int j = list.neighbor(k);
+      // The stored image must be the one within range.
+      const Vec3 d = testing::position(p, i) - testing::position(p, j) - shifts[list.image(k)];
+      EXPECT_LT(d.norm(), p.radius[i] + p.radius[j] + list.skin() + 1e-12);
+      EXPECT_TRUE(pairs.insert({int(i), j}).second) << "pair listed twice";
+    }
+  return pairs;
+}
+
+TEST(NeighborList, EqualsBruteForceAtManyTilts) {
+  Random rng(9);
+  const double limit = 0.5 + TriclinicBox::kFlipMargin;
+  // Tilts spread over the whole allowed range, plus the edges just inside the flip threshold
+  // and just beyond it once flipped.
+  std::vector<Vec3> tilts;
+  for (int k = 0; k < 12; ++k) tilts.emplace_back(rng.uniform(-limit, limit), rng.uniform(-limit, limit), rng.uniform(-limit, limit));
+  tilts.emplace_back(limit - 1e-9, limit - 1e-9, limit - 1e-9);
+  tilts.emplace_back(-limit, -limit + 1e-9, -limit);
+  tilts.emplace_back(limit + 1e-9, -limit - 1e-9, limit + 1e-9);  // flipped below
+  for (std::size_t t = 0; t < tilts.size(); ++t) {
+    const double l = 7.5;
+    TriclinicBox box(Vec3(0.3, -0.2, 1.0), l, l * 1.1, l * 0.95, tilts[t][0] * l, tilts[t][1] * l, tilts[t][2] * l * 1.1);
+    if (box.needs_flip()) {
+      TriclinicBox flipped;
+      box.flipped(&flipped);
+      box = flipped;
+    }
+    Particles p = random_cloud(300, box, 100 + t);
+    NeighborList list(0.3);
+    list.build(p, box);
+    EXPECT_EQ(listed_pairs(list, p, box), brute_force_pairs(p, box, 0.3)) << "tilt set " << t;
+  }
+}
+
+TEST(NeighborList, SmallCellsWithFewBinsAndCellTooSmall) {
+  // Two bins along each axis: the stencil must not visit a bin twice.
+  const TriclinicBox box(Vec3::Zero(), 2.7, 2.8, 2.9, 0.9, -0.4, 0.5);
+  Particles p = random_cloud(15, box, 4);
+  NeighborList list(0.1);
+  list.build(p, box);
+  EXPECT_EQ(listed_pairs(list, p, box), brute_force_pairs(p, box, 0.1));
+  Particles q = random_cloud(5, box, 5);
+  NeighborList thick(0.5);
+  EXPECT_THROW(thick.build(q, box), CellTooSmallError);
+}
+
+std::map<std::pair<int, int>, Vec3> history_of(const NeighborList& list) {
+  std::map<std::pair<int, int>, Vec3> h;
+  for (std::size_t i = 0; i < list.num_particles(); ++i)
+    for (int k = list.begin(i); k < list.end(i); ++k) {
+      const double* s = list.shear(k);
+      h[{int(i), list.neighbor(k)}] = Vec3(s[0], s[1], s[2]);
+    }
+  return h;
+}
+
+// Forces before and after a flip and a rebuild are the same, and so is the contact history.
+TEST(NeighborList, FlipAndRebuildPreserveForcesAndHistory) {
+  RandomStartSpec spec;
+  spec.n = 400;
+  spec.phi = 0.35;
+  spec.seed = 21;
+  RandomStart start = make_random_start(spec);
+  testing::randomize_motion(start.particles, 0.05, 0.05, 8);
+  SimulationParams params;
+  params.protocol = RateControlledShear{0.05};
+  Simulation sim(std::move(start.particles), start.box, params);
+  // Shear through a flip, so that the state carries a tilt and a loaded history.
+  for (int s = 0; s < 100000 && sim.flips() == 0; ++s) sim.step();
+  ASSERT_EQ(sim.flips(), 1);
+  EXPECT_LT(std::fabs(sim.box().xy()), (0.5 + TriclinicBox::kFlipMargin) * sim.box().lx());
+  sim.run(50);
+
+  Particles p = sim.particles();
+  NeighborList list = sim.neighbor_list();
+  const TriclinicBox box = sim.box();
+  const ForceCall call{&sim.params().contact, sim.params().dt, false, sim.velocity_gradient()};
+  ContactTally tally_a, tally_b;
+  compute_contact_forces(p, box, list, call, &tally_a);
+  const Particles forces_a = p;
+  const auto history_a = history_of(list);
+
+  // The same lattice in another basis: b' = b - a, as a flip of xy makes it.
+  const TriclinicBox other(box.lo(), box.lx(), box.ly(), box.lz(), box.xy() - box.lx(), box.xz(), box.yz());
+  list.build(p, other);
+  compute_contact_forces(p, other, list, call, &tally_b);
+  ASSERT_GT(tally_a.contacts, 100);
+  EXPECT_EQ(tally_a.contacts, tally_b.contacts);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double scale = testing::force(forces_a, i).norm() + 1e-12;
+    EXPECT_NEAR((testing::force(p, i) - testing::force(forces_a, i)).norm(), 0, 1e-12 * scale);
+    EXPECT_NEAR((testing::torque(p, i) - testing::torque(forces_a, i)).norm(), 0, 1e-12 * scale);
+  }
+  const auto history_b = history_of(list);
+  long loaded = 0;
+  for (const auto& [pair, s] : history_a) {
+    if (s.squaredNorm() == 0) continue;
+    ++loaded;
+    auto it = history_b.find(pair);
+    ASSERT_NE(it, history_b.end()) << "touching pair lost in the rebuild";
+    // Equal up to the cap's rescaling in the second force call, a round-off effect.
+    EXPECT_NEAR((it->second - s).norm(), 0, 1e-12 * s.norm());
+  }
+  EXPECT_GT(loaded, 50);
+}
+
+}  // namespace
+}  // namespace flowarrest
