@@ -108,16 +108,30 @@ EnergyDrift energy_error(double dt_over_tc) {
   return d;
 }
 
-// Elastic frictionless spheres conserve energy up to velocity-Verlet's O(dt^2) fluctuation:
-// halving dt must divide the error by about four.
+// Elastic frictionless spheres conserve energy up to velocity-Verlet's O(dt^2) fluctuation.
+// The error of one chaotic trajectory is noisy from one dt to the next (collisions resolve
+// differently), so the order is the least-squares slope of log(error) over four halvings of
+// dt; a first-order scheme would give 1 and a third-order one 3.
 TEST(Conservation, ElasticEnergyErrorShrinksAsDtSquared) {
-  const EnergyDrift coarse = energy_error(0.02);
-  const EnergyDrift fine = energy_error(0.01);
-  ASSERT_GT(coarse.contacts, 1000);
-  EXPECT_LT(coarse.max_relative_error, 1e-3);
-  const double ratio = coarse.max_relative_error / fine.max_relative_error;
-  EXPECT_GT(ratio, 3.0) << coarse.max_relative_error << " vs " << fine.max_relative_error;
-  EXPECT_LT(ratio, 5.5) << coarse.max_relative_error << " vs " << fine.max_relative_error;
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const double dts[] = {0.04, 0.02, 0.01, 0.005};
+  for (std::size_t k = 0; k < std::size(dts); ++k) {
+    const double dt = dts[k];
+    const EnergyDrift d = energy_error(dt);
+    ASSERT_GT(d.contacts, 1000);
+    ASSERT_GT(d.max_relative_error, 0);
+    if (k == 1) {
+      EXPECT_LT(d.max_relative_error, 1e-3);  // the default step, 0.02 t_c
+    }
+    const double x = std::log(dt), y = std::log(d.max_relative_error);
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
+  }
+  const double n = std::size(dts);
+  const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  EXPECT_NEAR(slope, 2.0, 0.3);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "engine/contact_forces.h"
+#include "engine/lammps_data.h"
 #include "engine/random.h"
 #include "engine/simulation.h"
 #include "tests/test_support.h"
@@ -107,12 +108,8 @@ std::map<std::pair<int, int>, Vec3> history_of(const NeighborList& list) {
 
 // Forces before and after a flip and a rebuild are the same, and so is the contact history.
 TEST(NeighborList, FlipAndRebuildPreserveForcesAndHistory) {
-  RandomStartSpec spec;
-  spec.n = 400;
-  spec.phi = 0.35;
-  spec.seed = 21;
-  RandomStart start = make_random_start(spec);
-  testing::randomize_motion(start.particles, 0.05, 0.05, 8);
+  // The dense, tilted LAMMPS reference packing, sheared on through a flip.
+  SystemState start = read_lammps_data(testing::source_path("tests/lammps/data.parity"));
   SimulationParams params;
   params.protocol = RateControlledShear{0.05};
   Simulation sim(std::move(start.particles), start.box, params);
@@ -134,6 +131,7 @@ TEST(NeighborList, FlipAndRebuildPreserveForcesAndHistory) {
   // The same lattice in another basis: b' = b - a, as a flip of xy makes it.
   const TriclinicBox other(box.lo(), box.lx(), box.ly(), box.lz(), box.xy() - box.lx(), box.xz(), box.yz());
   list.build(p, other);
+  const auto history_b = history_of(list);  // before a force call can rescale anything
   compute_contact_forces(p, other, list, call, &tally_b);
   ASSERT_GT(tally_a.contacts, 100);
   EXPECT_EQ(tally_a.contacts, tally_b.contacts);
@@ -142,15 +140,13 @@ TEST(NeighborList, FlipAndRebuildPreserveForcesAndHistory) {
     EXPECT_NEAR((testing::force(p, i) - testing::force(forces_a, i)).norm(), 0, 1e-12 * scale);
     EXPECT_NEAR((testing::torque(p, i) - testing::torque(forces_a, i)).norm(), 0, 1e-12 * scale);
   }
-  const auto history_b = history_of(list);
   long loaded = 0;
   for (const auto& [pair, s] : history_a) {
     if (s.squaredNorm() == 0) continue;
     ++loaded;
     auto it = history_b.find(pair);
     ASSERT_NE(it, history_b.end()) << "touching pair lost in the rebuild";
-    // Equal up to the cap's rescaling in the second force call, a round-off effect.
-    EXPECT_NEAR((it->second - s).norm(), 0, 1e-12 * s.norm());
+    EXPECT_EQ(it->second, s);
   }
   EXPECT_GT(loaded, 50);
 }
