@@ -26,6 +26,7 @@ endif()
 
 add_subdirectory(engine)
 add_subdirectory(campaign)
+add_subdirectory(bench)
 
 if(FLOWARREST_BUILD_TESTS)
   find_package(GTest REQUIRED)

@@ -1,9 +1,27 @@
 // flowarrest: the command-line program.
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include "campaign/run_command.h"
 #include "engine/version.h"
+
+namespace {
+
+// CLI11 checks for a missing subcommand before it reports unexpected arguments, so a
+// mistyped subcommand or option would read "A subcommand is required"; name it instead.
+std::string parse_error_message(const CLI::App& app, const CLI::ParseError& e) {
+  const std::vector<std::string> extras = app.remaining();
+  if (dynamic_cast<const CLI::RequiredError*>(&e) && app.get_subcommands().empty() &&
+      !extras.empty()) {
+    const std::string& word = extras.front();
+    return (word.starts_with("-") ? "unknown option '" : "unknown subcommand '") + word + "'";
+  }
+  return e.what();
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -24,7 +42,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     // One line and status 2 for every command-line mistake, like every other bad input.
-    std::cerr << "error: " << e.what() << " (see flowarrest --help)\n";
+    std::cerr << "error: " << parse_error_message(app, e) << " (see flowarrest --help)\n";
     return 2;
   }
   if (app.got_subcommand("run")) return flowarrest::run_command(run_options);

@@ -29,6 +29,7 @@ void ProgressReporter::update(const Sample& s, long total_steps) {
     if (std::chrono::duration<double>(now - last_draw_).count() < 0.2 && s.step != total_steps) return;
     last_draw_ = now;
     std::fprintf(stderr, "\r\033[K%s", line.c_str());
+    line_open_ = true;
     std::fflush(stderr);
   } else if (s.step >= next_log_step_) {
     spdlog::info("{}", line);
@@ -37,7 +38,8 @@ void ProgressReporter::update(const Sample& s, long total_steps) {
 }
 
 void ProgressReporter::finish() {
-  if (enabled_ && terminal_) std::fprintf(stderr, "\n");
+  if (line_open_) std::fprintf(stderr, "\n");
+  line_open_ = false;
 }
 
 }  // namespace flowarrest

@@ -10,12 +10,15 @@ namespace flowarrest {
 class ProgressReporter {
  public:
   ProgressReporter(bool enabled, double collision_time);
+  ~ProgressReporter() { finish(); }
   void update(const Sample& s, long total_steps);
+  // Ends the live line, so that what follows starts on a line of its own.
   void finish();
 
  private:
   bool enabled_;
   bool terminal_;
+  bool line_open_ = false;
   double collision_time_;
   long next_log_step_ = 0;
   std::chrono::steady_clock::time_point start_, last_draw_;

@@ -35,8 +35,13 @@ void add_run_command(CLI::App& app, RunCommandOptions& o) {
 
 namespace {
 
+// The config as error messages name it.
+std::string config_name(const RunCommandOptions& o) {
+  return o.config_path.empty() ? "configs/demo.json (embedded)" : o.config_path;
+}
+
 RunConfig load(const RunCommandOptions& o) {
-  if (o.config_path.empty()) return parse_run_config(kDemoConfig, "configs/demo.json (embedded)");
+  if (o.config_path.empty()) return parse_run_config(kDemoConfig, config_name(o));
   return load_run_config(o.config_path);
 }
 
@@ -78,17 +83,16 @@ int run_command(const RunCommandOptions& o) {
   } catch (const ConfigError& e) {
     std::cerr << "error: " << e.what() << "\n";
   } catch (const DataFileError& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    // Only the start's data file is read: name the config field that points to it as well.
+    std::cerr << "error: " << config_name(o) << ": field 'start.path': " << e.what() << "\n";
   } catch (const PlacementError& e) {
-    std::cerr << "error: " << (o.config_path.empty() ? "embedded config" : o.config_path)
-              << ": field 'start.phi': " << e.what() << "\n";
+    std::cerr << "error: " << config_name(o) << ": field 'start.phi': " << e.what() << "\n";
   } catch (const CellTooSmallError& e) {
-    std::cerr << "error: " << (o.config_path.empty() ? "embedded config" : o.config_path)
-              << ": initial state: " << e.what() << "\n";
+    std::cerr << "error: " << config_name(o) << ": initial state: " << e.what() << "\n";
   } catch (const OutputError& e) {
     std::cerr << "error: " << e.what() << "\n";
   } catch (const RunFailure& e) {
-    std::cerr << "\nerror: run failed: " << e.what() << "\n";
+    std::cerr << "error: run failed: " << e.what() << "\n";
     return 1;
   }
   return 2;

@@ -5,11 +5,8 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
-#include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <cstdint>
-#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <numbers>
@@ -20,55 +17,21 @@
 #include <unordered_map>
 #include <vector>
 
+#include "engine/internal/lammps_text.h"
+
 namespace flowarrest {
 
 namespace {
 
-constexpr std::string_view kBlank = " \t\r\v\f";
+using internal::parse_whole;
+using internal::split_fields;
+using internal::trim;
+
 constexpr std::string_view kAtomsColumns = "atom-ID atom-type diameter density x y z [ix iy iz]";
 constexpr std::string_view kVelocitiesColumns = "atom-ID vx vy vz omegax omegay omegaz";
 constexpr std::string_view kMassesColumns = "atom-type mass";
 
-std::string_view trim(std::string_view text) {
-  const std::size_t first = text.find_first_not_of(kBlank);
-  if (first == std::string_view::npos) return {};
-  return text.substr(first, text.find_last_not_of(kBlank) - first + 1);
-}
-
-std::vector<std::string_view> split_fields(std::string_view text) {
-  std::vector<std::string_view> fields;
-  std::size_t start = text.find_first_not_of(kBlank);
-  while (start != std::string_view::npos) {
-    const std::size_t end = std::min(text.find_first_of(kBlank, start), text.size());
-    fields.push_back(text.substr(start, end - start));
-    start = text.find_first_not_of(kBlank, end);
-  }
-  return fields;
-}
-
-// std::from_chars is locale-independent and round-trips every double, but does not take the
-// leading '+' that hand-written files sometimes carry.
-std::string_view without_plus(std::string_view text) {
-  if (text.size() > 1 && text[0] == '+' && text[1] != '-' && text[1] != '+') {
-    text.remove_prefix(1);
-  }
-  return text;
-}
-
-template <typename Number>
-std::optional<Number> parse_whole(std::string_view text, std::errc* error) {
-  text = without_plus(text);
-  Number value{};
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  *error = ec;
-  if (ec != std::errc() || end != text.data() + text.size()) return std::nullopt;
-  return value;
-}
-
-bool is_number(std::string_view text) {
-  std::errc error;
-  return parse_whole<double>(text, &error).has_value();
-}
+bool is_number(std::string_view text) { return parse_whole<double>(text).has_value(); }
 
 std::string join(const std::vector<std::string_view>& fields, std::size_t first) {
   std::string joined;
@@ -479,17 +442,7 @@ SystemState parse_lammps_data(std::istream& in, const std::string& name_for_erro
 }
 
 SystemState read_lammps_data(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    throw DataFileError(fmt::format("{}: is a directory, not a data file", path));
-  }
-  errno = 0;
-  std::ifstream in(path);
-  if (!in) {
-    throw DataFileError(fmt::format(
-        "{}: cannot open for reading: {}", path,
-        errno != 0 ? std::generic_category().message(errno) : std::string("unknown error")));
-  }
+  std::ifstream in = internal::open_for_reading(path, "data file");
   return parse_lammps_data(in, path);
 }
 

@@ -4,10 +4,7 @@
 
 #include <algorithm>
 #include <array>
-#include <cerrno>
-#include <charconv>
 #include <cmath>
-#include <filesystem>
 #include <fstream>
 #include <initializer_list>
 #include <iterator>
@@ -15,46 +12,20 @@
 #include <ostream>
 #include <stdexcept>
 #include <string_view>
-#include <system_error>
 #include <type_traits>
+
+#include "engine/internal/lammps_text.h"
 
 namespace flowarrest {
 
 namespace {
 
-constexpr std::string_view kBlank = " \t\r\v\f";
+using internal::parse_whole;
+using internal::split_fields;
+using internal::trim;
+
 constexpr std::string_view kAtomColumns =
     "id type radius x y z vx vy vz omegax omegay omegaz fx fy fz tqx tqy tqz";
-
-std::string_view trim(std::string_view text) {
-  const std::size_t first = text.find_first_not_of(kBlank);
-  if (first == std::string_view::npos) return {};
-  return text.substr(first, text.find_last_not_of(kBlank) - first + 1);
-}
-
-std::vector<std::string_view> split_fields(std::string_view text) {
-  std::vector<std::string_view> fields;
-  std::size_t start = text.find_first_not_of(kBlank);
-  while (start != std::string_view::npos) {
-    const std::size_t end = std::min(text.find_first_of(kBlank, start), text.size());
-    fields.push_back(text.substr(start, end - start));
-    start = text.find_first_not_of(kBlank, end);
-  }
-  return fields;
-}
-
-// std::from_chars is locale-independent and round-trips every double, but does not take a
-// leading '+'.
-template <typename Number>
-std::optional<Number> parse_whole(std::string_view text) {
-  if (text.size() > 1 && text[0] == '+' && text[1] != '-' && text[1] != '+') {
-    text.remove_prefix(1);
-  }
-  Number value{};
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (ec != std::errc() || end != text.data() + text.size()) return std::nullopt;
-  return value;
-}
 
 // Hands out the non-blank lines of a dump, remembering where the current one is so that
 // errors can point at it.
@@ -321,17 +292,7 @@ std::vector<DumpSnapshot> parse_lammps_dump(std::istream& in, const std::string&
 }
 
 std::vector<DumpSnapshot> read_lammps_dump(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    throw DataFileError(fmt::format("{}: is a directory, not a dump file", path));
-  }
-  errno = 0;
-  std::ifstream in(path);
-  if (!in) {
-    throw DataFileError(fmt::format(
-        "{}: cannot open for reading: {}", path,
-        errno != 0 ? std::generic_category().message(errno) : std::string("unknown error")));
-  }
+  std::ifstream in = internal::open_for_reading(path, "dump file");
   return parse_lammps_dump(in, path);
 }
 

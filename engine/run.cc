@@ -150,7 +150,11 @@ RunResult run_to_directory(const RunConfig& config, const fs::path& out_dir,
     if (dump.is_open()) write_lammps_dump(dump, 0, sim.particles(), sim.box());
     for (long step = 1; step <= config.steps; ++step) {
       const bool sample = step % config.sample_every == 0 || step == config.steps;
-      sim.step(sample);
+      try {
+        sim.step(sample);
+      } catch (const CellTooSmallError& e) {
+        throw RunFailure(fmt::format("at step {}: {}", step, e.what()));
+      }
       if (sample) record(take_sample(sim));
       if (dump.is_open() && step % config.dump_every == 0) {
         write_lammps_dump(dump, step, sim.particles(), sim.box());

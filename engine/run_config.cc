@@ -14,9 +14,30 @@ namespace flowarrest {
 
 using nlohmann::json;
 
+namespace {
+
+// Error messages are one line: a line break the user typed into a key or a value is shown
+// escaped, as JSON would write it.
+std::string one_line(const std::string& text) {
+  std::string line;
+  for (const char c : text) {
+    if (c == '\n') {
+      line += "\\n";
+    } else if (c == '\r') {
+      line += "\\r";
+    } else {
+      line += c;
+    }
+  }
+  return line;
+}
+
+}  // namespace
+
 ConfigError::ConfigError(const std::string& file, const std::string& field,
                          const std::string& message)
-    : std::runtime_error(file + ": " + (field.empty() ? "" : "field '" + field + "': ") + message),
+    : std::runtime_error(
+          one_line(file + ": " + (field.empty() ? "" : "field '" + field + "': ") + message)),
       file_(file),
       field_(field) {}
 
@@ -117,6 +138,7 @@ ContactParams parse_contact(const json* node, const std::string& file) {
 StartSpec parse_start(ObjectReader& top, const std::string& file) {
   const json* node = top.object("start");
   const bool has_n = top.has("N");
+  const bool has_seed = top.has("seed");
   const long n = top.integer("N", 1000);
   const long seed = top.integer("seed", 1);
   std::string kind = "random";
@@ -146,6 +168,7 @@ StartSpec parse_start(ObjectReader& top, const std::string& file) {
   r.ignore("kind");
   if (kind != "data_file") r.fail("kind", "must be \"random\" or \"data_file\" (got \"" + kind + "\")");
   top.require(!has_n, "N", "must be omitted with a data_file start (the file sets N)");
+  top.require(!has_seed, "seed", "must be omitted with a data_file start (nothing is random)");
   const std::string path = r.text("path", "");
   r.require(!path.empty(), "path", "is required with kind \"data_file\"");
   r.reject_unknown();

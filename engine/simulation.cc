@@ -93,11 +93,11 @@ void Simulation::drift() {
   }
 }
 
-void Simulation::move_cell() {
+void Simulation::move_cell(double duration) {
   const auto* shear = std::get_if<RateControlledShear>(&params_.protocol);
   if (!shear) return;
   Mat3 h = box_.h();
-  h(0, 1) += shear->shear_rate * box_.ly() * params_.dt;
+  h(0, 1) += shear->shear_rate * box_.ly() * duration;
   const TriclinicBox next = box_.with_matrix(h);
   const Mat3 f = next.h() * box_.h_inverse();
   const Vec3 lo = box_.lo();
@@ -123,9 +123,12 @@ void Simulation::update_neighbors() {
 }
 
 void Simulation::step(bool tally) {
+  // The cell moves by half a step on either side of the drift: that splitting integrates
+  // dr/dt = v + L r exactly for a constant v and L^2 = 0, and keeps the step a palindrome.
   half_kick(true);
+  move_cell(0.5 * params_.dt);
   drift();
-  move_cell();
+  move_cell(0.5 * params_.dt);
   update_neighbors();
   compute_forces(/*update_history=*/true, tally);
   half_kick(false);

@@ -46,7 +46,7 @@ class Simulation {
  private:
   void half_kick(bool before_drift);
   void drift();
-  void move_cell();
+  void move_cell(double duration);
   void update_neighbors();
   void compute_forces(bool update_history, bool tally);
 

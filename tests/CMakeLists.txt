@@ -1,9 +1,15 @@
 add_executable(flowarrest_tests
   box_test.cc
+  cli_test.cc
   collision_test.cc
   conservation_test.cc
+  determinism_test.cc
+  lammps_io_test.cc
   lammps_parity_test.cc
   neighbor_list_test.cc
+  random_start_test.cc
+  run_config_test.cc
+  shear_test.cc
 )
 target_link_libraries(flowarrest_tests PRIVATE flowarrest_engine GTest::gtest_main)
 target_compile_definitions(flowarrest_tests PRIVATE

@@ -1,0 +1,309 @@
+// The `flowarrest` program as a user meets it: exit statuses, one-line errors, and the files a
+// run leaves behind.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "engine/lammps_dump.h"
+#include "engine/run_config.h"
+#include "engine/version.h"
+#include "tests/test_support.h"
+
+namespace flowarrest {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct CliResult {
+  int status = -1;  // exit status, or -1 when the program did not exit normally
+  std::string out, err;
+};
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void write_text(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
+
+std::string shell_quote(const std::string& arg) {
+  std::string quoted = "'";
+  for (char c : arg) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+std::size_t count_of(const std::string& text, const std::string& fragment) {
+  std::size_t count = 0;
+  for (auto at = text.find(fragment); at != std::string::npos; at = text.find(fragment, at + 1)) {
+    ++count;
+  }
+  return count;
+}
+
+fs::path partial_of(const fs::path& dir) {
+  fs::path partial = dir;
+  partial += ".partial";
+  return partial;
+}
+
+// A small sheared run that finishes in well under a second.
+const json kSmallRun = {{"N", 50},
+                        {"start", {{"kind", "random"}, {"phi", 0.1}}},
+                        {"protocol", {{"kind", "shear_rate"}, {"shear_rate", 0.01}}},
+                        {"steps", 200},
+                        {"sample_every", 50},
+                        {"dump_every", 100}};
+
+// Each test gets its own scratch directory, which also holds the captured stdout and stderr.
+class CliTest : public ::testing::Test {
+ protected:
+  CliTest() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    std::string name = std::string("cli_") + info->test_suite_name() + "_" + info->name();
+    std::replace(name.begin(), name.end(), '/', '_');
+    dir_ = testing::scratch_dir(name);
+  }
+
+  // Runs the real binary with `args`, stdin empty.
+  CliResult run_cli(std::initializer_list<std::string> args) const {
+    std::string command = shell_quote(FLOWARREST_BINARY);
+    const fs::path out = dir_ / "cli.stdout", err = dir_ / "cli.stderr";
+    for (const std::string& word : args) command.append(" ").append(shell_quote(word));
+    command.append(" </dev/null >").append(shell_quote(out.string()));
+    command.append(" 2>").append(shell_quote(err.string()));
+    const int wait_status = std::system(command.c_str());
+    CliResult result;
+    result.status = WIFEXITED(wait_status) ? WEXITSTATUS(wait_status) : -1;
+    result.out = read_text(out);
+    result.err = read_text(err);
+    return result;
+  }
+
+  fs::path write_config(const std::string& name, const std::string& text) const {
+    write_text(dir_ / name, text);
+    return dir_ / name;
+  }
+
+  fs::path dir_;
+};
+
+// Status 2 and a single "error: ..." line on stderr that contains every fragment.
+void expect_usage_error(const CliResult& r, std::initializer_list<std::string> fragments = {}) {
+  EXPECT_EQ(r.status, 2) << r.err;
+  const std::vector<std::string> lines = lines_of(r.err);
+  ASSERT_EQ(lines.size(), 1u) << "stderr:\n" << r.err;
+  EXPECT_EQ(lines[0].rfind("error: ", 0), 0u) << lines[0];
+  for (const std::string& fragment : fragments) {
+    EXPECT_NE(lines[0].find(fragment), std::string::npos)
+        << "'" << fragment << "' missing from: " << lines[0];
+  }
+}
+
+void expect_no_output_directory(const fs::path& dir) {
+  EXPECT_FALSE(fs::exists(dir)) << dir;
+  EXPECT_FALSE(fs::exists(partial_of(dir))) << partial_of(dir);
+}
+
+void expect_completed_run(const CliResult& r, const fs::path& dir) {
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_FALSE(fs::exists(partial_of(dir)));
+  ASSERT_TRUE(fs::exists(dir / "summary.json")) << r.err;
+  EXPECT_EQ(json::parse(read_text(dir / "summary.json")).at("status"), "completed");
+}
+
+TEST_F(CliTest, HelpMentionsTheRunSubcommand) {
+  const CliResult r = run_cli({"--help"});
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("run"), std::string::npos) << r.out;
+}
+
+TEST_F(CliTest, RunHelpListsEveryOption) {
+  const CliResult r = run_cli({"run", "--help"});
+  EXPECT_EQ(r.status, 0) << r.err;
+  for (const char* option : {"--out", "--force", "--quiet", "--print-config", "CONFIG"}) {
+    EXPECT_NE(r.out.find(option), std::string::npos) << option << " missing from:\n" << r.out;
+  }
+}
+
+TEST_F(CliTest, VersionPrintsTheEngineVersion) {
+  const CliResult r = run_cli({"--version"});
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find(kEngineVersion), std::string::npos) << r.out;
+}
+
+TEST_F(CliTest, NoSubcommandIsAUsageError) { expect_usage_error(run_cli({})); }
+
+TEST_F(CliTest, UnknownSubcommandIsAUsageError) {
+  expect_usage_error(run_cli({"simulate"}), {"simulate"});
+}
+
+TEST_F(CliTest, UnknownTopLevelOptionIsAUsageError) {
+  expect_usage_error(run_cli({"--bogus"}), {"--bogus"});
+}
+
+TEST_F(CliTest, UnknownOptionIsAUsageError) {
+  expect_usage_error(run_cli({"run", "--bogus"}), {"--bogus"});
+}
+
+TEST_F(CliTest, RunWithoutOutIsAUsageError) {
+  expect_usage_error(run_cli({"run", "--quiet"}), {"--out"});
+}
+
+TEST_F(CliTest, PrintConfigWithoutConfigPrintsTheResolvedDemo) {
+  const CliResult r = run_cli({"run", "--print-config"});
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  const json demo = to_json(load_run_config(testing::source_path("configs/demo.json")));
+  EXPECT_EQ(json::parse(r.out), demo);
+}
+
+TEST_F(CliTest, PrintConfigOfAFileFillsInDefaults) {
+  const fs::path config = write_config("small.json", kSmallRun.dump());
+  const CliResult r = run_cli({"run", config.string(), "--print-config"});
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(json::parse(r.out), to_json(parse_run_config(kSmallRun.dump(), config.string())));
+}
+
+TEST_F(CliTest, SmallRunWritesEveryOutput) {
+  const fs::path config = write_config("small.json", kSmallRun.dump());
+  const fs::path out = dir_ / "run";
+  const CliResult r = run_cli({"run", config.string(), "--out", out.string(), "--quiet"});
+  expect_completed_run(r, out);
+  EXPECT_EQ(r.err, "");
+
+  const RunConfig written = load_run_config((out / "config.json").string());
+  EXPECT_EQ(to_json(written), to_json(parse_run_config(kSmallRun.dump(), config.string())));
+  EXPECT_EQ(json::parse(read_text(out / "config.json")).at("engine_version"), kEngineVersion);
+
+  const json summary = json::parse(read_text(out / "summary.json"));
+  EXPECT_EQ(summary.at("steps"), 200);
+  EXPECT_EQ(summary.at("N"), 50);
+  EXPECT_EQ(summary.at("final").at("step"), 200);
+
+  const std::vector<std::string> rows = lines_of(read_text(out / "timeseries.csv"));
+  ASSERT_EQ(rows.size(), 6u);
+  EXPECT_EQ(rows[0].rfind("step,time,", 0), 0u) << rows[0];
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    EXPECT_EQ(rows[k].substr(0, rows[k].find(',')), std::to_string(50 * (k - 1))) << rows[k];
+  }
+
+  const fs::path dump = out / "dump.lammpstrj";
+  EXPECT_EQ(count_of(read_text(dump), "ITEM: BOX BOUNDS xy xz yz pp pp pp\n"), 3u);
+  const std::vector<DumpSnapshot> snapshots = read_lammps_dump(dump.string());
+  ASSERT_EQ(snapshots.size(), 3u);
+  for (std::size_t k = 0; k < snapshots.size(); ++k) {
+    EXPECT_EQ(snapshots[k].timestep, static_cast<long>(100 * k));
+    EXPECT_EQ(snapshots[k].rows.size(), 50u);
+  }
+}
+
+TEST_F(CliTest, ExistingOutputDirectoryIsLeftUntouched) {
+  const fs::path config = write_config("small.json", kSmallRun.dump());
+  const fs::path out = dir_ / "run";
+  fs::create_directories(out);
+  write_text(out / "keep.txt", "earlier results\n");
+
+  expect_usage_error(run_cli({"run", config.string(), "--out", out.string(), "--quiet"}),
+                     {out.string(), "already exists", "--force"});
+  EXPECT_EQ(read_text(out / "keep.txt"), "earlier results\n");
+  EXPECT_EQ(std::distance(fs::directory_iterator(out), fs::directory_iterator()), 1);
+  EXPECT_FALSE(fs::exists(partial_of(out)));
+}
+
+TEST_F(CliTest, ForceReplacesAnExistingOutputDirectory) {
+  const fs::path config = write_config("small.json", kSmallRun.dump());
+  const fs::path out = dir_ / "run";
+  fs::create_directories(out);
+  write_text(out / "keep.txt", "earlier results\n");
+
+  const CliResult r =
+      run_cli({"run", config.string(), "--out", out.string(), "--force", "--quiet"});
+  expect_completed_run(r, out);
+  EXPECT_FALSE(fs::exists(out / "keep.txt"));
+  EXPECT_TRUE(fs::exists(out / "config.json"));
+  EXPECT_TRUE(fs::exists(out / "timeseries.csv"));
+}
+
+// A bad input: the config text, an optional data file it points to, and what the one error
+// line must mention besides the config file's name.
+struct BadInput {
+  std::string name;
+  std::string config;
+  std::string data_file;  // written as bad.data when not empty
+  std::vector<std::string> fragments;
+};
+
+void PrintTo(const BadInput& b, std::ostream* os) { *os << b.name; }
+
+// Six columns where atom_style sphere needs 7 or 10, on line 11.
+constexpr const char* kMalformedDataFile =
+    "LAMMPS data file\n"
+    "\n"
+    "2 atoms\n"
+    "1 atom types\n"
+    "0 5 xlo xhi\n0 5 ylo yhi\n0 5 zlo zhi\n"
+    "\nAtoms # sphere\n\n"
+    "1 1 1.0 1.9 1.0 1.0\n"
+    "2 1 1.0 1.9 3.0 3.0 3.0\n";
+
+const BadInput kBadInputs[] = {
+    {"MalformedJson", "{\n  \"N\": 50,\n", "", {"malformed JSON"}},
+    {"UnknownField", R"({"N": 50, "sample_evry": 10})", "", {"field 'sample_evry'"}},
+    {"NegativeMuS", R"({"N": 50, "contact": {"mu_s": -0.3}})", "", {"field 'contact.mu_s'"}},
+    {"UnplaceablePhi", R"({"N": 2000, "start": {"kind": "random", "phi": 0.5}})", "",
+     {"field 'start.phi'", "too dense"}},
+    {"MissingDataFile", R"({"start": {"kind": "data_file", "path": "missing.data"}})", "",
+     {"field 'start.path'", "missing.data", "cannot open"}},
+    {"MalformedDataFile", R"({"start": {"kind": "data_file", "path": "bad.data"}})",
+     kMalformedDataFile, {"field 'start.path'", "bad.data:11: Atoms: expected 7 or 10 columns"}},
+};
+
+class CliBadInputTest : public CliTest, public ::testing::WithParamInterface<BadInput> {};
+
+TEST_P(CliBadInputTest, ExitsTwoWithOneLineAndNoOutput) {
+  const BadInput& bad = GetParam();
+  const fs::path config = write_config("bad.json", bad.config);
+  if (!bad.data_file.empty()) write_text(dir_ / "bad.data", bad.data_file);
+  const fs::path out = dir_ / "run";
+  const CliResult r = run_cli({"run", config.string(), "--out", out.string()});
+  expect_usage_error(r, {config.string()});
+  for (const std::string& fragment : bad.fragments) {
+    EXPECT_NE(r.err.find(fragment), std::string::npos)
+        << "'" << fragment << "' missing from: " << r.err;
+  }
+  expect_no_output_directory(out);
+}
+
+INSTANTIATE_TEST_SUITE_P(CliBadInputs, CliBadInputTest, ::testing::ValuesIn(kBadInputs),
+                         [](const ::testing::TestParamInfo<BadInput>& info) {
+                           return info.param.name;
+                         });
+
+TEST_F(CliTest, MissingConfigFileIsNamed) {
+  const fs::path missing = dir_ / "none.json";
+  expect_usage_error(run_cli({"run", missing.string(), "--out", (dir_ / "run").string()}),
+                     {missing.string()});
+  expect_no_output_directory(dir_ / "run");
+}
+
+}  // namespace
+}  // namespace flowarrest
