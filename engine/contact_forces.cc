@@ -6,7 +6,7 @@ namespace flowarrest {
 
 namespace {
 
-template <bool kTally, bool kAffine>
+template <TallyLevel kLevel, bool kAffine>
 void pair_loop(Particles& p, const TriclinicBox& box, NeighborList& list, const ForceCall& call,
                ContactTally* tally) {
   const HookeHistoryEvaluator contact(*call.params, call.dt, call.update_history);
@@ -76,10 +76,14 @@ void pair_loop(Particles& p, const TriclinicBox& box, NeighborList& list, const 
       tx[j] -= c.radj * out.tor1;
       ty[j] -= c.radj * out.tor2;
       tz[j] -= c.radj * out.tor3;
-      if constexpr (kTally) {
+      if constexpr (kLevel != TallyLevel::kNone) {
         const Vec3 d(c.delx, c.dely, c.delz);
         const Vec3 f(out.fx, out.fy, out.fz);
         tally->virial += f * d.transpose();
+      }
+      if constexpr (kLevel == TallyLevel::kFull) {
+        const Vec3 d(c.delx, c.dely, c.delz);
+        const Vec3 f(out.fx, out.fy, out.fz);
         ++tally->overlaps;
         const double r = std::sqrt(c.rsq);
         const double delta = radsum - r;
@@ -102,20 +106,29 @@ void pair_loop(Particles& p, const TriclinicBox& box, NeighborList& list, const 
   }
 }
 
+template <TallyLevel kLevel>
+void dispatch(Particles& p, const TriclinicBox& box, NeighborList& list, const ForceCall& call,
+              ContactTally* tally, bool affine) {
+  affine ? pair_loop<kLevel, true>(p, box, list, call, tally)
+         : pair_loop<kLevel, false>(p, box, list, call, tally);
+}
+
 }  // namespace
 
 void compute_contact_forces(Particles& p, const TriclinicBox& box, NeighborList& list,
-                            const ForceCall& call, ContactTally* tally) {
+                            const ForceCall& call, ContactTally* tally, TallyLevel level) {
   p.zero_forces();
   const bool affine = call.params->contact_velocity == ContactVelocity::kFull &&
                       call.velocity_gradient != Mat3::Zero();
-  if (tally) {
-    *tally = ContactTally{};
-    affine ? pair_loop<true, true>(p, box, list, call, tally)
-           : pair_loop<true, false>(p, box, list, call, tally);
-  } else {
-    affine ? pair_loop<false, true>(p, box, list, call, tally)
-           : pair_loop<false, false>(p, box, list, call, tally);
+  if (!tally) level = TallyLevel::kNone;
+  if (tally) *tally = ContactTally{};
+  switch (level) {
+    case TallyLevel::kNone:
+      return dispatch<TallyLevel::kNone>(p, box, list, call, tally, affine);
+    case TallyLevel::kVirial:
+      return dispatch<TallyLevel::kVirial>(p, box, list, call, tally, affine);
+    case TallyLevel::kFull:
+      return dispatch<TallyLevel::kFull>(p, box, list, call, tally, affine);
   }
 }
 

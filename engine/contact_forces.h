@@ -18,6 +18,10 @@ struct ContactTally {
   double potential_energy = 0;  // 1/2 k_n delta^2 + 1/2 k_t |s|^2 over overlapping pairs
 };
 
+// How much a force call sums besides forces: nothing, the virial alone (what a barostat needs
+// every step), or every observable.
+enum class TallyLevel { kNone, kVirial, kFull };
+
 struct ForceCall {
   const ContactParams* params;
   double dt;
@@ -27,8 +31,9 @@ struct ForceCall {
   Mat3 velocity_gradient = Mat3::Zero();
 };
 
-// Zeroes and recomputes forces and torques; fills *tally when it is not null.
+// Zeroes and recomputes forces and torques, and resets and fills *tally to the given level.
 void compute_contact_forces(Particles& p, const TriclinicBox& box, NeighborList& list,
-                            const ForceCall& call, ContactTally* tally);
+                            const ForceCall& call, ContactTally* tally,
+                            TallyLevel level = TallyLevel::kFull);
 
 }  // namespace flowarrest

@@ -17,8 +17,39 @@ struct RateControlledShear {
   double shear_rate = 1e-3;  // engineering rate d(xy)/dt / ly, in units of sqrt(k_n/m)
 };
 
-using Protocol = std::variant<FixedCell, RateControlledShear>;
+// Which components of the cell move under stress control.
+enum class CellDof {
+  kVolumeAndShear,  // three tilts free; the diagonal moves as one isotropic dilation
+  kAll,             // also each diagonal on its own (normal-stress differences stretch the cell)
+};
+
+// The internal stress that drives the cell.
+enum class DriveStress {
+  kContactAndKinetic,  // contact plus kinetic (peculiar) stress: stationary flow balances it
+  kContact,            // contact stress only
+};
+
+// Constant applied pressure p_a and shear stress tau_a = stress_ratio p_a: the paper's
+// Parrinello-Rahman / MTK cell dynamics with the reference cell reset every step
+// (DESIGN.md section 3, the paper's appendix):
+//   dP_g/dt = V (sigma_drive - sigma_a) + (2K/3N) 1,   dH/dt = (P_g/W_g) H,
+//   dr/dt = v + L r,   dv/dt = f/m - (L + tr(L)/(3N)) v,   L = P_g/W_g,
+// with P_g and H upper triangular and W_g = cell_mass N m d^2. Compression is positive;
+// sigma_a = p_a 1 except sigma_a,xy = -tau_a, so that tau_a > 0 makes the xy tilt grow.
+struct StressControlled {
+  double pressure = 1e-4;   // p_a, in k_n/d
+  double stress_ratio = 0;  // tau_a / p_a
+  CellDof cell_dof = CellDof::kVolumeAndShear;
+  DriveStress drive_stress = DriveStress::kContactAndKinetic;
+  double cell_mass = 4.84;  // c_W in W_g = c_W N m d^2 (the paper's omega_g = 2.2, squared)
+
+  double shear_stress() const { return stress_ratio * pressure; }
+};
+
+using Protocol = std::variant<FixedCell, RateControlledShear, StressControlled>;
 
 std::string protocol_name(const Protocol& p);
+std::string to_string(CellDof d);
+std::string to_string(DriveStress d);
 
 }  // namespace flowarrest

@@ -72,6 +72,18 @@ class ObjectReader {
     if (!v->is_string()) fail(key, "must be a string");
     return v->get<std::string>();
   }
+  // One of a closed set of names, mapped to its value.
+  template <class T>
+  T choice(const std::string& key, const std::string& fallback,
+           std::initializer_list<std::pair<const char*, T>> options) {
+    const std::string v = text(key, fallback);
+    std::string names;
+    for (const auto& [name, value] : options) {
+      if (v == name) return value;
+      names += (names.empty() ? "\"" : ", \"") + std::string(name) + "\"";
+    }
+    fail(key, "must be one of " + names + " (got \"" + v + "\")");
+  }
   const json* object(const std::string& key) {
     const json* v = find(key);
     if (v && !v->is_object()) fail(key, "must be a JSON object");
@@ -107,13 +119,6 @@ class ObjectReader {
   std::set<std::string> seen_;
 };
 
-ContactVelocity parse_contact_velocity(ObjectReader& r) {
-  const std::string v = r.text("contact_velocity", "full");
-  if (v == "full") return ContactVelocity::kFull;
-  if (v == "peculiar") return ContactVelocity::kPeculiar;
-  r.fail("contact_velocity", "must be \"full\" or \"peculiar\" (got \"" + v + "\")");
-}
-
 ContactParams parse_contact(const json* node, const std::string& file) {
   ContactParams c;
   if (!node) return c;
@@ -123,7 +128,9 @@ ContactParams parse_contact(const json* node, const std::string& file) {
   c.nu_n = r.number("nu_n", c.nu_n);
   c.nu_t = r.number("nu_t", c.nu_t);
   c.mu_s = r.number("mu_s", c.mu_s);
-  c.contact_velocity = parse_contact_velocity(r);
+  c.contact_velocity = r.choice<ContactVelocity>(
+      "contact_velocity", "full",
+      {{"full", ContactVelocity::kFull}, {"peculiar", ContactVelocity::kPeculiar}});
   r.reject_unknown();
   r.require(c.k_n > 0, "k_n", "must be positive");
   r.require(c.k_t >= 0, "k_t", "must be >= 0");
@@ -178,6 +185,22 @@ StartSpec parse_start(ObjectReader& top, const std::string& file) {
   return DataFileStart{std::filesystem::absolute(base / p).lexically_normal().string()};
 }
 
+StressControlled parse_stress_control(ObjectReader& r) {
+  StressControlled s;
+  s.pressure = r.number("pressure", s.pressure);
+  s.stress_ratio = r.number("stress_ratio", s.stress_ratio);
+  s.cell_dof = r.choice<CellDof>("cell_dof", "volume+shear",
+                                 {{"volume+shear", CellDof::kVolumeAndShear}, {"all", CellDof::kAll}});
+  s.drive_stress = r.choice<DriveStress>(
+      "drive_stress", "contact+kinetic",
+      {{"contact+kinetic", DriveStress::kContactAndKinetic}, {"contact", DriveStress::kContact}});
+  s.cell_mass = r.number("cell_mass", s.cell_mass);
+  r.require(s.pressure > 0, "pressure", "must be positive");
+  r.require(s.stress_ratio >= 0, "stress_ratio", "must be >= 0");
+  r.require(s.cell_mass > 0, "cell_mass", "must be positive");
+  return s;
+}
+
 Protocol parse_protocol(const json* node, const std::string& file) {
   if (!node) return FixedCell{};
   ObjectReader r(*node, file, "protocol");
@@ -189,8 +212,10 @@ Protocol parse_protocol(const json* node, const std::string& file) {
     RateControlledShear s;
     s.shear_rate = r.number("shear_rate", s.shear_rate);
     protocol = s;
+  } else if (kind == "stress") {
+    protocol = parse_stress_control(r);
   } else {
-    r.fail("kind", "must be \"nve\" or \"shear_rate\" (got \"" + kind + "\")");
+    r.fail("kind", "must be \"nve\", \"shear_rate\" or \"stress\" (got \"" + kind + "\")");
   }
   r.reject_unknown();
   return protocol;
@@ -264,8 +289,15 @@ json to_json(const RunConfig& c) {
         using T = std::decay_t<decltype(p)>;
         if constexpr (std::is_same_v<T, FixedCell>) {
           j["protocol"] = {{"kind", "nve"}};
-        } else {
+        } else if constexpr (std::is_same_v<T, RateControlledShear>) {
           j["protocol"] = {{"kind", "shear_rate"}, {"shear_rate", p.shear_rate}};
+        } else {
+          j["protocol"] = {{"kind", "stress"},
+                           {"pressure", p.pressure},
+                           {"stress_ratio", p.stress_ratio},
+                           {"cell_dof", to_string(p.cell_dof)},
+                           {"drive_stress", to_string(p.drive_stress)},
+                           {"cell_mass", p.cell_mass}};
         }
       },
       c.protocol);

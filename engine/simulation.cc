@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "engine/cell_dynamics.h"
+
 namespace flowarrest {
 
 namespace {
@@ -14,17 +16,39 @@ struct Overloaded : Ts... {
 template <class... Ts>
 Overloaded(Ts...) -> Overloaded<Ts...>;
 
-// exp(-L h) for a strictly upper-triangular L, where the series stops at L^2.
-Mat3 streaming_map(const Mat3& L, double h) {
-  return Mat3::Identity() - h * L + 0.5 * h * h * L * L;
+void apply_to_velocities(Particles& p, const Mat3& m) {
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec3 v = m * Vec3(p.vx[i], p.vy[i], p.vz[i]);
+    p.vx[i] = v[0];
+    p.vy[i] = v[1];
+    p.vz[i] = v[2];
+  }
+}
+
+// Moves every particle with the cell: x -> lo + F (x - lo), F = H_new H_old^-1.
+void follow_cell(Particles& p, const TriclinicBox& from, const TriclinicBox& to) {
+  const Mat3 f = to.h() * from.h_inverse();
+  const Vec3 lo = from.lo();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec3 r = lo + f * (Vec3(p.x[i], p.y[i], p.z[i]) - lo);
+    p.x[i] = r[0];
+    p.y[i] = r[1];
+    p.z[i] = r[2];
+  }
 }
 
 }  // namespace
 
 std::string protocol_name(const Protocol& p) {
   return std::visit(Overloaded{[](const FixedCell&) { return std::string("nve"); },
-                               [](const RateControlledShear&) { return std::string("shear_rate"); }},
+                               [](const RateControlledShear&) { return std::string("shear_rate"); },
+                               [](const StressControlled&) { return std::string("stress"); }},
                     p);
+}
+
+std::string to_string(CellDof d) { return d == CellDof::kAll ? "all" : "volume+shear"; }
+std::string to_string(DriveStress d) {
+  return d == DriveStress::kContact ? "contact" : "contact+kinetic";
 }
 
 Simulation::Simulation(Particles particles, TriclinicBox box, SimulationParams params)
@@ -36,13 +60,19 @@ Simulation::Simulation(Particles particles, TriclinicBox box, SimulationParams p
   compute_forces(/*update_history=*/false, /*tally=*/true);
 }
 
+double Simulation::cell_mass() const {
+  const auto* s = std::get_if<StressControlled>(&params_.protocol);
+  return s ? s->cell_mass * static_cast<double>(p_.size()) : 0.0;
+}
+
 Mat3 Simulation::velocity_gradient() const {
   return std::visit(Overloaded{[](const FixedCell&) -> Mat3 { return Mat3::Zero(); },
                                [&](const RateControlledShear& s) -> Mat3 {
                                  Mat3 hdot = Mat3::Zero();
                                  hdot(0, 1) = s.shear_rate * box_.ly();
                                  return hdot * box_.h_inverse();
-                               }},
+                               },
+                               [&](const StressControlled&) -> Mat3 { return cell_rate_; }},
                     params_.protocol);
 }
 
@@ -50,27 +80,44 @@ void Simulation::refresh() { compute_forces(false, true); }
 
 void Simulation::compute_forces(bool update_history, bool tally) {
   ForceCall call{&params_.contact, params_.dt, update_history, velocity_gradient()};
-  compute_contact_forces(p_, box_, list_, call, tally ? &tally_ : nullptr);
+  // The barostat needs the virial every step.
+  const bool stress = std::holds_alternative<StressControlled>(params_.protocol);
+  const TallyLevel level =
+      tally ? TallyLevel::kFull : (stress ? TallyLevel::kVirial : TallyLevel::kNone);
+  compute_contact_forces(p_, box_, list_, call, &tally_, level);
 }
 
-void Simulation::half_kick(bool before_drift) {
+// Half a step of dP_g/dt = V (sigma_drive - sigma_a) + (2K/3N) 1 on the free components.
+void Simulation::kick_cell() {
+  const auto* s = std::get_if<StressControlled>(&params_.protocol);
+  if (!s) return;
+  const double n = static_cast<double>(p_.size());
+  Mat3 force = (tally_.virial + tally_.virial.transpose()) / 2 - box_.volume() * applied_stress(*s);
+  if (s->drive_stress == DriveStress::kContactAndKinetic) {
+    const Mat3 kinetic = kinetic_stress_volume(p_);
+    force += kinetic + kinetic.trace() / (3 * n) * Mat3::Identity();
+  }
+  cell_rate_ += 0.5 * params_.dt / cell_mass() * project_onto_cell_dof(force, s->cell_dof);
+}
+
+// Half a step of the streaming terms dv/dt = -A v: A = L (SLLOD) under rate control, and
+// A = L + tr(L)/(3N) 1 (MTK) under stress control.
+void Simulation::scale_velocities() {
+  if (std::holds_alternative<FixedCell>(params_.protocol)) return;
+  Mat3 a = velocity_gradient();
+  if (std::holds_alternative<StressControlled>(params_.protocol)) {
+    a += a.trace() / (3.0 * static_cast<double>(p_.size())) * Mat3::Identity();
+  }
+  if (a == Mat3::Zero()) return;
+  apply_to_velocities(p_, upper_triangular_exp(-0.5 * params_.dt * a));
+}
+
+void Simulation::kick_particles() {
   // Same expressions as LAMMPS fix nve/sphere, so that rounding matches.
   const double dtf = 0.5 * params_.dt;
   const double dtfrotate = dtf / kInertiaFactor;
-  const Mat3 L = velocity_gradient();
-  const bool streaming = L != Mat3::Zero();
-  const Mat3 m = streaming_map(L, dtf);
   const std::size_t n = p_.size();
-  // The SLLOD streaming term is applied on the outside of the pair of kicks, so the step
-  // stays a palindrome and therefore time-reversible.
-  auto stream = [&](std::size_t i) {
-    const Vec3 v = m * Vec3(p_.vx[i], p_.vy[i], p_.vz[i]);
-    p_.vx[i] = v[0];
-    p_.vy[i] = v[1];
-    p_.vz[i] = v[2];
-  };
   for (std::size_t i = 0; i < n; ++i) {
-    if (streaming && before_drift) stream(i);
     const double dtfm = dtf / p_.mass[i];
     p_.vx[i] += dtfm * p_.fx[i];
     p_.vy[i] += dtfm * p_.fy[i];
@@ -79,7 +126,6 @@ void Simulation::half_kick(bool before_drift) {
     p_.wx[i] += dtirotate * p_.tx[i];
     p_.wy[i] += dtirotate * p_.ty[i];
     p_.wz[i] += dtirotate * p_.tz[i];
-    if (streaming && !before_drift) stream(i);
   }
 }
 
@@ -94,19 +140,19 @@ void Simulation::drift() {
 }
 
 void Simulation::move_cell(double duration) {
-  const auto* shear = std::get_if<RateControlledShear>(&params_.protocol);
-  if (!shear) return;
-  Mat3 h = box_.h();
-  h(0, 1) += shear->shear_rate * box_.ly() * duration;
-  const TriclinicBox next = box_.with_matrix(h);
-  const Mat3 f = next.h() * box_.h_inverse();
-  const Vec3 lo = box_.lo();
-  for (std::size_t i = 0; i < p_.size(); ++i) {
-    const Vec3 r = lo + f * (Vec3(p_.x[i], p_.y[i], p_.z[i]) - lo);
-    p_.x[i] = r[0];
-    p_.y[i] = r[1];
-    p_.z[i] = r[2];
+  TriclinicBox next;
+  if (const auto* r = std::get_if<RateControlledShear>(&params_.protocol)) {
+    Mat3 h = box_.h();
+    h(0, 1) += r->shear_rate * box_.ly() * duration;  // exact tilt growth, no rounding drift
+    next = box_.with_matrix(h);
+  } else if (const auto* s = std::get_if<StressControlled>(&params_.protocol)) {
+    if (cell_rate_ == Mat3::Zero()) return;
+    applied_work_ += s->shear_stress() * box_.volume() * cell_rate_(0, 1) * duration;
+    next = box_.with_matrix(upper_triangular_exp(duration * cell_rate_) * box_.h());
+  } else {
+    return;
   }
+  follow_cell(p_, box_, next);
   box_ = next;
 }
 
@@ -123,20 +169,40 @@ void Simulation::update_neighbors() {
 }
 
 void Simulation::step(bool tally) {
-  // The cell moves by half a step on either side of the drift: that splitting integrates
-  // dr/dt = v + L r exactly for a constant v and L^2 = 0, and keeps the step a palindrome.
-  half_kick(true);
+  // A palindrome of exact sub-flows, so the step is time-reversible (LAMMPS fix nh's order:
+  // cell kick, velocity scaling, force kick, half cell move, drift, half cell move, and back).
+  // Moving the cell on either side of the drift integrates dr/dt = v + L r exactly for
+  // constant v and L^2 = 0.
+  kick_cell();
+  scale_velocities();
+  kick_particles();
   move_cell(0.5 * params_.dt);
   drift();
   move_cell(0.5 * params_.dt);
   update_neighbors();
   compute_forces(/*update_history=*/true, tally);
-  half_kick(false);
+  kick_particles();
+  scale_velocities();
+  kick_cell();
   ++step_;
 }
 
 void Simulation::run(long steps) {
   for (long s = 0; s < steps; ++s) step(false);
+}
+
+ExtendedEnergy Simulation::extended_energy() const {
+  ExtendedEnergy e;
+  e.kinetic = p_.translational_kinetic_energy();
+  e.rotational = p_.rotational_kinetic_energy();
+  e.potential = tally_.potential_energy;
+  if (const auto* s = std::get_if<StressControlled>(&params_.protocol)) {
+    const Mat3 upper = cell_rate_.triangularView<Eigen::Upper>();
+    e.cell_kinetic = 0.5 * cell_mass() * upper.cwiseProduct(upper).sum();
+    e.pressure_volume = s->pressure * box_.volume();
+    e.applied_work = applied_work_;
+  }
+  return e;
 }
 
 }  // namespace flowarrest

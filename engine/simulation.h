@@ -13,8 +13,20 @@ namespace flowarrest {
 struct SimulationParams {
   ContactParams contact;
   double dt = 0.02 * collision_time(ContactParams{});  // time step (default 0.02 t_c)
-  double skin = 0.2;             // neighbour-list skin, in units of d
+  double skin = 0.2;                                   // neighbour-list skin, in units of d
   Protocol protocol = FixedCell{};
+};
+
+// The terms of the stress-controlled extended-system energy, which is conserved without
+// damping and friction: kinetic + rotational + potential + cell_kinetic + p_a V - applied_work.
+struct ExtendedEnergy {
+  double kinetic = 0, rotational = 0, potential = 0;
+  double cell_kinetic = 0;  // W_g |L|^2 / 2 over the free components
+  double pressure_volume = 0;
+  double applied_work = 0;  // work of the applied shear stress, the integral of tau_a V L_xy
+  double total() const {
+    return kinetic + rotational + potential + cell_kinetic + pressure_volume - applied_work;
+  }
 };
 
 class Simulation {
@@ -24,7 +36,7 @@ class Simulation {
   Simulation(Particles particles, TriclinicBox box, SimulationParams params);
 
   // Advances one step. With tally, the force call also sums contact observables into
-  // last_tally().
+  // last_tally(). Throws CellTooSmallError when the cell has become too thin.
   void step(bool tally = false);
   void run(long steps);
 
@@ -33,28 +45,36 @@ class Simulation {
   const TriclinicBox& box() const { return box_; }
   const SimulationParams& params() const { return params_; }
   const NeighborList& neighbor_list() const { return list_; }
-  // Recomputes forces from the current state without touching the history (as at set-up).
+  // Recomputes forces and the full tally from the current state without touching the history
+  // (as at set-up).
   void refresh();
 
   long step_count() const { return step_; }
   double time() const { return step_ * params_.dt; }
   long flips() const { return flips_; }
   const ContactTally& last_tally() const { return tally_; }
-  // Velocity gradient of the cell, Hdot H^-1.
+  // Velocity gradient of the cell, L = Hdot H^-1.
   Mat3 velocity_gradient() const;
+  // Needs a full tally (after step(true) or refresh()) for the potential energy.
+  ExtendedEnergy extended_energy() const;
 
  private:
-  void half_kick(bool before_drift);
-  void drift();
+  void kick_cell();
+  void scale_velocities();
+  void kick_particles();
   void move_cell(double duration);
+  void drift();
   void update_neighbors();
   void compute_forces(bool update_history, bool tally);
+  double cell_mass() const;
 
   Particles p_;
   TriclinicBox box_;
   SimulationParams params_;
   NeighborList list_;
   ContactTally tally_;
+  Mat3 cell_rate_ = Mat3::Zero();  // L = P_g / W_g under stress control
+  double applied_work_ = 0;
   long step_ = 0;
   long flips_ = 0;
 };

@@ -1,0 +1,55 @@
+#include "engine/cell_dynamics.h"
+
+#include <cmath>
+
+namespace flowarrest {
+
+Mat3 applied_stress(const StressControlled& s) {
+  Mat3 sigma = s.pressure * Mat3::Identity();
+  sigma(0, 1) = sigma(1, 0) = -s.shear_stress();
+  return sigma;
+}
+
+Mat3 project_onto_cell_dof(const Mat3& m, CellDof dof) {
+  Mat3 out = m.triangularView<Eigen::Upper>();
+  if (dof == CellDof::kVolumeAndShear) {
+    const double mean = m.trace() / 3;
+    out.diagonal().setConstant(mean);
+  }
+  return out;
+}
+
+Mat3 upper_triangular_exp(const Mat3& a) {
+  // Halve until the norm is below 1/2, where 14 Taylor terms are exact to rounding.
+  int squarings = 0;
+  double norm = a.cwiseAbs().rowwise().sum().maxCoeff();
+  while (norm > 0.5) {
+    norm /= 2;
+    ++squarings;
+  }
+  const Mat3 x = a / std::ldexp(1.0, squarings);
+  Mat3 term = Mat3::Identity();
+  Mat3 sum = Mat3::Identity();
+  for (int k = 1; k <= 14; ++k) {
+    term = term * x / k;
+    sum += term;
+  }
+  for (int k = 0; k < squarings; ++k) sum = sum * sum;
+  return sum.triangularView<Eigen::Upper>();
+}
+
+Mat3 kinetic_stress_volume(const Particles& p) {
+  Mat3 k = Mat3::Zero();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec3 v(p.vx[i], p.vy[i], p.vz[i]);
+    k += p.mass[i] * v * v.transpose();
+  }
+  return k;
+}
+
+double strain_rate_magnitude(const Mat3& l) {
+  const Mat3 d = (l + l.transpose()) / 2;
+  return std::sqrt(d.cwiseProduct(d).sum() / 2);
+}
+
+}  // namespace flowarrest
