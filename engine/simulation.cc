@@ -191,6 +191,13 @@ void Simulation::run(long steps) {
   for (long s = 0; s < steps; ++s) step(false);
 }
 
+void Simulation::reverse_motion() {
+  for (auto* v : {&p_.vx, &p_.vy, &p_.vz, &p_.wx, &p_.wy, &p_.wz}) {
+    for (double& c : *v) c = -c;
+  }
+  cell_rate_ = -cell_rate_;
+}
+
 ExtendedEnergy Simulation::extended_energy() const {
   ExtendedEnergy e;
   e.kinetic = p_.translational_kinetic_energy();

@@ -57,6 +57,8 @@ class Simulation {
   Mat3 velocity_gradient() const;
   // Needs a full tally (after step(true) or refresh()) for the potential energy.
   ExtendedEnergy extended_energy() const;
+  // Negates every velocity, spin and the cell's rate, for time-reversal checks.
+  void reverse_motion();
 
  private:
   void kick_cell();

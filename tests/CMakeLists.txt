@@ -10,6 +10,7 @@ add_executable(flowarrest_tests
   random_start_test.cc
   run_config_test.cc
   shear_test.cc
+  stress_control_test.cc
 )
 target_link_libraries(flowarrest_tests PRIVATE flowarrest_engine GTest::gtest_main)
 target_compile_definitions(flowarrest_tests PRIVATE

@@ -1,0 +1,162 @@
+// Stress-controlled cell dynamics: the extended-system invariants and the integrator's
+// structure, on short runs of a dense packing.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "engine/cell_dynamics.h"
+#include "engine/lammps_data.h"
+#include "engine/observables.h"
+#include "engine/simulation.h"
+#include "tests/test_support.h"
+
+namespace flowarrest {
+namespace {
+
+SystemState dense_packing() {
+  return read_lammps_data(testing::source_path("tests/lammps/data.parity"));
+}
+
+// Elastic, frictionless contacts: nothing dissipates.
+ContactParams conservative_contacts() {
+  ContactParams c;
+  c.nu_n = c.nu_t = c.mu_s = 0;
+  return c;
+}
+
+Simulation stressed(SystemState s, const ContactParams& contact, const StressControlled& control,
+                    double dt_over_tc) {
+  SimulationParams params;
+  params.contact = contact;
+  params.dt = dt_over_tc * collision_time(contact);
+  params.protocol = control;
+  return Simulation(std::move(s.particles), s.box, params);
+}
+
+// The packing's own pressure is about 6e-3; a lower p_a and a shear stress make the cell
+// dilate and shear while particles exchange energy with it.
+StressControlled dilating_shear(CellDof dof) {
+  StressControlled c;
+  c.pressure = 3e-3;
+  c.stress_ratio = 0.3;
+  c.cell_dof = dof;
+  return c;
+}
+
+double max_energy_error(const StressControlled& control, double dt_over_tc, double duration) {
+  Simulation sim = stressed(dense_packing(), conservative_contacts(), control, dt_over_tc);
+  const ExtendedEnergy e0 = sim.extended_energy();
+  // The energy that moves between particles, contacts and cell sets the scale.
+  const double scale = e0.kinetic + e0.potential;
+  double worst = 0, exchanged = 0;
+  const long steps = std::lround(duration / dt_over_tc);
+  for (long s = 0; s < steps; ++s) {
+    sim.step(true);
+    const ExtendedEnergy e = sim.extended_energy();
+    worst = std::max(worst, std::fabs(e.total() - e0.total()) / scale);
+    exchanged = std::max(exchanged, std::fabs(e.pressure_volume - e0.pressure_volume) / scale);
+  }
+  EXPECT_GT(exchanged, 0.05) << "the cell should do work on the particles";
+  return worst;
+}
+
+// Particle kinetic + potential energy, cell kinetic energy and p_a V, minus the work of the
+// applied shear stress, is conserved up to the integrator's O(dt^2) error.
+TEST(StressControl, ExtendedEnergyIsConservedToSecondOrder) {
+  for (CellDof dof : {CellDof::kVolumeAndShear, CellDof::kAll}) {
+    const double coarse = max_energy_error(dilating_shear(dof), 0.02, 20);
+    const double fine = max_energy_error(dilating_shear(dof), 0.01, 20);
+    EXPECT_LT(coarse, 2e-3) << to_string(dof);
+    EXPECT_GT(coarse / fine, 3.0) << to_string(dof) << ": " << coarse << " vs " << fine;
+    EXPECT_LT(coarse / fine, 5.5) << to_string(dof) << ": " << coarse << " vs " << fine;
+  }
+}
+
+// Reversing every velocity and the cell's rate retraces the trajectory: the step is a
+// palindrome of exact sub-flows.
+TEST(StressControl, StepIsTimeReversible) {
+  Simulation sim = stressed(dense_packing(), conservative_contacts(), dilating_shear(CellDof::kAll), 0.02);
+  const Particles start = sim.particles();
+  const TriclinicBox box0 = sim.box();
+  sim.run(300);
+  ASSERT_GT((testing::position(sim.particles(), 0) - testing::position(start, 0)).norm(), 1e-3);
+  ASSERT_EQ(sim.flips(), 0);
+  sim.reverse_motion();
+  sim.run(300);
+  double worst = 0;
+  for (std::size_t i = 0; i < start.size(); ++i) {
+    const Vec3 d = sim.box().minimum_image(testing::position(sim.particles(), i) - testing::position(start, i));
+    worst = std::max(worst, d.norm());
+  }
+  // Rounding grows through the chaotic dynamics, but stays far below a step's displacement.
+  EXPECT_LT(worst, 1e-8);
+  EXPECT_NEAR((sim.box().h() - box0.h()).norm(), 0, 1e-8);
+}
+
+TEST(StressControl, CellStaysUpperTriangularAndTiltsRespond) {
+  Simulation sim = stressed(dense_packing(), ContactParams{}, dilating_shear(CellDof::kAll), 0.02);
+  const double xy0 = sim.box().xy();
+  for (int s = 0; s < 500; ++s) {
+    sim.step();
+    const Mat3& h = sim.box().h();
+    ASSERT_EQ(h(1, 0), 0.0);
+    ASSERT_EQ(h(2, 0), 0.0);
+    ASSERT_EQ(h(2, 1), 0.0);
+    const Mat3 l = sim.velocity_gradient();
+    ASSERT_EQ(l(1, 0), 0.0);
+    ASSERT_EQ(l(2, 0), 0.0);
+    ASSERT_EQ(l(2, 1), 0.0);
+  }
+  EXPECT_GT(sim.box().xy(), xy0) << "tau_a > 0 must make the xy tilt grow";
+}
+
+TEST(StressControl, VolumeAndShearMovesTheDiagonalAsOne) {
+  Simulation sim = stressed(dense_packing(), ContactParams{}, dilating_shear(CellDof::kVolumeAndShear), 0.02);
+  const Vec3 l0(sim.box().lx(), sim.box().ly(), sim.box().lz());
+  sim.run(500);
+  const Vec3 l(sim.box().lx(), sim.box().ly(), sim.box().lz());
+  EXPECT_GT(std::fabs(l[0] / l0[0] - 1), 1e-4) << "the cell should dilate";
+  EXPECT_NEAR(l[1] / l0[1], l[0] / l0[0], 1e-12);
+  EXPECT_NEAR(l[2] / l0[2], l[0] / l0[0], 1e-12);
+}
+
+TEST(CellDynamics, ExponentialOfUpperTriangular) {
+  Mat3 a;
+  a << 0.3, -1.2, 0.7, 0, -0.5, 2.0, 0, 0, 0.1;
+  const Mat3 e = upper_triangular_exp(a);
+  // exp(a) exp(-a) = 1, the diagonal is exp of the diagonal, and for a nilpotent matrix the
+  // series stops at the square.
+  EXPECT_NEAR((e * upper_triangular_exp(-a) - Mat3::Identity()).norm(), 0, 1e-14);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(e(k, k), std::exp(a(k, k)), 1e-14);
+  Mat3 n;
+  n << 0, 0.4, -0.3, 0, 0, 0.8, 0, 0, 0;
+  EXPECT_NEAR((upper_triangular_exp(n) - (Mat3::Identity() + n + n * n / 2)).norm(), 0, 1e-15);
+  // A case the squaring branch handles.
+  Mat3 big = 3 * a;
+  EXPECT_NEAR((upper_triangular_exp(big) * upper_triangular_exp(-big) - Mat3::Identity()).norm(), 0, 1e-11);
+}
+
+TEST(CellDynamics, AppliedStressAndProjection) {
+  StressControlled s;
+  s.pressure = 2e-4;
+  s.stress_ratio = 0.5;
+  const Mat3 sigma = applied_stress(s);
+  EXPECT_EQ(sigma(0, 0), 2e-4);
+  EXPECT_EQ(sigma(0, 1), -1e-4);
+  EXPECT_EQ(sigma(1, 0), -1e-4);
+  EXPECT_EQ(sigma(0, 2), 0.0);
+  Mat3 m;
+  m << 1, 2, 3, 4, 5, 6, 7, 8, 9;
+  const Mat3 vs = project_onto_cell_dof(m, CellDof::kVolumeAndShear);
+  EXPECT_EQ(vs(0, 0), 5.0);
+  EXPECT_EQ(vs(2, 2), 5.0);
+  EXPECT_EQ(vs(0, 2), 3.0);
+  EXPECT_EQ(vs(2, 0), 0.0);
+  const Mat3 all = project_onto_cell_dof(m, CellDof::kAll);
+  EXPECT_EQ(all(1, 1), 5.0);
+  EXPECT_EQ(all(2, 2), 9.0);
+  EXPECT_EQ(all(1, 0), 0.0);
+}
+
+}  // namespace
+}  // namespace flowarrest
