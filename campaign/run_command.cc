@@ -45,18 +45,32 @@ RunConfig load(const RunCommandOptions& o) {
   return load_run_config(o.config_path);
 }
 
-void print_summary(const RunResult& r, const std::string& out_dir) {
+void print_steady_state(const RunResult& r, double tc) {
+  const SteadyState& st = r.steady;
+  std::cout << fmt::format("outcome: {}", to_string(r.outcome));
+  if (r.outcome == Outcome::kArrest) std::cout << fmt::format(" at t = {:.6g} t_c", r.arrest_time / tc);
+  std::cout << fmt::format("\n  steady state over t = {:.6g} .. {:.6g} t_c ({} samples, {} blocks):\n",
+                           st.t_from / tc, st.t_to / tc, st.samples, st.blocks);
+  for (const char* name : {"phi", "mu", "p", "tau", "Z", "ac", "gdot", "I"}) {
+    const MeanWithError& m = st[name];
+    std::cout << fmt::format("    {:<4} = {:.6g} +- {:.2g}\n", name, m.mean, m.error);
+  }
+}
+
+void print_summary(const RunResult& r, const std::string& out_dir, double tc) {
   const Sample& s = r.final;
   std::cout << fmt::format(
-      "completed {} steps (t = {:.6g}) in {:.2f} s, {:.3g} particle-steps/s\n"
-      "  phi = {:.5f}  Z = {:.3f}  contacts = {} (sliding {})\n"
-      "  p = {:.6e}  tau = {:.6e}  mu = {:.4f}\n"
-      "  kinetic energy = {:.6e} (rotational {:.6e})  flips = {}  neighbour builds = {}\n"
-      "  results in {}/\n",
-      s.step, s.time, r.wall_seconds, r.particle_steps_per_second, s.phi, s.coordination,
-      s.contacts, s.sliding, s.pressure, s.shear_stress, s.stress_ratio,
+      "{} {} steps (t = {:.6g} t_c) in {:.2f} s, {:.3g} particle-steps/s\n"
+      "  final: phi = {:.5f}  Z = {:.3f}  contacts = {} (sliding {})\n"
+      "         p = {:.6e}  tau = {:.6e}  mu = {:.4f}  I = {:.3e}\n"
+      "         kinetic energy = {:.6e} (rotational {:.6e})  flips = {}  neighbour builds = {}\n",
+      r.failure.empty() ? "completed" : "stopped after", r.steps, s.time / tc, r.wall_seconds,
+      r.particle_steps_per_second, s.phi, s.coordination, s.contacts, s.sliding, s.pressure,
+      s.shear_stress, s.stress_ratio, s.inertial_number,
       s.kinetic_translational + s.kinetic_rotational, s.kinetic_rotational, s.flips,
-      s.neighbor_builds, out_dir);
+      s.neighbor_builds);
+  if (r.has_outcome) print_steady_state(r, tc);
+  std::cout << fmt::format("results in {}/\n", out_dir);
 }
 
 }  // namespace
@@ -78,7 +92,12 @@ int run_command(const RunCommandOptions& o) {
     options.on_sample = [&](const Sample& s, long total) { progress.update(s, total); };
     const RunResult result = run_to_directory(config, o.out_dir, options);
     progress.finish();
-    print_summary(result, o.out_dir);
+    print_summary(result, o.out_dir, collision_time(config.contact));
+    if (!result.failure.empty()) {
+      std::cerr << "error: run failed: " << result.failure << " (recorded in " << o.out_dir
+                << "/summary.json)\n";
+      return 1;
+    }
     return 0;
   } catch (const ConfigError& e) {
     std::cerr << "error: " << e.what() << "\n";
@@ -91,9 +110,6 @@ int run_command(const RunCommandOptions& o) {
     std::cerr << "error: " << config_name(o) << ": initial state: " << e.what() << "\n";
   } catch (const OutputError& e) {
     std::cerr << "error: " << e.what() << "\n";
-  } catch (const RunFailure& e) {
-    std::cerr << "error: run failed: " << e.what() << "\n";
-    return 1;
   }
   return 2;
 }

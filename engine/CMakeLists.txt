@@ -8,12 +8,14 @@ add_library(flowarrest_engine
   lammps_data.cc
   lammps_dump.cc
   neighbor_list.cc
+  outcome.cc
   observables.cc
   particles.cc
   random_start.cc
   run.cc
   run_config.cc
   simulation.cc
+  steady_state.cc
 )
 target_include_directories(flowarrest_engine PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(flowarrest_engine PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json)

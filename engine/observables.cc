@@ -2,11 +2,17 @@
 
 #include <cmath>
 
+#include "engine/cell_dynamics.h"
+
 namespace flowarrest {
 
 double deviatoric_magnitude(const Mat3& a) {
   const Mat3 dev = a - a.trace() / 3 * Mat3::Identity();
   return std::sqrt(dev.cwiseProduct(dev).sum() / 2);
+}
+
+double inertial_number(double strain_rate, double pressure) {
+  return pressure > 0 ? strain_rate * std::sqrt(kMaterialDensity / pressure) : 0.0;
 }
 
 Sample take_sample(const Simulation& sim) {
@@ -32,6 +38,12 @@ Sample take_sample(const Simulation& sim) {
   s.kinetic_translational = p.translational_kinetic_energy();
   s.kinetic_rotational = p.rotational_kinetic_energy();
   s.potential = t.potential_energy;
+  s.velocity_gradient = sim.velocity_gradient();
+  s.strain_rate = strain_rate_magnitude(s.velocity_gradient);
+  s.inertial_number = inertial_number(s.strain_rate, s.pressure);
+  const ExtendedEnergy e = sim.extended_energy();
+  s.cell_kinetic = e.cell_kinetic;
+  s.applied_work = e.applied_work;
   s.lx = box.lx();
   s.ly = box.ly();
   s.lz = box.lz();

@@ -23,6 +23,11 @@ struct Sample {
   double kinetic_translational = 0;
   double kinetic_rotational = 0;
   double potential = 0;            // elastic energy stored in the contacts
+  Mat3 velocity_gradient = Mat3::Zero();  // L = Hdot H^-1 of the cell
+  double strain_rate = 0;                 // gdot = sqrt(D : D / 2), D = sym(L)
+  double inertial_number = 0;             // gdot d sqrt(rho / p), rho = 6/pi (0 when p <= 0)
+  double cell_kinetic = 0;                // stress control: kinetic energy of the cell
+  double applied_work = 0;                // stress control: work of the applied shear stress
   double lx = 0, ly = 0, lz = 0, xy = 0, xz = 0, yz = 0;
   long flips = 0;
   long neighbor_builds = 0;
@@ -33,5 +38,9 @@ Sample take_sample(const Simulation& sim);
 
 // sqrt(A : A / 2) of the deviatoric part of a symmetric tensor.
 double deviatoric_magnitude(const Mat3& a);
+
+// Material density rho in I = gdot d sqrt(rho / p): a sphere of diameter d has mass 1.
+inline constexpr double kMaterialDensity = 1.909859317102744;  // 6 / pi
+double inertial_number(double strain_rate, double pressure);
 
 }  // namespace flowarrest

@@ -3,9 +3,9 @@
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
-#include <fmt/os.h>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "engine/lammps_data.h"
 #include "engine/lammps_dump.h"
@@ -30,22 +30,26 @@ SimulationParams simulation_params(const RunConfig& c) {
 
 constexpr const char* kTimeseriesHeader =
     "step,time,ke_trans,ke_rot,potential,contacts,sliding,Z,phi,volume,"
-    "sxx,syy,szz,sxy,sxz,syz,p,tau,mu,ac,lx,ly,lz,xy,xz,yz,flips,neighbor_builds\n";
+    "sxx,syy,szz,sxy,sxz,syz,p,tau,mu,ac,gdot,I,lx,ly,lz,xy,xz,yz,flips,neighbor_builds\n";
 
 void write_sample_row(std::ofstream& out, const Sample& s) {
   const Mat3& t = s.stress;
   out << fmt::format(
       "{},{:.17g},{:.17g},{:.17g},{:.17g},{},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},"
       "{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},"
-      "{:.17g},{:.17g},{},{}\n",
+      "{:.17g},{:.17g},{:.17g},{:.17g},{},{}\n",
       s.step, s.time, s.kinetic_translational, s.kinetic_rotational, s.potential, s.contacts,
       s.sliding, s.coordination, s.phi, s.volume, t(0, 0), t(1, 1), t(2, 2), t(0, 1), t(0, 2),
-      t(1, 2), s.pressure, s.shear_stress, s.stress_ratio, s.fabric_anisotropy, s.lx, s.ly, s.lz,
-      s.xy, s.xz, s.yz, s.flips, s.neighbor_builds);
+      t(1, 2), s.pressure, s.shear_stress, s.stress_ratio, s.fabric_anisotropy, s.strain_rate,
+      s.inertial_number, s.lx, s.ly, s.lz, s.xy, s.xz, s.yz, s.flips, s.neighbor_builds);
+}
+
+json tensor_json(const Mat3& t) {
+  return {{"xx", t(0, 0)}, {"yy", t(1, 1)}, {"zz", t(2, 2)},
+          {"xy", t(0, 1)}, {"xz", t(0, 2)}, {"yz", t(1, 2)}};
 }
 
 json sample_json(const Sample& s) {
-  const Mat3& t = s.stress;
   return {{"step", s.step},
           {"time", s.time},
           {"phi", s.phi},
@@ -53,12 +57,14 @@ json sample_json(const Sample& s) {
           {"pressure", s.pressure},
           {"shear_stress", s.shear_stress},
           {"stress_ratio", s.stress_ratio},
-          {"stress", {{"xx", t(0, 0)}, {"yy", t(1, 1)}, {"zz", t(2, 2)},
-                      {"xy", t(0, 1)}, {"xz", t(0, 2)}, {"yz", t(1, 2)}}},
+          {"stress", tensor_json(s.stress)},
           {"contacts", s.contacts},
           {"sliding_contacts", s.sliding},
           {"Z", s.coordination},
+          {"fabric", tensor_json(s.fabric)},
           {"fabric_anisotropy", s.fabric_anisotropy},
+          {"strain_rate", s.strain_rate},
+          {"inertial_number", s.inertial_number},
           {"kinetic_energy_translational", s.kinetic_translational},
           {"kinetic_energy_rotational", s.kinetic_rotational},
           {"potential_energy", s.potential},
@@ -68,12 +74,24 @@ json sample_json(const Sample& s) {
           {"neighbor_builds", s.neighbor_builds}};
 }
 
-void check_finite(const Sample& s) {
-  const double probe = s.kinetic_translational + s.kinetic_rotational + s.pressure + s.xy;
-  if (!std::isfinite(probe)) {
-    throw RunFailure(fmt::format("the dynamics diverged (non-finite energy or stress) at step {}",
-                                 s.step));
+json steady_json(const SteadyState& s, double tc) {
+  json values;
+  for (std::size_t k = 0; k < kSteadyObservables.size(); ++k) {
+    values[kSteadyObservables[k]] = {{"mean", s.values[k].mean}, {"error", s.values[k].error}};
   }
+  return {{"window_tc", {s.t_from / tc, s.t_to / tc}},
+          {"samples", s.samples},
+          {"blocks", s.blocks},
+          {"means", values}};
+}
+
+// Why the dynamics cannot go on, or nothing.
+std::optional<std::string> dynamics_failure(const Sample& s) {
+  const double probe = s.kinetic_translational + s.kinetic_rotational + s.pressure + s.xy +
+                       s.volume + s.strain_rate;
+  if (!std::isfinite(probe)) return "the dynamics diverged (non-finite energy, stress or cell)";
+  if (s.phi >= 1) return fmt::format("the cell collapsed (phi = {:.4g})", s.phi);
+  return std::nullopt;
 }
 
 std::ofstream open_output(const fs::path& path) {
@@ -106,6 +124,95 @@ void publish(const fs::path& partial, const fs::path& out_dir) {
   if (ec) throw OutputError(fmt::format("{}: cannot rename into place: {}", out_dir.string(), ec.message()));
 }
 
+// Everything a run writes and judges while it goes.
+class RunRecorder {
+ public:
+  RunRecorder(const RunConfig& config, const fs::path& dir, const RunOptions& options)
+      : config_(config),
+        options_(options),
+        stress_(std::get_if<StressControlled>(&config.protocol)),
+        tc_(collision_time(config.contact)),
+        detector_(config.outcome, tc_),
+        series_(open_output(dir / "timeseries.csv")) {
+    series_ << kTimeseriesHeader;
+    if (config.dump_every > 0) dump_ = open_output(dir / "dump.lammpstrj");
+  }
+
+  // Returns a failure reason when the dynamics cannot go on.
+  std::optional<std::string> record(const Sample& s) {
+    last_ = s;
+    write_sample_row(series_, s);
+    if (options_.on_sample) options_.on_sample(s, config_.steps);
+    if (auto failure = dynamics_failure(s)) return failure;
+    if (stress_) {
+      detector_.add(s.time, inertial_number(s.strain_rate, stress_->pressure));
+      steady_.add(s);
+    }
+    return std::nullopt;
+  }
+  void maybe_dump(const Simulation& sim) {
+    if (dump_.is_open() && sim.step_count() % config_.dump_every == 0) {
+      write_lammps_dump(dump_, sim.step_count(), sim.particles(), sim.box());
+    }
+  }
+  bool arrested() const { return stress_ && detector_.arrest_confirmed(); }
+  bool stop_early() const { return arrested() && config_.outcome.stop_at_arrest; }
+
+  void finish(RunResult& r) {
+    r.final = last_;
+    if (!stress_) return;
+    r.has_outcome = true;
+    r.outcome = r.failure.empty() ? detector_.classify() : Outcome::kFailed;
+    const double t_end = last_.time;
+    double from = config_.flow_window_from * t_end;
+    if (r.outcome == Outcome::kArrest) {
+      r.arrest_time = detector_.arrest_time();
+      from = r.arrest_time;
+    }
+    r.steady = steady_.average(from, t_end, config_.blocks);
+  }
+  void close(const fs::path& dir) {
+    series_.close();
+    if (dump_.is_open()) dump_.close();
+    if (!series_ || (config_.dump_every > 0 && !dump_)) {
+      throw OutputError(fmt::format("{}: write failed", dir.string()));
+    }
+  }
+  double tc() const { return tc_; }
+
+ private:
+  const RunConfig& config_;
+  const RunOptions& options_;
+  const StressControlled* stress_;
+  double tc_;
+  OutcomeDetector detector_;
+  SteadyStateRecorder steady_;
+  std::ofstream series_, dump_;
+  Sample last_;
+};
+
+json summary_json(const RunConfig& config, const Simulation& sim, const RunResult& r, double tc) {
+  json j = {{"engine_version", kEngineVersion},
+            {"status", r.failure.empty() ? "completed" : "failed"},
+            {"protocol", protocol_name(config.protocol)},
+            {"N", sim.particles().size()},
+            {"steps", r.steps},
+            {"steps_configured", config.steps},
+            {"dt", sim.params().dt},
+            {"collision_time", tc},
+            {"total_strain", sim.accumulated_strain()},
+            {"final", sample_json(r.final)},
+            {"wall_seconds", r.wall_seconds},
+            {"particle_steps_per_second", r.particle_steps_per_second}};
+  if (!r.failure.empty()) j["failure"] = r.failure;
+  if (r.has_outcome) {
+    j["outcome"] = to_string(r.outcome);
+    j["t_arrest_tc"] = r.arrest_time >= 0 ? json(r.arrest_time / tc) : json(nullptr);
+    j["steady_state"] = steady_json(r.steady, tc);
+  }
+  return j;
+}
+
 }  // namespace
 
 Simulation make_simulation(const RunConfig& config) {
@@ -133,54 +240,35 @@ RunResult run_to_directory(const RunConfig& config, const fs::path& out_dir,
   const fs::path partial = prepare_partial_directory(out_dir, options.overwrite);
   try {
     open_output(partial / "config.json") << to_json(config).dump(2) << "\n";
-    std::ofstream series = open_output(partial / "timeseries.csv");
-    series << kTimeseriesHeader;
-    std::ofstream dump;
-    if (config.dump_every > 0) dump = open_output(partial / "dump.lammpstrj");
-
-    Sample last;
-    auto record = [&](const Sample& s) {
-      check_finite(s);
-      last = s;
-      write_sample_row(series, s);
-      if (options.on_sample) options.on_sample(s, config.steps);
-    };
+    RunRecorder recorder(config, partial, options);
+    RunResult result;
     const auto t0 = std::chrono::steady_clock::now();
-    record(take_sample(sim));
-    if (dump.is_open()) write_lammps_dump(dump, 0, sim.particles(), sim.box());
-    for (long step = 1; step <= config.steps; ++step) {
+    std::optional<std::string> failure = recorder.record(take_sample(sim));
+    recorder.maybe_dump(sim);
+    while (!failure && sim.step_count() < config.steps && !recorder.stop_early()) {
+      const long step = sim.step_count() + 1;
       const bool sample = step % config.sample_every == 0 || step == config.steps;
       try {
         sim.step(sample);
       } catch (const CellTooSmallError& e) {
-        throw RunFailure(fmt::format("at step {}: {}", step, e.what()));
+        failure = fmt::format("at step {}: {}", step, e.what());
+        break;
       }
-      if (sample) record(take_sample(sim));
-      if (dump.is_open() && step % config.dump_every == 0) {
-        write_lammps_dump(dump, step, sim.particles(), sim.box());
-      }
+      if (sample) failure = recorder.record(take_sample(sim));
+      recorder.maybe_dump(sim);
     }
-    const double wall =
+    result.wall_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    RunResult result{last, wall, 0};
+    result.steps = sim.step_count();
+    result.failure = failure.value_or("");
     result.particle_steps_per_second =
-        wall > 0 ? static_cast<double>(config.steps) * sim.particles().size() / wall : 0;
-
-    json summary = {{"engine_version", kEngineVersion},
-                    {"status", "completed"},
-                    {"protocol", protocol_name(config.protocol)},
-                    {"N", sim.particles().size()},
-                    {"steps", config.steps},
-                    {"dt", sim.params().dt},
-                    {"final", sample_json(result.final)},
-                    {"wall_seconds", wall},
-                    {"particle_steps_per_second", result.particle_steps_per_second}};
-    open_output(partial / "summary.json") << summary.dump(2) << "\n";
-    series.close();
-    dump.close();
-    if (!series || (config.dump_every > 0 && !dump)) {
-      throw OutputError(fmt::format("{}: write failed", partial.string()));
-    }
+        result.wall_seconds > 0
+            ? static_cast<double>(result.steps) * sim.particles().size() / result.wall_seconds
+            : 0;
+    recorder.finish(result);
+    open_output(partial / "summary.json")
+        << summary_json(config, sim, result, recorder.tc()).dump(2) << "\n";
+    recorder.close(partial);
     publish(partial, out_dir);
     return result;
   } catch (...) {

@@ -2,25 +2,24 @@
 // One run from a RunConfig to its output directory:
 //   DIR/config.json      the resolved config (every default filled in, engine version)
 //   DIR/timeseries.csv   one row per sample
-//   DIR/summary.json     final observables, counts and speed
+//   DIR/summary.json     status, final observables, counts and speed; under stress control
+//                        also the outcome, t_arrest and steady-state means with errors
 //   DIR/dump.lammpstrj   LAMMPS text dump snapshots, when dump_every > 0
-// The files are written into DIR.partial and renamed to DIR only when the run completes, so a
-// failed or interrupted run never leaves a directory that looks like a result.
+// The files are written into DIR.partial and renamed to DIR when the run ends. A run whose
+// dynamics failed (non-finite values, a collapsed or too thin cell) is still a result, with
+// status "failed" and the reason; a run stopped by bad input or an exception never leaves a
+// directory that looks like a result.
 #include <filesystem>
 #include <functional>
 #include <stdexcept>
 
 #include "engine/observables.h"
+#include "engine/outcome.h"
 #include "engine/run_config.h"
 #include "engine/simulation.h"
+#include "engine/steady_state.h"
 
 namespace flowarrest {
-
-// The input is fine but the dynamics failed (non-finite values, a collapsed cell).
-class RunFailure : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 // The output directory cannot be used (it exists, or cannot be written).
 class OutputError : public std::runtime_error {
@@ -35,8 +34,15 @@ struct RunOptions {
 
 struct RunResult {
   Sample final;
+  long steps = 0;               // steps run (fewer than configured after an early arrest)
+  std::string failure;          // empty when the dynamics completed
   double wall_seconds = 0;
   double particle_steps_per_second = 0;
+  // Stress control only.
+  bool has_outcome = false;
+  Outcome outcome = Outcome::kUndecided;
+  double arrest_time = -1;      // simulation units; -1 unless arrested
+  SteadyState steady;           // means over the arrested plateau or the flowing window
 };
 
 // Builds the initial simulation a config describes. Throws ConfigError, DataFileError,

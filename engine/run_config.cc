@@ -66,6 +66,12 @@ class ObjectReader {
     if (!v->is_number_integer()) fail(key, "must be an integer");
     return v->get<long>();
   }
+  bool boolean(const std::string& key, bool fallback) {
+    const json* v = find(key);
+    if (!v) return fallback;
+    if (!v->is_boolean()) fail(key, "must be true or false");
+    return v->get<bool>();
+  }
   std::string text(const std::string& key, const std::string& fallback) {
     const json* v = find(key);
     if (!v) return fallback;
@@ -221,6 +227,30 @@ Protocol parse_protocol(const json* node, const std::string& file) {
   return protocol;
 }
 
+void parse_outcome(const json* node, const std::string& file, RunConfig& c) {
+  if (!node) return;
+  ObjectReader r(*node, file, "outcome");
+  OutcomeCriteria& o = c.outcome;
+  o.arrest_inertial_number = r.number("arrest_inertial_number", o.arrest_inertial_number);
+  o.flow_inertial_number = r.number("flow_inertial_number", o.flow_inertial_number);
+  o.smoothing_tc = r.number("smoothing_tc", o.smoothing_tc);
+  o.confirmation_tc = r.number("confirmation_tc", o.confirmation_tc);
+  o.steady_tolerance = r.number("steady_tolerance", o.steady_tolerance);
+  o.stop_at_arrest = r.boolean("stop_at_arrest", o.stop_at_arrest);
+  c.flow_window_from = r.number("flow_window_from", c.flow_window_from);
+  c.blocks = static_cast<int>(r.integer("blocks", c.blocks));
+  r.reject_unknown();
+  r.require(o.arrest_inertial_number > 0, "arrest_inertial_number", "must be positive");
+  r.require(o.flow_inertial_number >= o.arrest_inertial_number, "flow_inertial_number",
+            "must be >= arrest_inertial_number");
+  r.require(o.smoothing_tc > 0, "smoothing_tc", "must be positive");
+  r.require(o.confirmation_tc >= 0, "confirmation_tc", "must be >= 0");
+  r.require(o.steady_tolerance > 0, "steady_tolerance", "must be positive");
+  r.require(c.flow_window_from >= 0 && c.flow_window_from < 1, "flow_window_from",
+            "must be in [0, 1)");
+  r.require(c.blocks >= 2, "blocks", "must be at least 2");
+}
+
 }  // namespace
 
 RunConfig parse_run_config(const std::string& text, const std::string& file) {
@@ -238,14 +268,25 @@ RunConfig parse_run_config(const std::string& text, const std::string& file) {
   c.start = parse_start(top, file);
   c.contact = parse_contact(top.object("contact"), file);
   c.dt_tc = top.number("dt_tc", c.dt_tc);
+  top.require(c.dt_tc > 0, "dt_tc", "must be positive");
+  top.require(c.dt_tc <= 0.2, "dt_tc", "must be <= 0.2 (a contact needs several steps)");
   c.skin = top.number("skin", c.skin);
   c.protocol = parse_protocol(top.object("protocol"), file);
+  const bool has_steps = top.has("steps");
   c.steps = top.integer("steps", c.steps);
+  if (top.has("duration_tc")) {
+    top.require(!has_steps, "duration_tc", "give either steps or duration_tc, not both");
+    const double duration = top.number("duration_tc", 0);
+    top.require(duration >= 0, "duration_tc", "must be >= 0");
+    top.require(duration / c.dt_tc < 9e15, "duration_tc", "is too long");
+    c.steps = std::lround(duration / c.dt_tc);
+  }
+  top.require(!top.has("outcome") || std::holds_alternative<StressControlled>(c.protocol),
+              "outcome", "applies only to the \"stress\" protocol");
+  parse_outcome(top.object("outcome"), file, c);
   c.sample_every = top.integer("sample_every", c.sample_every);
   c.dump_every = top.integer("dump_every", c.dump_every);
   top.reject_unknown();
-  top.require(c.dt_tc > 0, "dt_tc", "must be positive");
-  top.require(c.dt_tc <= 0.2, "dt_tc", "must be <= 0.2 (a contact needs several steps)");
   top.require(c.skin > 0, "skin", "must be positive");
   top.require(c.steps >= 0, "steps", "must be >= 0");
   top.require(c.sample_every >= 1, "sample_every", "must be >= 1");
@@ -304,6 +345,17 @@ json to_json(const RunConfig& c) {
   j["steps"] = c.steps;
   j["sample_every"] = c.sample_every;
   j["dump_every"] = c.dump_every;
+  if (std::holds_alternative<StressControlled>(c.protocol)) {
+    const OutcomeCriteria& o = c.outcome;
+    j["outcome"] = {{"arrest_inertial_number", o.arrest_inertial_number},
+                    {"flow_inertial_number", o.flow_inertial_number},
+                    {"smoothing_tc", o.smoothing_tc},
+                    {"confirmation_tc", o.confirmation_tc},
+                    {"steady_tolerance", o.steady_tolerance},
+                    {"stop_at_arrest", o.stop_at_arrest},
+                    {"flow_window_from", c.flow_window_from},
+                    {"blocks", c.blocks}};
+  }
   return j;
 }
 

@@ -9,6 +9,7 @@
 #include <variant>
 
 #include "engine/contact_law.h"
+#include "engine/outcome.h"
 #include "engine/protocol.h"
 #include "engine/random_start.h"
 
@@ -36,9 +37,13 @@ struct RunConfig {
   double dt_tc = 0.02;  // time step in units of the binary collision time t_c
   double skin = 0.2;
   Protocol protocol = FixedCell{};
-  long steps = 10000;
+  long steps = 10000;  // or given as duration_tc (the run's length in collision times)
   long sample_every = 100;
   long dump_every = 0;  // 0: no dumps
+  // Stress control: how the outcome is decided and where steady means are taken.
+  OutcomeCriteria outcome;
+  double flow_window_from = 0.5;  // a flowing run averages over the last (1 - this) of the run
+  int blocks = 10;                // blocks for the standard errors
 
   // The time step in simulation units: dt_tc * t_c.
   double dt() const { return dt_tc * collision_time(contact); }

@@ -184,6 +184,9 @@ void Simulation::step(bool tally) {
   kick_particles();
   scale_velocities();
   kick_cell();
+  if (!std::holds_alternative<FixedCell>(params_.protocol)) {
+    strain_ += strain_rate_magnitude(velocity_gradient()) * params_.dt;
+  }
   ++step_;
 }
 

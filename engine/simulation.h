@@ -52,6 +52,8 @@ class Simulation {
   long step_count() const { return step_; }
   double time() const { return step_ * params_.dt; }
   long flips() const { return flips_; }
+  // Integral of the strain rate gdot = sqrt(D : D / 2) over the run.
+  double accumulated_strain() const { return strain_; }
   const ContactTally& last_tally() const { return tally_; }
   // Velocity gradient of the cell, L = Hdot H^-1.
   Mat3 velocity_gradient() const;
@@ -77,6 +79,7 @@ class Simulation {
   ContactTally tally_;
   Mat3 cell_rate_ = Mat3::Zero();  // L = P_g / W_g under stress control
   double applied_work_ = 0;
+  double strain_ = 0;
   long step_ = 0;
   long flips_ = 0;
 };

@@ -4,12 +4,15 @@ add_executable(flowarrest_tests
   collision_test.cc
   conservation_test.cc
   determinism_test.cc
+  fabric_test.cc
   lammps_io_test.cc
   lammps_parity_test.cc
   neighbor_list_test.cc
+  outcome_test.cc
   random_start_test.cc
   run_config_test.cc
   shear_test.cc
+  steady_state_test.cc
   stress_control_test.cc
 )
 target_link_libraries(flowarrest_tests PRIVATE flowarrest_engine GTest::gtest_main)

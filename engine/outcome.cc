@@ -1,0 +1,76 @@
+#include "engine/outcome.h"
+
+#include <cmath>
+
+namespace flowarrest {
+
+std::string to_string(Outcome o) {
+  switch (o) {
+    case Outcome::kArrest:
+      return "arrest";
+    case Outcome::kFlow:
+      return "flow";
+    case Outcome::kFailed:
+      return "failed";
+    case Outcome::kUndecided:
+      break;
+  }
+  return "undecided";
+}
+
+OutcomeDetector::OutcomeDetector(const OutcomeCriteria& criteria, double collision_time)
+    : c_(criteria),
+      smoothing_(criteria.smoothing_tc * collision_time),
+      confirmation_(criteria.confirmation_tc * collision_time) {}
+
+void OutcomeDetector::add(double time, double inertial_number) {
+  if (failed_ || confirmed_) return;
+  if (!std::isfinite(inertial_number)) {
+    failed_ = true;
+    return;
+  }
+  history_.emplace_back(time, inertial_number);
+  window_.emplace_back(time, inertial_number);
+  window_sum_ += inertial_number;
+  while (window_.front().first < time - smoothing_) {
+    window_sum_ -= window_.front().second;
+    window_.pop_front();
+  }
+  smoothed_ = window_sum_ / static_cast<double>(window_.size());
+  // Judge only once a full window has been seen.
+  const bool full = time - history_.front().first >= smoothing_;
+  if (full && smoothed_ < c_.arrest_inertial_number) {
+    if (arrest_start_ < 0) arrest_start_ = time;
+    if (time - arrest_start_ >= confirmation_) confirmed_ = true;
+  } else {
+    arrest_start_ = -1;
+  }
+}
+
+Outcome OutcomeDetector::classify() const {
+  if (failed_) return Outcome::kFailed;
+  if (confirmed_) return Outcome::kArrest;
+  if (history_.size() < 8 || smoothed_ <= c_.flow_inertial_number) return Outcome::kUndecided;
+  // Steady: the third and the fourth quarter of the run have similar mean I.
+  const double t0 = history_.front().first, t1 = history_.back().first;
+  double third = 0, fourth = 0;
+  long n3 = 0, n4 = 0;
+  for (const auto& [t, i] : history_) {
+    const double f = (t - t0) / (t1 - t0);
+    if (f >= 0.5 && f < 0.75) {
+      third += i;
+      ++n3;
+    } else if (f >= 0.75) {
+      fourth += i;
+      ++n4;
+    }
+  }
+  if (n3 == 0 || n4 == 0) return Outcome::kUndecided;
+  third /= static_cast<double>(n3);
+  fourth /= static_cast<double>(n4);
+  const bool steady = std::fabs(third - fourth) < c_.steady_tolerance * 0.5 * (third + fourth);
+  const bool above = third > c_.flow_inertial_number && fourth > c_.flow_inertial_number;
+  return steady && above ? Outcome::kFlow : Outcome::kUndecided;
+}
+
+}  // namespace flowarrest
