@@ -14,6 +14,7 @@ add_executable(flowarrest_tests
   shear_test.cc
   steady_state_test.cc
   stress_control_test.cc
+  stress_runs_test.cc
 )
 target_link_libraries(flowarrest_tests PRIVATE flowarrest_engine GTest::gtest_main)
 target_compile_definitions(flowarrest_tests PRIVATE
