@@ -1,5 +1,8 @@
 #include "campaign/run_command.h"
 
+#include <atomic>
+#include <csignal>
+#include <filesystem>
 #include <fmt/format.h>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -7,6 +10,7 @@
 
 #include "campaign/demo_config.h"
 #include "campaign/progress.h"
+#include "engine/checkpoint.h"
 #include "engine/lammps_data.h"
 #include "engine/neighbor_list.h"
 #include "engine/random_start.h"
@@ -27,7 +31,15 @@ void add_run_command(CLI::App& app, RunCommandOptions& o) {
   run->add_option("--out,-o", o.out_dir,
                   "Output directory; it must not exist yet (see --force). Written as "
                   "DIR.partial and renamed when the run completes");
-  run->add_flag("--force", o.force, "Replace an existing output directory once the run completes");
+  run->add_option("--resume", o.resume_dir,
+                  "Continue the interrupted run whose output directory is DIR, from "
+                  "DIR.partial/checkpoint.bin and with its DIR.partial/config.json; the result is "
+                  "bit-identical to an uninterrupted run")
+      ->excludes("CONFIG")
+      ->excludes("--out");
+  run->add_flag("--force", o.force,
+                "Replace an existing output directory once the run completes (and discard an "
+                "interrupted run's checkpoint)");
   run->add_flag("--quiet,-q", o.quiet, "No progress output");
   run->add_flag("--print-config", o.print_config,
                 "Print the resolved config (every default filled in) and exit without running");
@@ -36,13 +48,37 @@ void add_run_command(CLI::App& app, RunCommandOptions& o) {
 namespace {
 
 // The config as error messages name it.
+std::string resumed_config_path(const RunCommandOptions& o) {
+  return (partial_directory(o.resume_dir) / "config.json").string();
+}
+
 std::string config_name(const RunCommandOptions& o) {
+  if (!o.resume_dir.empty()) return resumed_config_path(o);
   return o.config_path.empty() ? "configs/demo.json (embedded)" : o.config_path;
 }
 
 RunConfig load(const RunCommandOptions& o) {
+  if (!o.resume_dir.empty()) {
+    if (!std::filesystem::exists(checkpoint_path(o.resume_dir))) {
+      throw OutputError(fmt::format("{}: no checkpoint to resume from ({} has {})", o.resume_dir,
+                                    partial_directory(o.resume_dir).string(),
+                                    std::filesystem::exists(o.resume_dir)
+                                        ? "no checkpoint; the run has completed"
+                                        : "no checkpoint"));
+    }
+    return load_run_config(resumed_config_path(o));
+  }
   if (o.config_path.empty()) return parse_run_config(kDemoConfig, config_name(o));
   return load_run_config(o.config_path);
+}
+
+// SIGTERM (Slurm's warning before a time limit) or SIGINT ask the run to checkpoint and stop;
+// a second signal gets the default action.
+std::atomic<bool> g_stop_requested{false};
+
+extern "C" void request_stop(int signal) {
+  g_stop_requested.store(true);
+  std::signal(signal, SIG_DFL);
 }
 
 void print_steady_state(const RunResult& r, double tc) {
@@ -82,19 +118,31 @@ int run_command(const RunCommandOptions& o) {
       std::cout << to_json(config).dump(2) << "\n";
       return 0;
     }
-    if (o.out_dir.empty()) {
-      std::cerr << "error: run: --out DIR is required\n";
+    const std::string out_dir = o.resume_dir.empty() ? o.out_dir : o.resume_dir;
+    if (out_dir.empty()) {
+      std::cerr << "error: run: --out DIR (or --resume DIR) is required\n";
       return 2;
     }
     ProgressReporter progress(!o.quiet, collision_time(config.contact));
     RunOptions options;
     options.overwrite = o.force;
+    options.resume = !o.resume_dir.empty();
+    options.stop_requested = &g_stop_requested;
     options.on_sample = [&](const Sample& s, long total) { progress.update(s, total); };
-    const RunResult result = run_to_directory(config, o.out_dir, options);
+    std::signal(SIGTERM, request_stop);
+    std::signal(SIGINT, request_stop);
+    const RunResult result = run_to_directory(config, out_dir, options);
     progress.finish();
-    print_summary(result, o.out_dir, collision_time(config.contact));
+    if (result.interrupted) {
+      std::cerr << fmt::format(
+          "interrupted at step {}: checkpoint written to {}; continue with: flowarrest run "
+          "--resume {}\n",
+          result.steps, checkpoint_path(out_dir).string(), out_dir);
+      return 3;
+    }
+    print_summary(result, out_dir, collision_time(config.contact));
     if (!result.failure.empty()) {
-      std::cerr << "error: run failed: " << result.failure << " (recorded in " << o.out_dir
+      std::cerr << "error: run failed: " << result.failure << " (recorded in " << out_dir
                 << "/summary.json)\n";
       return 1;
     }
@@ -109,6 +157,8 @@ int run_command(const RunCommandOptions& o) {
   } catch (const CellTooSmallError& e) {
     std::cerr << "error: " << config_name(o) << ": initial state: " << e.what() << "\n";
   } catch (const OutputError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+  } catch (const CheckpointError& e) {
     std::cerr << "error: " << e.what() << "\n";
   }
   return 2;

@@ -8,13 +8,15 @@ namespace flowarrest {
 struct RunCommandOptions {
   std::string config_path;  // empty: the embedded default (configs/demo.json)
   std::string out_dir;
+  std::string resume_dir;  // continue the interrupted run of this output directory
   bool force = false;
   bool quiet = false;
   bool print_config = false;
 };
 
 void add_run_command(CLI::App& app, RunCommandOptions& options);
-// Returns the process exit status: 0 done, 1 the run failed, 2 bad input.
+// Returns the process exit status: 0 done, 1 the run failed, 2 bad input, 3 interrupted by
+// SIGTERM or SIGINT with a checkpoint written (continue with --resume).
 int run_command(const RunCommandOptions& options);
 
 }  // namespace flowarrest

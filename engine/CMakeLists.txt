@@ -3,6 +3,7 @@ configure_file(version.h.in ${PROJECT_BINARY_DIR}/generated/engine/version.h @ON
 add_library(flowarrest_engine
   box.cc
   cell_dynamics.cc
+  checkpoint.cc
   contact_forces.cc
   internal/lammps_text.cc
   lammps_data.cc

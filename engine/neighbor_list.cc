@@ -4,6 +4,8 @@
 #include <cmath>
 #include <fmt/format.h>
 
+#include "engine/internal/state_io.h"
+
 namespace flowarrest {
 
 namespace {
@@ -157,6 +159,34 @@ void NeighborList::carry_history() {
       }
     }
   }
+}
+
+void NeighborList::save(internal::BinaryWriter& w) const {
+  w.put(skin_);
+  w.put(range_);
+  w.put(builds_);
+  w.put_vector(offsets_);
+  w.put_vector(neighbors_);
+  w.put_vector(images_);
+  w.put_vector(shear_);
+  w.put_vector(x0_);
+  w.put_vector(y0_);
+  w.put_vector(z0_);
+  internal::put_box(w, box0_);
+}
+
+void NeighborList::restore(internal::BinaryReader& r) {
+  skin_ = r.get<double>();
+  range_ = r.get<double>();
+  builds_ = r.get<long>();
+  offsets_ = r.get_vector<int>();
+  neighbors_ = r.get_vector<int>();
+  images_ = r.get_vector<std::uint8_t>();
+  shear_ = r.get_vector<double>();
+  x0_ = r.get_vector<double>();
+  y0_ = r.get_vector<double>();
+  z0_ = r.get_vector<double>();
+  box0_ = internal::get_box(r);
 }
 
 bool NeighborList::needs_rebuild(const Particles& p, const TriclinicBox& box) const {

@@ -26,6 +26,11 @@
 
 namespace flowarrest {
 
+namespace internal {
+class BinaryWriter;
+class BinaryReader;
+}  // namespace internal
+
 class CellTooSmallError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
@@ -56,6 +61,10 @@ class NeighborList {
   double skin() const { return skin_; }
   double list_range() const { return range_; }
   long builds() const { return builds_; }
+
+  // Everything the next steps depend on, for bit-identical checkpoints.
+  void save(internal::BinaryWriter& w) const;
+  void restore(internal::BinaryReader& r);
 
  private:
   void bin_particles(const Particles& p, const TriclinicBox& box);

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "engine/internal/binary_io.h"
+
 namespace flowarrest {
 
 std::string to_string(Outcome o) {
@@ -45,6 +47,27 @@ void OutcomeDetector::add(double time, double inertial_number) {
   } else {
     arrest_start_ = -1;
   }
+}
+
+void OutcomeDetector::save(internal::BinaryWriter& w) const {
+  w.put_vector(std::vector<std::pair<double, double>>(window_.begin(), window_.end()));
+  w.put(window_sum_);
+  w.put(smoothed_);
+  w.put(arrest_start_);
+  w.put(confirmed_);
+  w.put(failed_);
+  w.put_vector(history_);
+}
+
+void OutcomeDetector::restore(internal::BinaryReader& r) {
+  const auto window = r.get_vector<std::pair<double, double>>();
+  window_.assign(window.begin(), window.end());
+  window_sum_ = r.get<double>();
+  smoothed_ = r.get<double>();
+  arrest_start_ = r.get<double>();
+  confirmed_ = r.get<bool>();
+  failed_ = r.get<bool>();
+  history_ = r.get_vector<std::pair<double, double>>();
 }
 
 Outcome OutcomeDetector::classify() const {

@@ -17,6 +17,11 @@
 
 namespace flowarrest {
 
+namespace internal {
+class BinaryWriter;
+class BinaryReader;
+}  // namespace internal
+
 struct OutcomeCriteria {
   double arrest_inertial_number = 1e-5;
   double flow_inertial_number = 1e-4;
@@ -42,6 +47,9 @@ class OutcomeDetector {
   double smoothed() const { return smoothed_; }
   // The verdict once the run has ended (at t_max or at a confirmed arrest).
   Outcome classify() const;
+
+  void save(internal::BinaryWriter& w) const;
+  void restore(internal::BinaryReader& r);
 
  private:
   OutcomeCriteria c_;

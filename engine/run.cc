@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "engine/checkpoint.h"
+#include "engine/internal/binary_io.h"
 #include "engine/lammps_data.h"
 #include "engine/lammps_dump.h"
 #include "engine/random_start.h"
@@ -94,8 +96,8 @@ std::optional<std::string> dynamics_failure(const Sample& s) {
   return std::nullopt;
 }
 
-std::ofstream open_output(const fs::path& path) {
-  std::ofstream out(path);
+std::ofstream open_output(const fs::path& path, std::ios::openmode mode = std::ios::trunc) {
+  std::ofstream out(path, std::ios::out | mode);
   if (!out) throw OutputError(fmt::format("{}: cannot open for writing", path.string()));
   return out;
 }
@@ -106,8 +108,13 @@ fs::path prepare_partial_directory(const fs::path& out_dir, bool overwrite) {
         "{}: output directory already exists (choose another --out, or --force to replace it)",
         out_dir.string()));
   }
-  fs::path partial = out_dir;
-  partial += ".partial";
+  const fs::path partial = partial_directory(out_dir);
+  if (fs::exists(partial / "checkpoint.bin") && !overwrite) {
+    throw OutputError(fmt::format(
+        "{}: holds the checkpoint of an interrupted run: continue it with --resume {}, or use "
+        "--force to discard it",
+        partial.string(), out_dir.string()));
+  }
   std::error_code ec;
   fs::remove_all(partial, ec);
   if (!fs::create_directories(partial, ec) || ec) {
@@ -130,12 +137,15 @@ class RunRecorder {
   RunRecorder(const RunConfig& config, const fs::path& dir, const RunOptions& options)
       : config_(config),
         options_(options),
+        dir_(dir),
         stress_(std::get_if<StressControlled>(&config.protocol)),
         tc_(collision_time(config.contact)),
-        detector_(config.outcome, tc_),
-        series_(open_output(dir / "timeseries.csv")) {
+        detector_(config.outcome, tc_) {}
+
+  void open_fresh() {
+    series_ = open_output(dir_ / "timeseries.csv", std::ios::trunc);
     series_ << kTimeseriesHeader;
-    if (config.dump_every > 0) dump_ = open_output(dir / "dump.lammpstrj");
+    if (config_.dump_every > 0) dump_ = open_output(dir_ / "dump.lammpstrj", std::ios::trunc);
   }
 
   // Returns a failure reason when the dynamics cannot go on.
@@ -158,6 +168,52 @@ class RunRecorder {
   bool arrested() const { return stress_ && detector_.arrest_confirmed(); }
   bool stop_early() const { return arrested() && config_.outcome.stop_at_arrest; }
 
+  // The outputs so far become durable, then the state that continues them.
+  void write_checkpoint(const Simulation& sim) {
+    flush_outputs();
+    internal::BinaryWriter w;
+    w.put_string(kEngineVersion);
+    w.put_string(config_identity(config_));
+    w.put<std::uint64_t>(file_size(dir_ / "timeseries.csv"));
+    w.put<std::uint64_t>(dump_.is_open() ? file_size(dir_ / "dump.lammpstrj") : 0);
+    sim.save(w);
+    detector_.save(w);
+    steady_.save(w);
+    write_checkpoint_file(dir_ / "checkpoint.bin", w.bytes());
+    has_checkpoint_ = true;
+  }
+
+  // Restores the simulation and this recorder, and cuts the outputs back to the checkpoint.
+  void resume(Simulation& sim) {
+    const fs::path path = dir_ / "checkpoint.bin";
+    const std::string payload = read_checkpoint_file(path);
+    internal::BinaryReader r(payload);
+    try {
+      const std::string version = r.get_string();
+      if (version != kEngineVersion) {
+        throw CheckpointError(fmt::format("{}: refusing the checkpoint: written by engine {}, this is {}",
+                                          path.string(), version, kEngineVersion));
+      }
+      if (r.get_string() != config_identity(config_)) {
+        throw CheckpointError(fmt::format(
+            "{}: refusing the checkpoint: it was written for another config than {}",
+            path.string(), (dir_ / "config.json").string()));
+      }
+      const auto series_size = r.get<std::uint64_t>();
+      const auto dump_size = r.get<std::uint64_t>();
+      sim.restore(r);
+      detector_.restore(r);
+      steady_.restore(r);
+      if (!r.at_end()) throw internal::TruncatedData("trailing data");
+      reopen_truncated(dir_ / "timeseries.csv", series_size, series_);
+      if (config_.dump_every > 0) reopen_truncated(dir_ / "dump.lammpstrj", dump_size, dump_);
+    } catch (const internal::TruncatedData& e) {
+      throw CheckpointError(fmt::format("{}: refusing the checkpoint: {}", path.string(), e.what()));
+    }
+    last_ = take_sample(sim);
+    has_checkpoint_ = true;
+  }
+
   void finish(RunResult& r) {
     r.final = last_;
     if (!stress_) return;
@@ -171,24 +227,69 @@ class RunRecorder {
     }
     r.steady = steady_.average(from, t_end, config_.blocks);
   }
-  void close(const fs::path& dir) {
+  void close() {
+    flush_outputs();
     series_.close();
     if (dump_.is_open()) dump_.close();
-    if (!series_ || (config_.dump_every > 0 && !dump_)) {
-      throw OutputError(fmt::format("{}: write failed", dir.string()));
-    }
   }
+  bool has_checkpoint() const { return has_checkpoint_; }
   double tc() const { return tc_; }
 
  private:
+  // The resolved config as the checkpoint's key: a checkpoint only resumes its own run.
+  static std::string config_identity(const RunConfig& c) { return to_json(c).dump(); }
+  static std::uint64_t file_size(const fs::path& p) { return fs::file_size(p); }
+
+  void flush_outputs() {
+    series_.flush();
+    if (dump_.is_open()) dump_.flush();
+    if (!series_ || (dump_.is_open() && !dump_)) {
+      throw OutputError(fmt::format("{}: write failed", dir_.string()));
+    }
+  }
+  void reopen_truncated(const fs::path& path, std::uint64_t size, std::ofstream& out) {
+    std::error_code ec;
+    if (!fs::exists(path) || fs::file_size(path) < size) {
+      throw CheckpointError(fmt::format("{}: shorter than the checkpoint records; cannot resume", path.string()));
+    }
+    fs::resize_file(path, size, ec);
+    if (ec) throw OutputError(fmt::format("{}: cannot truncate: {}", path.string(), ec.message()));
+    out = open_output(path, std::ios::app);
+  }
+
   const RunConfig& config_;
   const RunOptions& options_;
+  fs::path dir_;
   const StressControlled* stress_;
   double tc_;
   OutcomeDetector detector_;
   SteadyStateRecorder steady_;
   std::ofstream series_, dump_;
   Sample last_;
+  bool has_checkpoint_ = false;
+};
+
+// When the next checkpoint is due: by steps and by wall time, at sample steps.
+class CheckpointClock {
+ public:
+  explicit CheckpointClock(const RunConfig& c)
+      : every_steps_(c.checkpoint_every), every_seconds_(c.checkpoint_every_seconds),
+        last_(std::chrono::steady_clock::now()) {}
+  bool due(long step) const {
+    if (every_steps_ > 0 && step - last_step_ >= every_steps_) return true;
+    return every_seconds_ > 0 &&
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - last_).count() >= every_seconds_;
+  }
+  void reset(long step) {
+    last_step_ = step;
+    last_ = std::chrono::steady_clock::now();
+  }
+
+ private:
+  long every_steps_;
+  double every_seconds_;
+  long last_step_ = 0;
+  std::chrono::steady_clock::time_point last_;
 };
 
 json summary_json(const RunConfig& config, const Simulation& sim, const RunResult& r, double tc) {
@@ -234,46 +335,93 @@ Simulation make_simulation(const RunConfig& config) {
       config.start);
 }
 
+fs::path partial_directory(const fs::path& out_dir) {
+  fs::path partial = out_dir;
+  partial += ".partial";
+  return partial;
+}
+
+fs::path checkpoint_path(const fs::path& out_dir) { return partial_directory(out_dir) / "checkpoint.bin"; }
+
+namespace {
+
+// The step loop, from wherever the simulation stands to the end, an arrest, a failure or a
+// requested stop.
+RunResult advance(const RunConfig& config, const RunOptions& options, Simulation& sim,
+                  RunRecorder& recorder, std::optional<std::string> failure) {
+  RunResult result;
+  CheckpointClock clock(config);
+  clock.reset(sim.step_count());
+  const long first_step = sim.step_count();
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!failure && sim.step_count() < config.steps && !recorder.stop_early()) {
+    const long step = sim.step_count() + 1;
+    const bool sample = step % config.sample_every == 0 || step == config.steps;
+    try {
+      sim.step(sample);
+    } catch (const CellTooSmallError& e) {
+      failure = fmt::format("at step {}: {}", step, e.what());
+      break;
+    }
+    if (sample) failure = recorder.record(take_sample(sim));
+    recorder.maybe_dump(sim);
+    if (!sample || failure || step == config.steps) continue;
+    if (options.stop_requested && options.stop_requested->load()) {
+      recorder.write_checkpoint(sim);
+      result.interrupted = true;
+      break;
+    }
+    if (clock.due(step)) {
+      recorder.write_checkpoint(sim);
+      clock.reset(step);
+    }
+  }
+  result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  result.steps = sim.step_count();
+  result.failure = failure.value_or("");
+  result.particle_steps_per_second =
+      result.wall_seconds > 0 ? static_cast<double>(result.steps - first_step) * sim.particles().size() / result.wall_seconds
+                              : 0;
+  return result;
+}
+
+}  // namespace
+
 RunResult run_to_directory(const RunConfig& config, const fs::path& out_dir,
                            const RunOptions& options) {
   Simulation sim = make_simulation(config);
-  const fs::path partial = prepare_partial_directory(out_dir, options.overwrite);
+  const fs::path partial = options.resume ? partial_directory(out_dir)
+                                          : prepare_partial_directory(out_dir, options.overwrite);
+  RunRecorder recorder(config, partial, options);
   try {
-    open_output(partial / "config.json") << to_json(config).dump(2) << "\n";
-    RunRecorder recorder(config, partial, options);
-    RunResult result;
-    const auto t0 = std::chrono::steady_clock::now();
-    std::optional<std::string> failure = recorder.record(take_sample(sim));
-    recorder.maybe_dump(sim);
-    while (!failure && sim.step_count() < config.steps && !recorder.stop_early()) {
-      const long step = sim.step_count() + 1;
-      const bool sample = step % config.sample_every == 0 || step == config.steps;
-      try {
-        sim.step(sample);
-      } catch (const CellTooSmallError& e) {
-        failure = fmt::format("at step {}: {}", step, e.what());
-        break;
-      }
-      if (sample) failure = recorder.record(take_sample(sim));
+    std::optional<std::string> failure;
+    if (options.resume) {
+      recorder.resume(sim);
+    } else {
+      open_output(partial / "config.json") << to_json(config).dump(2) << "\n";
+      recorder.open_fresh();
+      failure = recorder.record(take_sample(sim));
       recorder.maybe_dump(sim);
     }
-    result.wall_seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    result.steps = sim.step_count();
-    result.failure = failure.value_or("");
-    result.particle_steps_per_second =
-        result.wall_seconds > 0
-            ? static_cast<double>(result.steps) * sim.particles().size() / result.wall_seconds
-            : 0;
+    RunResult result = advance(config, options, sim, recorder, failure);
+    if (result.interrupted) {
+      recorder.close();
+      return result;
+    }
     recorder.finish(result);
     open_output(partial / "summary.json")
         << summary_json(config, sim, result, recorder.tc()).dump(2) << "\n";
-    recorder.close(partial);
+    recorder.close();
+    std::error_code ec;
+    fs::remove(partial / "checkpoint.bin", ec);
     publish(partial, out_dir);
     return result;
   } catch (...) {
-    std::error_code ec;
-    fs::remove_all(partial, ec);
+    // A run that has a checkpoint can still be resumed: keep its work.
+    if (!options.resume && !recorder.has_checkpoint()) {
+      std::error_code ec;
+      fs::remove_all(partial, ec);
+    }
     throw;
   }
 }

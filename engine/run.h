@@ -9,6 +9,12 @@
 // dynamics failed (non-finite values, a collapsed or too thin cell) is still a result, with
 // status "failed" and the reason; a run stopped by bad input or an exception never leaves a
 // directory that looks like a result.
+//
+// Checkpoints (DIR.partial/checkpoint.bin) are written at sample steps: every
+// checkpoint_every steps and every checkpoint_every_seconds of wall time (each rounded up to
+// the next sample), and when a stop is requested. A run resumed from one writes the same
+// bytes as an uninterrupted run, apart from wall-clock figures in summary.json.
+#include <atomic>
 #include <filesystem>
 #include <functional>
 #include <stdexcept>
@@ -29,12 +35,23 @@ class OutputError : public std::runtime_error {
 
 struct RunOptions {
   bool overwrite = false;  // replace an existing DIR once the new run has completed
+  // Continue from DIR.partial/checkpoint.bin instead of starting afresh. The config must be
+  // the one the checkpoint was written with (DIR.partial/config.json).
+  bool resume = false;
+  // Polled at every sample step; when set, the run writes a checkpoint and returns with
+  // interrupted = true, leaving DIR.partial for a later resume (signal handlers set it).
+  const std::atomic<bool>* stop_requested = nullptr;
   std::function<void(const Sample&, long total_steps)> on_sample;
 };
+
+// Where a run keeps its work until it ends: DIR.partial, and its checkpoint inside.
+std::filesystem::path partial_directory(const std::filesystem::path& out_dir);
+std::filesystem::path checkpoint_path(const std::filesystem::path& out_dir);
 
 struct RunResult {
   Sample final;
   long steps = 0;               // steps run (fewer than configured after an early arrest)
+  bool interrupted = false;     // stopped on request; DIR.partial holds a checkpoint
   std::string failure;          // empty when the dynamics completed
   double wall_seconds = 0;
   double particle_steps_per_second = 0;

@@ -286,6 +286,10 @@ RunConfig parse_run_config(const std::string& text, const std::string& file) {
   parse_outcome(top.object("outcome"), file, c);
   c.sample_every = top.integer("sample_every", c.sample_every);
   c.dump_every = top.integer("dump_every", c.dump_every);
+  c.checkpoint_every = top.integer("checkpoint_every", c.checkpoint_every);
+  c.checkpoint_every_seconds = top.number("checkpoint_every_seconds", c.checkpoint_every_seconds);
+  top.require(c.checkpoint_every >= 0, "checkpoint_every", "must be >= 0 (0 disables)");
+  top.require(c.checkpoint_every_seconds >= 0, "checkpoint_every_seconds", "must be >= 0 (0 disables)");
   top.reject_unknown();
   top.require(c.skin > 0, "skin", "must be positive");
   top.require(c.steps >= 0, "steps", "must be >= 0");
@@ -345,6 +349,8 @@ json to_json(const RunConfig& c) {
   j["steps"] = c.steps;
   j["sample_every"] = c.sample_every;
   j["dump_every"] = c.dump_every;
+  j["checkpoint_every"] = c.checkpoint_every;
+  j["checkpoint_every_seconds"] = c.checkpoint_every_seconds;
   if (std::holds_alternative<StressControlled>(c.protocol)) {
     const OutcomeCriteria& o = c.outcome;
     j["outcome"] = {{"arrest_inertial_number", o.arrest_inertial_number},

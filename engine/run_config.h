@@ -40,6 +40,8 @@ struct RunConfig {
   long steps = 10000;  // or given as duration_tc (the run's length in collision times)
   long sample_every = 100;
   long dump_every = 0;  // 0: no dumps
+  long checkpoint_every = 0;              // steps between checkpoints; 0: none by steps
+  double checkpoint_every_seconds = 300;  // wall seconds between checkpoints; 0: none by time
   // Stress control: how the outcome is decided and where steady means are taken.
   OutcomeCriteria outcome;
   double flow_window_from = 0.5;  // a flowing run averages over the last (1 - this) of the run

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "engine/cell_dynamics.h"
+#include "engine/internal/state_io.h"
 
 namespace flowarrest {
 
@@ -199,6 +200,47 @@ void Simulation::reverse_motion() {
     for (double& c : *v) c = -c;
   }
   cell_rate_ = -cell_rate_;
+}
+
+namespace {
+
+std::vector<std::vector<double>*> particle_columns(Particles& p) {
+  return {&p.radius, &p.mass, &p.x,  &p.y,  &p.z,  &p.vx, &p.vy, &p.vz, &p.wx,
+          &p.wy,     &p.wz,   &p.fx, &p.fy, &p.fz, &p.tx, &p.ty, &p.tz};
+}
+
+}  // namespace
+
+void Simulation::save(internal::BinaryWriter& w) const {
+  w.put_vector(p_.id);
+  w.put_vector(p_.type);
+  for (const auto* column : particle_columns(const_cast<Particles&>(p_))) w.put_vector(*column);
+  internal::put_box(w, box_);
+  internal::put_matrix(w, cell_rate_);
+  w.put(applied_work_);
+  w.put(strain_);
+  w.put(step_);
+  w.put(flips_);
+  internal::put_tally(w, tally_);
+  list_.save(w);
+}
+
+void Simulation::restore(internal::BinaryReader& r) {
+  const std::size_t n = p_.size();
+  p_.id = r.get_vector<std::int64_t>();
+  p_.type = r.get_vector<int>();
+  for (auto* column : particle_columns(p_)) *column = r.get_vector<double>();
+  box_ = internal::get_box(r);
+  cell_rate_ = internal::get_matrix(r);
+  applied_work_ = r.get<double>();
+  strain_ = r.get<double>();
+  step_ = r.get<long>();
+  flips_ = r.get<long>();
+  tally_ = internal::get_tally(r);
+  list_.restore(r);
+  for (auto* column : particle_columns(p_)) {
+    if (column->size() != n) throw internal::TruncatedData("particle count differs from the config's");
+  }
 }
 
 ExtendedEnergy Simulation::extended_energy() const {

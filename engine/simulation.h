@@ -10,6 +10,11 @@
 
 namespace flowarrest {
 
+namespace internal {
+class BinaryWriter;
+class BinaryReader;
+}  // namespace internal
+
 struct SimulationParams {
   ContactParams contact;
   double dt = 0.02 * collision_time(ContactParams{});  // time step (default 0.02 t_c)
@@ -61,6 +66,11 @@ class Simulation {
   ExtendedEnergy extended_energy() const;
   // Negates every velocity, spin and the cell's rate, for time-reversal checks.
   void reverse_motion();
+
+  // The dynamical state (particles, cell, contact history, counters), for checkpoints: a
+  // simulation built from the same config and restored continues bit for bit as the saved one.
+  void save(internal::BinaryWriter& w) const;
+  void restore(internal::BinaryReader& r);
 
  private:
   void kick_cell();

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "engine/internal/binary_io.h"
+
 namespace flowarrest {
 
 const MeanWithError& SteadyState::operator[](const std::string& name) const {
@@ -61,6 +63,24 @@ void SteadyStateRecorder::halve() {
   records_.resize(pairs);
   times_.resize(pairs);
   stride_ *= 2;
+}
+
+void SteadyStateRecorder::save(internal::BinaryWriter& w) const {
+  w.put(max_records_);
+  w.put(stride_);
+  w.put_vector(times_);
+  w.put_vector(records_);
+  w.put(pending_);
+  w.put(pending_count_);
+}
+
+void SteadyStateRecorder::restore(internal::BinaryReader& r) {
+  max_records_ = r.get<std::size_t>();
+  stride_ = r.get<long>();
+  times_ = r.get_vector<double>();
+  records_ = r.get_vector<Record>();
+  pending_ = r.get<Record>();
+  pending_count_ = r.get<long>();
 }
 
 SteadyState SteadyStateRecorder::average(double t_from, double t_to, int blocks) const {

@@ -9,6 +9,11 @@
 
 namespace flowarrest {
 
+namespace internal {
+class BinaryWriter;
+class BinaryReader;
+}  // namespace internal
+
 // The scalar observables a run averages, in output order.
 inline constexpr std::array<const char*, 20> kSteadyObservables = {
     "phi", "mu", "p", "tau", "Z", "ac", "gdot", "I",
@@ -42,6 +47,9 @@ class SteadyStateRecorder {
   void add(const Sample& s);
   SteadyState average(double t_from, double t_to, int blocks = 10) const;
   std::size_t size() const { return times_.size(); }
+
+  void save(internal::BinaryWriter& w) const;
+  void restore(internal::BinaryReader& r);
 
  private:
   using Record = std::array<double, kSteadyObservables.size()>;

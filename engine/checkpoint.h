@@ -1,0 +1,27 @@
+#pragma once
+// Checkpoint files: a versioned, checksummed envelope around an opaque payload, written
+// atomically (temporary file, fsync, rename, fsync of the directory), so that a crash at any
+// moment leaves either the old checkpoint or the new one, never a torn file.
+//
+// Layout: magic "FLOWARCK", format version (u32), byte-order mark (u32), payload size (u64),
+// FNV-1a-64 of the payload (u64), payload. Checkpoints are for resuming on the same build and
+// machine type; the byte-order mark refuses a file from a machine of the other endianness.
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+namespace flowarrest {
+
+class CheckpointError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+inline constexpr std::uint32_t kCheckpointFormatVersion = 1;
+
+void write_checkpoint_file(const std::filesystem::path& path, const std::string& payload);
+// Throws CheckpointError naming the file when it is missing, truncated, of another format
+// version or byte order, or fails its checksum.
+std::string read_checkpoint_file(const std::filesystem::path& path);
+
+}  // namespace flowarrest
