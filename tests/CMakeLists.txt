@@ -1,5 +1,6 @@
 add_executable(flowarrest_tests
   box_test.cc
+  checkpoint_test.cc
   cli_test.cc
   collision_test.cc
   conservation_test.cc

@@ -1,7 +1,6 @@
 // The `flowarrest` program as a user meets it: exit statuses, one-line errors, and the files a
 // run leaves behind.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -16,6 +15,7 @@
 #include "engine/lammps_dump.h"
 #include "engine/run_config.h"
 #include "engine/version.h"
+#include "tests/cli_support.h"
 #include "tests/test_support.h"
 
 namespace flowarrest {
@@ -24,25 +24,9 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-struct CliResult {
-  int status = -1;  // exit status, or -1 when the program did not exit normally
-  std::string out, err;
-};
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-void write_text(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
-
-std::string shell_quote(const std::string& arg) {
-  std::string quoted = "'";
-  for (char c : arg) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return quoted + "'";
-}
+using testing::CliResult;
+using testing::read_text;
+using testing::write_text;
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> lines;
@@ -85,17 +69,7 @@ class CliTest : public ::testing::Test {
 
   // Runs the real binary with `args`, stdin empty.
   CliResult run_cli(std::initializer_list<std::string> args) const {
-    std::string command = shell_quote(FLOWARREST_BINARY);
-    const fs::path out = dir_ / "cli.stdout", err = dir_ / "cli.stderr";
-    for (const std::string& word : args) command.append(" ").append(shell_quote(word));
-    command.append(" </dev/null >").append(shell_quote(out.string()));
-    command.append(" 2>").append(shell_quote(err.string()));
-    const int wait_status = std::system(command.c_str());
-    CliResult result;
-    result.status = WIFEXITED(wait_status) ? WEXITSTATUS(wait_status) : -1;
-    result.out = read_text(out);
-    result.err = read_text(err);
-    return result;
+    return testing::run_shell(testing::flowarrest_command(args), dir_);
   }
 
   fs::path write_config(const std::string& name, const std::string& text) const {
