@@ -81,7 +81,9 @@ TEST(Checkpoint, ShearRunWithPeriodicCheckpointsResumesBitIdentically) {
 class CheckpointCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = testing::scratch_dir("checkpoint_cli");
+    // Own directory per test: ctest runs tests in parallel processes.
+    dir_ = testing::scratch_dir(std::string("checkpoint_cli_") +
+                                ::testing::UnitTest::GetInstance()->current_test_info()->name());
     testing::write_text(dir_ / "run.json", kStressRun);
     // Start the run, wait until it has sampled, then send SIGTERM.
     const std::string run = testing::flowarrest_command({"run", (dir_ / "run.json").string(), "--out",

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <string>
+#include <unistd.h>
 
 #include "engine/particles.h"
 #include "engine/random.h"
@@ -49,9 +50,11 @@ inline void randomize_motion(Particles& p, double scale, double spin_scale, std:
   }
 }
 
-// A fresh, empty scratch directory for one test.
+// A fresh, empty scratch directory for one test, private to this process (ctest and several
+// checkouts may run tests at once).
 inline std::filesystem::path scratch_dir(const std::string& name) {
-  auto dir = std::filesystem::temp_directory_path() / ("flowarrest_test_" + name);
+  auto dir = std::filesystem::temp_directory_path() /
+             ("flowarrest_test_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
