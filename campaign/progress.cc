@@ -22,9 +22,9 @@ void ProgressReporter::update(const Sample& s, long total_steps) {
   const double eta = fraction > 0 ? elapsed * (1 - fraction) / fraction : 0;
   const std::string line = fmt::format(
       "step {}/{} ({:.0f}%)  t = {:.4g} t_c  phi = {:.4f}  Z = {:.3f}  p = {:.3e}  mu = {:.3f}  "
-      "ETA {:.0f} s",
+      "I = {:.2e}  ETA {:.0f} s",
       s.step, total_steps, 100 * fraction, s.time / collision_time_, s.phi, s.coordination,
-      s.pressure, s.stress_ratio, eta);
+      s.pressure, s.stress_ratio, s.inertial_number, eta);
   if (terminal_) {
     if (std::chrono::duration<double>(now - last_draw_).count() < 0.2 && s.step != total_steps) return;
     last_draw_ = now;

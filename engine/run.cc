@@ -32,18 +32,26 @@ SimulationParams simulation_params(const RunConfig& c) {
 
 constexpr const char* kTimeseriesHeader =
     "step,time,ke_trans,ke_rot,potential,contacts,sliding,Z,phi,volume,"
-    "sxx,syy,szz,sxy,sxz,syz,p,tau,mu,ac,gdot,I,lx,ly,lz,xy,xz,yz,flips,neighbor_builds\n";
+    "sxx,syy,szz,sxy,sxz,syz,p,tau,mu,Axx,Ayy,Azz,Axy,Axz,Ayz,ac,"
+    "Dxx,Dyy,Dzz,Dxy,Dxz,Dyz,gdot,I,lx,ly,lz,xy,xz,yz,flips,neighbor_builds\n";
+
+// Six components of a symmetric tensor, xx yy zz xy xz yz.
+std::string tensor_columns(const Mat3& t) {
+  return fmt::format("{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}", t(0, 0), t(1, 1), t(2, 2),
+                     t(0, 1), t(0, 2), t(1, 2));
+}
 
 void write_sample_row(std::ofstream& out, const Sample& s) {
-  const Mat3& t = s.stress;
+  const Mat3 d = (s.velocity_gradient + s.velocity_gradient.transpose()) / 2;
   out << fmt::format(
-      "{},{:.17g},{:.17g},{:.17g},{:.17g},{},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},"
-      "{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},"
-      "{:.17g},{:.17g},{:.17g},{:.17g},{},{}\n",
+      "{},{:.17g},{:.17g},{:.17g},{:.17g},{},{},{:.17g},{:.17g},{:.17g},{},{:.17g},{:.17g},"
+      "{:.17g},{},{:.17g},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},"
+      "{}\n",
       s.step, s.time, s.kinetic_translational, s.kinetic_rotational, s.potential, s.contacts,
-      s.sliding, s.coordination, s.phi, s.volume, t(0, 0), t(1, 1), t(2, 2), t(0, 1), t(0, 2),
-      t(1, 2), s.pressure, s.shear_stress, s.stress_ratio, s.fabric_anisotropy, s.strain_rate,
-      s.inertial_number, s.lx, s.ly, s.lz, s.xy, s.xz, s.yz, s.flips, s.neighbor_builds);
+      s.sliding, s.coordination, s.phi, s.volume, tensor_columns(s.stress), s.pressure,
+      s.shear_stress, s.stress_ratio, tensor_columns(s.fabric), s.fabric_anisotropy,
+      tensor_columns(d), s.strain_rate, s.inertial_number, s.lx, s.ly, s.lz, s.xy, s.xz, s.yz,
+      s.flips, s.neighbor_builds);
 }
 
 json tensor_json(const Mat3& t) {

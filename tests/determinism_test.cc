@@ -1,6 +1,7 @@
 // The same config and seed give bit-identical outputs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -37,6 +38,12 @@ TEST(Determinism, SameConfigAndSeedGiveIdenticalFiles) {
     EXPECT_EQ(a, slurp(dir / "b" / file)) << file;
   }
   EXPECT_NE(slurp(dir / "a" / "timeseries.csv"), slurp(dir / "c" / "timeseries.csv"));
+  // Every row has as many fields as the header names.
+  std::istringstream rows(slurp(dir / "a" / "timeseries.csv"));
+  std::string header, row;
+  std::getline(rows, header);
+  const auto fields = std::count(header.begin(), header.end(), ',');
+  while (std::getline(rows, row)) ASSERT_EQ(std::count(row.begin(), row.end(), ','), fields) << row;
   std::filesystem::remove_all(dir);
 }
 

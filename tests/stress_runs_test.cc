@@ -7,6 +7,7 @@
 
 #include "engine/run.h"
 #include "engine/run_config.h"
+#include "tests/cli_support.h"
 #include "tests/test_support.h"
 
 namespace flowarrest {
@@ -90,6 +91,30 @@ TEST(StressRuns, LargeStressRatioFlowsThroughFlips) {
   // the barostat also balances; it stays of the same order.
   EXPECT_GT(r.result.steady["mu"].mean, 0.6);
   EXPECT_LT(r.result.steady["mu"].mean, 1.1);
+}
+
+}  // namespace
+}  // namespace flowarrest
+
+namespace flowarrest {
+namespace {
+
+// Twelve spheres compress into a cell thinner than twice the interaction range: the run stops
+// and records why, and its directory says "failed".
+TEST(StressRuns, ACellTooThinFailsWithTheReason) {
+  const auto dir = testing::scratch_dir("stress_thin");
+  const RunConfig config = parse_run_config(R"({"N": 12, "start": {"kind": "random", "phi": 0.1},
+      "protocol": {"kind": "stress", "pressure": 1e-4}, "duration_tc": 2000, "sample_every": 100})",
+                                            "thin.json");
+  const RunResult r = run_to_directory(config, dir / "run");
+  EXPECT_EQ(r.outcome, Outcome::kFailed);
+  EXPECT_NE(r.failure.find("cell too small"), std::string::npos) << r.failure;
+  EXPECT_LT(r.steps, config.steps);
+  const std::string summary = testing::read_text(dir / "run" / "summary.json");
+  EXPECT_NE(summary.find("\"status\": \"failed\""), std::string::npos);
+  EXPECT_NE(summary.find("\"outcome\": \"failed\""), std::string::npos);
+  EXPECT_NE(summary.find("cell too small"), std::string::npos);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
