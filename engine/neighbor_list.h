@@ -23,13 +23,9 @@
 
 #include "engine/box.h"
 #include "engine/particles.h"
+#include "engine/internal/binary_io_fwd.h"
 
 namespace flowarrest {
-
-namespace internal {
-class BinaryWriter;
-class BinaryReader;
-}  // namespace internal
 
 class CellTooSmallError : public std::runtime_error {
  public:

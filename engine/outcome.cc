@@ -31,16 +31,16 @@ void OutcomeDetector::add(double time, double inertial_number) {
     failed_ = true;
     return;
   }
-  history_.emplace_back(time, inertial_number);
-  window_.emplace_back(time, inertial_number);
+  history_.push_back({time, inertial_number});
+  window_.push_back({time, inertial_number});
   window_sum_ += inertial_number;
-  while (window_.front().first < time - smoothing_) {
-    window_sum_ -= window_.front().second;
+  while (window_.front().time < time - smoothing_) {
+    window_sum_ -= window_.front().value;
     window_.pop_front();
   }
   smoothed_ = window_sum_ / static_cast<double>(window_.size());
   // Judge only once a full window has been seen.
-  const bool full = time - history_.front().first >= smoothing_;
+  const bool full = time - history_.front().time >= smoothing_;
   if (full && smoothed_ < c_.arrest_inertial_number) {
     if (arrest_start_ < 0) arrest_start_ = time;
     if (time - arrest_start_ >= confirmation_) confirmed_ = true;
@@ -50,7 +50,7 @@ void OutcomeDetector::add(double time, double inertial_number) {
 }
 
 void OutcomeDetector::save(internal::BinaryWriter& w) const {
-  w.put_vector(std::vector<std::pair<double, double>>(window_.begin(), window_.end()));
+  w.put_vector(std::vector<TimedValue>(window_.begin(), window_.end()));
   w.put(window_sum_);
   w.put(smoothed_);
   w.put(arrest_start_);
@@ -60,14 +60,14 @@ void OutcomeDetector::save(internal::BinaryWriter& w) const {
 }
 
 void OutcomeDetector::restore(internal::BinaryReader& r) {
-  const auto window = r.get_vector<std::pair<double, double>>();
+  const auto window = r.get_vector<TimedValue>();
   window_.assign(window.begin(), window.end());
   window_sum_ = r.get<double>();
   smoothed_ = r.get<double>();
   arrest_start_ = r.get<double>();
   confirmed_ = r.get<bool>();
   failed_ = r.get<bool>();
-  history_ = r.get_vector<std::pair<double, double>>();
+  history_ = r.get_vector<TimedValue>();
 }
 
 Outcome OutcomeDetector::classify() const {
@@ -75,10 +75,10 @@ Outcome OutcomeDetector::classify() const {
   if (confirmed_) return Outcome::kArrest;
   if (history_.size() < 8 || smoothed_ <= c_.flow_inertial_number) return Outcome::kUndecided;
   // Steady: the third and the fourth quarter of the run have similar mean I.
-  const double t0 = history_.front().first, t1 = history_.back().first;
+  const double t0 = history_.front().time, t1 = history_.back().time;
   double third = 0, fourth = 0;
   long n3 = 0, n4 = 0;
-  for (const auto& [t, i] : history_) {
+  for (const auto& [t, i] : history_) {  // (time, I)
     const double f = (t - t0) / (t1 - t0);
     if (f >= 0.5 && f < 0.75) {
       third += i;

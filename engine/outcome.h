@@ -14,13 +14,9 @@
 #include <deque>
 #include <string>
 #include <vector>
+#include "engine/internal/binary_io_fwd.h"
 
 namespace flowarrest {
-
-namespace internal {
-class BinaryWriter;
-class BinaryReader;
-}  // namespace internal
 
 struct OutcomeCriteria {
   double arrest_inertial_number = 1e-5;
@@ -54,13 +50,16 @@ class OutcomeDetector {
  private:
   OutcomeCriteria c_;
   double smoothing_, confirmation_;
-  std::deque<std::pair<double, double>> window_;  // (time, I) within the smoothing window
+  struct TimedValue {
+    double time, value;
+  };
+  std::deque<TimedValue> window_;  // (time, I) within the smoothing window
   double window_sum_ = 0;
   double smoothed_ = 0;
   double arrest_start_ = -1;  // when the smoothed I last went below the threshold
   bool confirmed_ = false;
   bool failed_ = false;
-  std::vector<std::pair<double, double>> history_;  // (time, I), for the steadiness test
+  std::vector<TimedValue> history_;  // (time, I), for the steadiness test
 };
 
 }  // namespace flowarrest

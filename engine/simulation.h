@@ -7,13 +7,9 @@
 #include "engine/neighbor_list.h"
 #include "engine/particles.h"
 #include "engine/protocol.h"
+#include "engine/internal/binary_io_fwd.h"
 
 namespace flowarrest {
-
-namespace internal {
-class BinaryWriter;
-class BinaryReader;
-}  // namespace internal
 
 struct SimulationParams {
   ContactParams contact;

@@ -6,13 +6,9 @@
 #include <vector>
 
 #include "engine/observables.h"
+#include "engine/internal/binary_io_fwd.h"
 
 namespace flowarrest {
-
-namespace internal {
-class BinaryWriter;
-class BinaryReader;
-}  // namespace internal
 
 // The scalar observables a run averages, in output order.
 inline constexpr std::array<const char*, 20> kSteadyObservables = {

@@ -244,6 +244,29 @@ const ErrorCase kErrorCases[] = {
      "start.path"},
     {"RandomFieldInDataFileStart",
      R"({"start": {"kind": "data_file", "path": "a.data", "phi": 0.2}})", "start.phi"},
+    {"ZeroPressure", R"({"protocol": {"kind": "stress", "pressure": 0}})", "protocol.pressure"},
+    {"NegativeStressRatio", R"({"protocol": {"kind": "stress", "stress_ratio": -0.1}})",
+     "protocol.stress_ratio"},
+    {"UnknownCellDof", R"({"protocol": {"kind": "stress", "cell_dof": "volume"}})",
+     "protocol.cell_dof"},
+    {"UnknownDriveStress", R"({"protocol": {"kind": "stress", "drive_stress": "kinetic"}})",
+     "protocol.drive_stress"},
+    {"ZeroCellMass", R"({"protocol": {"kind": "stress", "cell_mass": 0}})", "protocol.cell_mass"},
+    {"ShearRateInStress", R"({"protocol": {"kind": "stress", "shear_rate": 0.1}})",
+     "protocol.shear_rate"},
+    {"StepsAndDuration", R"({"steps": 10, "duration_tc": 5})", "duration_tc"},
+    {"NegativeDuration", R"({"duration_tc": -5})", "duration_tc"},
+    {"OutcomeWithoutStress", R"({"outcome": {"smoothing_tc": 5}})", "outcome"},
+    {"UnknownOutcomeField",
+     R"({"protocol": {"kind": "stress"}, "outcome": {"arest_inertial_number": 1e-5}})",
+     "outcome.arest_inertial_number"},
+    {"FlowFloorBelowArrest",
+     R"({"protocol": {"kind": "stress"}, "outcome": {"flow_inertial_number": 1e-7}})",
+     "outcome.flow_inertial_number"},
+    {"StopAtArrestNotBool", R"({"protocol": {"kind": "stress"}, "outcome": {"stop_at_arrest": 1}})",
+     "outcome.stop_at_arrest"},
+    {"OneBlock", R"({"protocol": {"kind": "stress"}, "outcome": {"blocks": 1}})", "outcome.blocks"},
+    {"NegativeCheckpointEvery", R"({"checkpoint_every": -1})", "checkpoint_every"},
     // A value or key the user typed with a line break must not break the message in two.
     {"NewlineInValue", R"({"contact": {"contact_velocity": "ful\nl"}})",
      "contact.contact_velocity"},
@@ -254,6 +277,25 @@ INSTANTIATE_TEST_SUITE_P(RunConfigErrors, RunConfigErrorTest, ::testing::ValuesI
                          [](const ::testing::TestParamInfo<ErrorCase>& info) {
                            return info.param.name;
                          });
+
+TEST(RunConfig, StressProtocolAndOutcomeRoundTrip) {
+  const RunConfig c = parse(R"({"protocol": {"kind": "stress", "pressure": 1e-5, "stress_ratio": 0.35,
+      "cell_dof": "all", "drive_stress": "contact", "cell_mass": 0.207},
+      "outcome": {"arrest_inertial_number": 2e-6, "confirmation_tc": 500, "stop_at_arrest": false},
+      "duration_tc": 1000})");
+  const auto& s = std::get<StressControlled>(c.protocol);
+  EXPECT_EQ(s.pressure, 1e-5);
+  EXPECT_EQ(s.stress_ratio, 0.35);
+  EXPECT_EQ(s.cell_dof, CellDof::kAll);
+  EXPECT_EQ(s.drive_stress, DriveStress::kContact);
+  EXPECT_EQ(s.cell_mass, 0.207);
+  EXPECT_EQ(c.outcome.arrest_inertial_number, 2e-6);
+  EXPECT_EQ(c.outcome.confirmation_tc, 500);
+  EXPECT_FALSE(c.outcome.stop_at_arrest);
+  EXPECT_EQ(c.steps, 50000);  // 1000 t_c at 0.02 t_c a step
+  const RunConfig again = parse(to_json(c).dump());
+  EXPECT_EQ(to_json(again), to_json(c));
+}
 
 TEST(RunConfig, UnknownFieldWithNewlineInItsNameIsOneLine) {
   const ConfigError e = parse_error(R"({"contact": {"mu\n_s": 0.3}})");
