@@ -1,4 +1,5 @@
 #include "engine/run_config.h"
+#include "engine/json_object_reader.h"
 
 #include <algorithm>
 #include <cmath>
@@ -39,96 +40,16 @@ ConfigError::ConfigError(const std::string& file, const std::string& field,
     : std::runtime_error(
           one_line(file + ": " + (field.empty() ? "" : "field '" + field + "': ") + message)),
       file_(file),
-      field_(field) {}
+      field_(field),
+      message_(message) {}
 
 namespace {
 
-// Reads one JSON object, remembering the path of each field for error messages and refusing
-// fields it was never asked about.
-class ObjectReader {
- public:
-  ObjectReader(const json& object, std::string file, std::string prefix)
-      : object_(object), file_(std::move(file)), prefix_(std::move(prefix)) {
-    if (!object_.is_object()) fail("", "must be a JSON object");
-  }
-
-  double number(const std::string& key, double fallback) {
-    const json* v = find(key);
-    if (!v) return fallback;
-    if (!v->is_number()) fail(key, "must be a number");
-    const double d = v->get<double>();
-    if (!std::isfinite(d)) fail(key, "must be finite");
-    return d;
-  }
-  long integer(const std::string& key, long fallback) {
-    const json* v = find(key);
-    if (!v) return fallback;
-    if (!v->is_number_integer()) fail(key, "must be an integer");
-    return v->get<long>();
-  }
-  bool boolean(const std::string& key, bool fallback) {
-    const json* v = find(key);
-    if (!v) return fallback;
-    if (!v->is_boolean()) fail(key, "must be true or false");
-    return v->get<bool>();
-  }
-  std::string text(const std::string& key, const std::string& fallback) {
-    const json* v = find(key);
-    if (!v) return fallback;
-    if (!v->is_string()) fail(key, "must be a string");
-    return v->get<std::string>();
-  }
-  // One of a closed set of names, mapped to its value.
-  template <class T>
-  T choice(const std::string& key, const std::string& fallback,
-           std::initializer_list<std::pair<const char*, T>> options) {
-    const std::string v = text(key, fallback);
-    std::string names;
-    for (const auto& [name, value] : options) {
-      if (v == name) return value;
-      names += (names.empty() ? "\"" : ", \"") + std::string(name) + "\"";
-    }
-    fail(key, "must be one of " + names + " (got \"" + v + "\")");
-  }
-  const json* object(const std::string& key) {
-    const json* v = find(key);
-    if (v && !v->is_object()) fail(key, "must be a JSON object");
-    return v;
-  }
-  bool has(const std::string& key) const { return object_.contains(key); }
-  std::string path(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
-  const std::string& file() const { return file_; }
-
-  [[noreturn]] void fail(const std::string& key, const std::string& message) const {
-    throw ConfigError(file_, key.empty() ? prefix_ : path(key), message);
-  }
-  void require(bool ok, const std::string& key, const std::string& message) const {
-    if (!ok) fail(key, message);
-  }
-  // Call last: every field must have been read.
-  void reject_unknown() const {
-    for (const auto& [key, value] : object_.items()) {
-      if (!seen_.count(key)) fail(key, "unknown field");
-    }
-  }
-  void ignore(const std::string& key) { seen_.insert(key); }
-
- private:
-  const json* find(const std::string& key) {
-    seen_.insert(key);
-    auto it = object_.find(key);
-    return it == object_.end() ? nullptr : &*it;
-  }
-
-  const json& object_;
-  std::string file_, prefix_;
-  std::set<std::string> seen_;
-};
 
 ContactParams parse_contact(const json* node, const std::string& file) {
   ContactParams c;
   if (!node) return c;
-  ObjectReader r(*node, file, "contact");
+  JsonObjectReader r(*node, file, "contact");
   c.k_n = r.number("k_n", c.k_n);
   c.k_t = r.number("k_t", c.k_t);
   c.nu_n = r.number("nu_n", c.nu_n);
@@ -148,7 +69,7 @@ ContactParams parse_contact(const json* node, const std::string& file) {
   return c;
 }
 
-StartSpec parse_start(ObjectReader& top, const std::string& file) {
+StartSpec parse_start(JsonObjectReader& top, const std::string& file) {
   const json* node = top.object("start");
   const bool has_n = top.has("N");
   const bool has_seed = top.has("seed");
@@ -156,7 +77,7 @@ StartSpec parse_start(ObjectReader& top, const std::string& file) {
   const long seed = top.integer("seed", 1);
   std::string kind = "random";
   if (node) {
-    ObjectReader peek(*node, file, "start");
+    JsonObjectReader peek(*node, file, "start");
     kind = peek.text("kind", kind);
   }
   if (kind == "random") {
@@ -166,7 +87,7 @@ StartSpec parse_start(ObjectReader& top, const std::string& file) {
     top.require(n >= 2, "N", "must be at least 2");
     top.require(seed >= 0, "seed", "must be >= 0");
     if (!node) return s;
-    ObjectReader r(*node, file, "start");
+    JsonObjectReader r(*node, file, "start");
     r.text("kind", "random");
     s.phi = r.number("phi", s.phi);
     s.diameter_min = r.number("diameter_min", s.diameter_min);
@@ -177,7 +98,7 @@ StartSpec parse_start(ObjectReader& top, const std::string& file) {
     r.require(s.diameter_max >= s.diameter_min, "diameter_max", "must be >= diameter_min");
     return s;
   }
-  ObjectReader r(*node, file, "start");
+  JsonObjectReader r(*node, file, "start");
   r.ignore("kind");
   if (kind != "data_file") r.fail("kind", "must be \"random\" or \"data_file\" (got \"" + kind + "\")");
   top.require(!has_n, "N", "must be omitted with a data_file start (the file sets N)");
@@ -191,7 +112,7 @@ StartSpec parse_start(ObjectReader& top, const std::string& file) {
   return DataFileStart{std::filesystem::absolute(base / p).lexically_normal().string()};
 }
 
-StressControlled parse_stress_control(ObjectReader& r) {
+StressControlled parse_stress_control(JsonObjectReader& r) {
   StressControlled s;
   s.pressure = r.number("pressure", s.pressure);
   s.stress_ratio = r.number("stress_ratio", s.stress_ratio);
@@ -209,7 +130,7 @@ StressControlled parse_stress_control(ObjectReader& r) {
 
 Protocol parse_protocol(const json* node, const std::string& file) {
   if (!node) return FixedCell{};
-  ObjectReader r(*node, file, "protocol");
+  JsonObjectReader r(*node, file, "protocol");
   const std::string kind = r.text("kind", "nve");
   Protocol protocol;
   if (kind == "nve") {
@@ -229,7 +150,7 @@ Protocol parse_protocol(const json* node, const std::string& file) {
 
 void parse_outcome(const json* node, const std::string& file, RunConfig& c) {
   if (!node) return;
-  ObjectReader r(*node, file, "outcome");
+  JsonObjectReader r(*node, file, "outcome");
   OutcomeCriteria& o = c.outcome;
   o.arrest_inertial_number = r.number("arrest_inertial_number", o.arrest_inertial_number);
   o.flow_inertial_number = r.number("flow_inertial_number", o.flow_inertial_number);
@@ -262,7 +183,7 @@ RunConfig parse_run_config(const std::string& text, const std::string& file) {
     std::replace(message.begin(), message.end(), '\n', ' ');
     throw ConfigError(file, "", "malformed JSON: " + message);
   }
-  ObjectReader top(doc, file, "");
+  JsonObjectReader top(doc, file, "");
   RunConfig c;
   top.ignore("engine_version");  // written into resolved configs; informational on input
   c.start = parse_start(top, file);

@@ -20,9 +20,10 @@ class ConfigError : public std::runtime_error {
   ConfigError(const std::string& file, const std::string& field, const std::string& message);
   const std::string& file() const { return file_; }
   const std::string& field() const { return field_; }
+  const std::string& message() const { return message_; }
 
  private:
-  std::string file_, field_;
+  std::string file_, field_, message_;
 };
 
 // Start from a LAMMPS data file (atom_style sphere); path is relative to the config file.

@@ -8,6 +8,8 @@
 #include <type_traits>
 #include <vector>
 
+#include "engine/checksum.h"
+
 namespace flowarrest::internal {
 
 class TruncatedData : public std::runtime_error {
@@ -73,14 +75,6 @@ class BinaryReader {
   std::size_t pos_ = 0;
 };
 
-// FNV-1a, 64 bits: a checksum against torn or corrupted files, not a cryptographic hash.
-inline std::uint64_t fnv1a64(const std::string& bytes) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (unsigned char c : bytes) {
-    h ^= c;
-    h *= 0x100000001b3ull;
-  }
-  return h;
-}
+using flowarrest::fnv1a64;
 
 }  // namespace flowarrest::internal
