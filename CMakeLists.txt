@@ -18,6 +18,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(SQLiteCpp REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(FLOWARREST_NATIVE)
@@ -25,6 +26,7 @@ if(FLOWARREST_NATIVE)
 endif()
 
 add_subdirectory(engine)
+add_subdirectory(db)
 add_subdirectory(campaign)
 add_subdirectory(bench)
 

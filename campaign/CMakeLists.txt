@@ -3,5 +3,26 @@ file(READ ${PROJECT_SOURCE_DIR}/configs/demo.json FLOWARREST_DEMO_CONFIG)
 configure_file(demo_config.h.in ${PROJECT_BINARY_DIR}/generated/campaign/demo_config.h @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/configs/demo.json)
 
+# Campaign logic without I/O (critical values, refinement), shared by the program and the tests.
+add_library(flowarrest_campaign_core
+  critical_values.cc
+  refinement.cc
+  state_point_groups.cc
+)
+target_link_libraries(flowarrest_campaign_core PUBLIC flowarrest_db flowarrest_engine)
+
+# Campaigns: configs, run identity, the local process pool, the manager and the commands.
+add_library(flowarrest_campaign
+  campaign_command.cc
+  campaign_config.cc
+  campaign_manager.cc
+  local_executor.cc
+  query_command.cc
+  run_identity.cc
+  run_results.cc
+  table_format.cc
+)
+target_link_libraries(flowarrest_campaign PUBLIC flowarrest_campaign_core CLI11::CLI11 spdlog::spdlog)
+
 add_executable(flowarrest main.cc run_command.cc progress.cc)
-target_link_libraries(flowarrest PRIVATE flowarrest_engine CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(flowarrest PRIVATE flowarrest_campaign flowarrest_engine CLI11::CLI11 spdlog::spdlog)

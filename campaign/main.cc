@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "campaign/campaign_command.h"
 #include "campaign/run_command.h"
 #include "engine/version.h"
 
@@ -32,6 +33,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   flowarrest::RunCommandOptions run_options;
   flowarrest::add_run_command(app, run_options);
+  flowarrest::CampaignCommandOptions campaign_options;
+  flowarrest::QueryCommandOptions query_options;
+  flowarrest::add_campaign_commands(app, campaign_options, query_options);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -46,5 +50,11 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (app.got_subcommand("run")) return flowarrest::run_command(run_options);
+  if (app.got_subcommand("query")) return flowarrest::query_command(query_options);
+  if (CLI::App* campaign = app.get_subcommand("campaign"); campaign->parsed()) {
+    if (campaign->got_subcommand("launch")) return flowarrest::campaign_launch(campaign_options);
+    if (campaign->got_subcommand("resume")) return flowarrest::campaign_resume(campaign_options);
+    if (campaign->got_subcommand("status")) return flowarrest::campaign_status(campaign_options);
+  }
   return 2;
 }

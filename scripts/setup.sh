@@ -10,6 +10,7 @@ BUILD_DIR="${FLOWARREST_BUILD_DIR:-$ROOT_DIR/build}"
 PACKAGES=(
   cmake g++ make pkg-config
   libeigen3-dev nlohmann-json3-dev libfmt-dev libspdlog-dev libcli11-dev
+  libsqlite3-dev libsqlitecpp-dev
   libgtest-dev libgmock-dev
 )
 

@@ -4,6 +4,7 @@ add_executable(flowarrest_tests
   cli_test.cc
   collision_test.cc
   conservation_test.cc
+  critical_values_test.cc
   determinism_test.cc
   fabric_test.cc
   lammps_io_test.cc
@@ -11,13 +12,15 @@ add_executable(flowarrest_tests
   neighbor_list_test.cc
   outcome_test.cc
   random_start_test.cc
+  refinement_test.cc
   run_config_test.cc
   shear_test.cc
   steady_state_test.cc
+  store_test.cc
   stress_control_test.cc
   stress_runs_test.cc
 )
-target_link_libraries(flowarrest_tests PRIVATE flowarrest_engine GTest::gtest_main)
+target_link_libraries(flowarrest_tests PRIVATE flowarrest_engine flowarrest_db SQLiteCpp GTest::gtest_main flowarrest_campaign_core)
 target_compile_definitions(flowarrest_tests PRIVATE
   FLOWARREST_BINARY="$<TARGET_FILE:flowarrest>"
   FLOWARREST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,154 @@
+#include "campaign/campaign_command.h"
+
+#include <atomic>
+#include <csignal>
+#include <filesystem>
+#include <fmt/format.h>
+#include <iostream>
+#include <map>
+#include <spdlog/spdlog.h>
+#include <tuple>
+
+#include "campaign/campaign_config.h"
+#include "campaign/campaign_manager.h"
+#include "campaign/critical_values.h"
+#include "campaign/table_format.h"
+#include "db/store.h"
+#include "engine/run_config.h"
+
+namespace flowarrest {
+
+namespace {
+
+std::atomic<bool> g_campaign_stop{false};
+
+extern "C" void request_campaign_stop(int signal) {
+  g_campaign_stop.store(true);
+  std::signal(signal, SIG_DFL);
+}
+
+// A campaign by name, or the only one in the database.
+std::int64_t resolve_campaign(const db::Store& store, const std::string& db_path, const std::string& name) {
+  if (!name.empty()) {
+    if (auto id = store.find_campaign(name)) return *id;
+    throw db::StoreError(fmt::format("{}: no campaign named '{}'", db_path, name));
+  }
+  const auto names = store.campaign_names();
+  if (names.size() == 1) return *store.find_campaign(names.front());
+  if (names.empty()) throw db::StoreError(fmt::format("{}: holds no campaign yet", db_path));
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+  throw db::StoreError(fmt::format("{}: holds several campaigns ({}): choose one with --campaign", db_path, list));
+}
+
+// An unbracketed value shows its bound ("> 0.45") when it has one, never a number.
+std::string with_error(const db::CriticalValueRecord& r) {
+  if (!r.value) return r.bound.starts_with(">") || r.bound.starts_with("<") ? r.bound : "unbracketed";
+  return fmt::format("{:.4g} ± {:.2g}", *r.value, r.error);
+}
+
+TextTable critical_value_table(const std::vector<db::CriticalValueRecord>& records) {
+  using Key = std::tuple<double, double, std::int64_t>;
+  std::map<Key, std::map<std::string, db::CriticalValueRecord>> by_boundary;
+  for (const auto& r : records) by_boundary[{r.mu_s, r.pressure, r.n}][r.name] = r;
+  TextTable t{{"mu_s", "p_a", "N", "mu_c", "phi_c", "Z_c", "ac_c", "phi_J", "Z_J", "mu_c (fit)", "points", "runs",
+               "bracket tau_a/p_a"},
+              {}};
+  for (const auto& [key, m] : by_boundary) {
+    auto cell = [&](const char* name) { return m.count(name) ? with_error(m.at(name)) : std::string("-"); };
+    auto count = [&](const char* name) {
+      return m.count(name) && m.at(name).value ? fmt::format("{:.0f}", *m.at(name).value) : std::string("-");
+    };
+    auto ratio = [&](const char* name) {
+      return m.count(name) && m.at(name).value ? fmt::format("{:.4g}", *m.at(name).value) : std::string("?");
+    };
+    t.rows.push_back({fmt::format("{:g}", std::get<0>(key)), fmt::format("{:g}", std::get<1>(key)),
+                      std::to_string(std::get<2>(key)), cell("mu_c"), cell("phi_c"), cell("Z_c"), cell("ac_c"),
+                      cell("phi_J"), cell("Z_J"), cell("mu_c_fit"), count("state_points"), count("runs"),
+                      ratio("bracket_low") + " .. " + ratio("bracket_high")});
+  }
+  return t;
+}
+
+int run_and_report(db::Store& store, std::int64_t id, const CampaignConfig& config, const CampaignCommandOptions& o) {
+  CampaignOptions options;
+  options.workers = o.workers;
+  options.show_progress = !o.quiet;
+  options.stop_requested = &g_campaign_stop;
+  options.program = std::filesystem::read_symlink("/proc/self/exe").string();
+  std::signal(SIGTERM, request_campaign_stop);
+  std::signal(SIGINT, request_campaign_stop);
+  const CampaignOutcome outcome = run_campaign(store, id, config, campaign_work_dir(o.db_path), options);
+  if (outcome.interrupted) {
+    std::cerr << fmt::format("campaign '{}' interrupted; continue with: flowarrest campaign resume --db {}\n",
+                             config.name, o.db_path);
+    return 3;
+  }
+  std::cout << fmt::format("campaign '{}': {} runs done, {} failed\n\n", config.name, outcome.runs_done,
+                           outcome.runs_failed);
+  print_table(std::cout, critical_value_table(store.critical_values(id)), TableFormat::kTable);
+  return 0;
+}
+
+template <class F>
+int guarded(F&& body) {
+  try {
+    return body();
+  } catch (const ConfigError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+  } catch (const db::StoreError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "error: " << e.what() << "\n";
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::cerr << "error: " << e.what() << "\n";
+  }
+  return 2;
+}
+
+}  // namespace
+
+int campaign_launch(const CampaignCommandOptions& o) {
+  return guarded([&] {
+    const CampaignConfig config = load_campaign_config(o.config_path);
+    db::Store store = db::Store::open(o.db_path);
+    const std::int64_t id = plan_campaign(store, config);
+    return run_and_report(store, id, config, o);
+  });
+}
+
+int campaign_resume(const CampaignCommandOptions& o) {
+  return guarded([&] {
+    db::Store store = db::Store::open(o.db_path);
+    const std::int64_t id = resolve_campaign(store, o.db_path, o.campaign);
+    const CampaignConfig config =
+        parse_campaign_config(store.campaign_config(id), o.db_path + " (campaign config)");
+    return run_and_report(store, id, config, o);
+  });
+}
+
+int campaign_status(const CampaignCommandOptions& o) {
+  return guarded([&] {
+    const db::Store store = db::Store::open(o.db_path, db::Store::Mode::kReadOnly);
+    const std::int64_t id = resolve_campaign(store, o.db_path, o.campaign);
+    const db::StatusCounts c = store.counts(id);
+    const auto table = store.query(
+        "SELECT count(*), avg(r.wall_seconds) FROM results r JOIN campaign_runs cr ON cr.run_id = r.run_id "
+        "WHERE cr.campaign_id = ?",
+        {std::to_string(id)});
+    const double mean_wall = table.rows.empty() || table.rows[0][1].empty() ? 0 : std::stod(table.rows[0][1]);
+    std::cout << fmt::format("runs: {} queued, {} running, {} done, {} failed, {} lost\n", c.queued, c.running,
+                             c.done, c.failed, c.lost);
+    if (mean_wall > 0 && c.queued + c.running > 0) {
+      std::cout << fmt::format("ETA: about {:.0f} s of single-core work left ({:.1f} s a run so far)\n",
+                               mean_wall * static_cast<double>(c.queued + c.running), mean_wall);
+    }
+    std::cout << "\n";
+    // Estimated live from the state points so far: a running campaign's brackets move.
+    print_table(std::cout, critical_value_table(campaign::estimate_critical_values(store.state_points(id))),
+                TableFormat::kTable);
+    return 0;
+  });
+}
+
+}  // namespace flowarrest

@@ -1,0 +1,35 @@
+#pragma once
+// `flowarrest campaign launch|resume|status` and `flowarrest query`.
+#include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
+
+namespace flowarrest {
+
+struct CampaignCommandOptions {
+  std::string config_path;
+  std::string db_path;
+  std::string campaign;  // name; may be omitted when the database holds one campaign
+  int workers = 0;
+  bool quiet = false;
+};
+
+struct QueryCommandOptions {
+  std::string db_path;
+  std::string campaign;
+  std::vector<double> mu_s, stress_ratio;
+  std::string outcome;
+  bool state_points = false;
+  std::string format = "table";
+  std::string sql;
+  std::vector<std::string> parameters;
+};
+
+// Each returns the process exit status: 0 done, 2 bad input, 3 interrupted (resume later).
+void add_campaign_commands(CLI::App& app, CampaignCommandOptions& options, QueryCommandOptions& query);
+int campaign_launch(const CampaignCommandOptions& o);
+int campaign_resume(const CampaignCommandOptions& o);
+int campaign_status(const CampaignCommandOptions& o);
+int query_command(const QueryCommandOptions& o);
+
+}  // namespace flowarrest

@@ -1,0 +1,230 @@
+#include "campaign/campaign_manager.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+#include <thread>
+#include <unistd.h>
+
+#include "campaign/critical_values.h"
+#include "campaign/local_executor.h"
+#include "campaign/refinement.h"
+#include "campaign/run_identity.h"
+#include "campaign/run_results.h"
+#include "campaign/state_point_groups.h"
+
+namespace flowarrest {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string host_name() {
+  char name[256] = {};
+  gethostname(name, sizeof(name) - 1);
+  return name;
+}
+
+int default_workers(const CampaignConfig& config, const CampaignOptions& options) {
+  if (options.workers > 0) return options.workers;
+  if (config.executor.workers > 0) return config.executor.workers;
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
+std::int64_t add_run(db::Store& store, std::int64_t campaign_id, const CampaignConfig& config,
+                     const db::RunCoordinates& at) {
+  const auto spec = run_spec(config, at.mu_s, at.stress_ratio, at.pressure, at.n,
+                             static_cast<std::uint64_t>(at.seed));
+  return store.add_run(campaign_id, run_hash(spec, config.file), spec.dump(), at).second ? 1 : 0;
+}
+
+// A live bar on a terminal; a log line per finished run otherwise.
+class CampaignProgress {
+ public:
+  explicit CampaignProgress(bool enabled)
+      : enabled_(enabled), terminal_(isatty(STDERR_FILENO) != 0), start_(std::chrono::steady_clock::now()) {}
+  ~CampaignProgress() {
+    if (line_open_) std::fprintf(stderr, "\n");
+  }
+  void update(const db::StatusCounts& c, long finished_here) {
+    if (!enabled_) return;
+    const long total = c.queued + c.running + c.done + c.failed + c.lost;
+    const long remaining = c.queued + c.running;
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const std::string eta = finished_here > 0 ? fmt::format("{:.0f} s", elapsed * remaining / finished_here) : "?";
+    const int width = 30;
+    const int filled = total > 0 ? static_cast<int>(width * (c.done + c.failed) / total) : 0;
+    const std::string line = fmt::format("[{}{}] {}/{} runs done, {} running, {} failed, ETA {}",
+                                         std::string(filled, '#'), std::string(width - filled, '.'),
+                                         c.done, total, c.running, c.failed, eta);
+    if (terminal_) {
+      std::fprintf(stderr, "\r\033[K%s", line.c_str());
+      std::fflush(stderr);
+      line_open_ = true;
+    } else if (line != last_) {
+      spdlog::info("{}", line);
+    }
+    last_ = line;
+  }
+
+ private:
+  bool enabled_, terminal_, line_open_ = false;
+  std::chrono::steady_clock::time_point start_;
+  std::string last_;
+};
+
+class Manager {
+ public:
+  Manager(db::Store& store, std::int64_t campaign_id, const CampaignConfig& config,
+          const fs::path& work_dir, const CampaignOptions& options)
+      : store_(store), id_(campaign_id), config_(config), options_(options),
+        executor_(work_dir, options.program, default_workers(config, options)),
+        progress_(options.show_progress), host_(host_name()) {}
+
+  CampaignOutcome run() {
+    CampaignOutcome outcome;
+    if (int n = store_.requeue_interrupted(id_)) spdlog::info("requeued {} runs left running by an earlier manager", n);
+    for (;;) {
+      if (options_.stop_requested && options_.stop_requested->load()) {
+        for (const auto& c : executor_.stop_all()) record(c);
+        outcome.interrupted = true;
+        break;
+      }
+      const bool started = fill_slots();
+      for (const auto& c : executor_.wait(0.25)) record(c);
+      progress_.update(store_.counts(id_), finished_here_);
+      if (executor_.running() > 0) continue;
+      if (!store_.runs(id_, db::RunStatus::kQueued).empty()) {
+        if (!started) std::this_thread::sleep_for(std::chrono::milliseconds(200));  // locked runs
+        continue;
+      }
+      if (refine() == 0) break;
+    }
+    const db::StatusCounts c = store_.counts(id_);
+    outcome.runs_done = c.done;
+    outcome.runs_failed = c.failed;
+    return outcome;
+  }
+
+ private:
+  bool fill_slots() {
+    bool started = false;
+    for (const db::RunRecord& run : store_.runs(id_, db::RunStatus::kQueued)) {
+      if (!executor_.has_free_slot()) break;
+      if (executor_.has_result(run.hash)) {  // finished before the last manager could record it
+        store_.mark_running(run.id, host_, 0);
+        ingest(run.id, run.hash);
+        continue;
+      }
+      if (const pid_t pid = executor_.start({run.id, run.hash, run.spec_json})) {
+        store_.mark_running(run.id, host_, pid);
+        started = true;
+      }
+    }
+    return started;
+  }
+
+  void ingest(std::int64_t run_id, const std::string& hash) {
+    const fs::path out = executor_.run_dir(hash) / "out";
+    try {
+      const db::ResultRecord result = read_run_result(out);
+      store_.mark_done(run_id, result, read_downsampled_timeseries(out, read_collision_time(out)));
+      ++finished_here_;
+    } catch (const std::exception& e) {
+      crashed(run_id, hash, fmt::format("unreadable result: {}", e.what()));
+    }
+  }
+
+  void crashed(std::int64_t run_id, const std::string& hash, const std::string& reason) {
+    const auto run = store_.run_by_hash(hash);
+    if (run && run->attempts < config_.executor.max_attempts) {
+      spdlog::warn("run {} ({}): {}; retrying", run_id, hash, reason);
+      store_.requeue(run_id, reason);
+    } else {
+      spdlog::error("run {} ({}): {}; giving up after {} attempts", run_id, hash, reason,
+                    run ? run->attempts : 0);
+      store_.mark_failed(run_id, reason);
+      ++finished_here_;
+    }
+  }
+
+  void record(const RunCompletion& c) {
+    switch (c.kind) {
+      case RunCompletion::Kind::kFinished:
+      case RunCompletion::Kind::kRunFailed:
+        return ingest(c.run_id, c.hash);
+      case RunCompletion::Kind::kInterrupted:
+        return store_.requeue(c.run_id, "interrupted: checkpoint written, resumes from it");
+      case RunCompletion::Kind::kCrashed:
+        return crashed(c.run_id, c.hash, c.reason);
+    }
+  }
+
+  // New state points inside each bracket; the number of runs added.
+  int refine() {
+    campaign::RefinementSettings settings;
+    settings.tolerance = config_.refinement.tolerance;
+    settings.seeds = config_.refinement.seeds;
+    settings.max_points = config_.refinement.max_points;
+    int added = 0;
+    for (const auto& group : campaign::group_by_boundary(store_.state_points(id_))) {
+      const int already = static_cast<int>(std::count_if(group.begin(), group.end(), [&](const db::StatePoint& p) {
+        const auto& grid = config_.sweep.stress_ratio;
+        return std::find(grid.begin(), grid.end(), p.at.stress_ratio) == grid.end();
+      }));
+      for (double ratio : campaign::next_stress_ratios(group, settings, already)) {
+        spdlog::info("refining mu_s = {}, p_a = {}, N = {}: new state point tau_a/p_a = {}",
+                     group.front().at.mu_s, group.front().at.pressure, group.front().at.n, ratio);
+        for (int seed = 1; seed <= settings.seeds; ++seed) {
+          db::RunCoordinates at = group.front().at;
+          at.stress_ratio = ratio;
+          at.seed = seed;
+          added += static_cast<int>(add_run(store_, id_, config_, at));
+        }
+      }
+    }
+    return added;
+  }
+
+  db::Store& store_;
+  std::int64_t id_;
+  const CampaignConfig& config_;
+  const CampaignOptions& options_;
+  LocalExecutor executor_;
+  CampaignProgress progress_;
+  std::string host_;
+  long finished_here_ = 0;
+};
+
+}  // namespace
+
+fs::path campaign_work_dir(const std::string& db_path) { return fs::path(db_path + ".runs"); }
+
+std::int64_t plan_campaign(db::Store& store, const CampaignConfig& config) {
+  const std::int64_t id = store.create_or_get_campaign(config.name, to_json(config).dump());
+  for (double mu : config.sweep.mu_s)
+    for (double p : config.sweep.pressure)
+      for (long n : config.sweep.n)
+        for (double r : config.sweep.stress_ratio)
+          for (int seed = 1; seed <= config.sweep.seeds; ++seed) {
+            add_run(store, id, config, {mu, r, p, n, seed});
+          }
+  return id;
+}
+
+CampaignOutcome run_campaign(db::Store& store, std::int64_t campaign_id, const CampaignConfig& config,
+                             const fs::path& work_dir, const CampaignOptions& options) {
+  fs::create_directories(work_dir);
+  Manager manager(store, campaign_id, config, work_dir, options);
+  CampaignOutcome outcome = manager.run();
+  update_critical_values(store, campaign_id);
+  return outcome;
+}
+
+void update_critical_values(db::Store& store, std::int64_t campaign_id) {
+  store.replace_critical_values(campaign_id, campaign::estimate_critical_values(store.state_points(campaign_id)));
+}
+
+}  // namespace flowarrest

@@ -1,0 +1,39 @@
+#pragma once
+// The campaign manager: plans the sweep's runs into the database, keeps the worker pool busy,
+// records every result in short transactions, refines each flow/arrest bracket, and finishes
+// with the critical values. Only this process writes the database.
+#include <atomic>
+#include <filesystem>
+#include <string>
+
+#include "campaign/campaign_config.h"
+#include "db/store.h"
+
+namespace flowarrest {
+
+struct CampaignOptions {
+  int workers = 0;                // 0: the config's, or one per core
+  bool show_progress = true;      // a live bar on a terminal, log lines otherwise
+  const std::atomic<bool>* stop_requested = nullptr;
+  std::string program;            // the flowarrest binary the workers run
+};
+
+struct CampaignOutcome {
+  bool interrupted = false;  // stopped on request; resume picks up from here
+  long runs_done = 0, runs_failed = 0;
+};
+
+// Where a database's run directories live: next to it, on the manager's disk.
+std::filesystem::path campaign_work_dir(const std::string& db_path);
+
+// Adds the initial grid (idempotent: runs already present are reused) and returns the
+// campaign's id.
+std::int64_t plan_campaign(db::Store& store, const CampaignConfig& config);
+
+CampaignOutcome run_campaign(db::Store& store, std::int64_t campaign_id, const CampaignConfig& config,
+                             const std::filesystem::path& work_dir, const CampaignOptions& options);
+
+// Recomputes and stores the critical values from the state points.
+void update_critical_values(db::Store& store, std::int64_t campaign_id);
+
+}  // namespace flowarrest

@@ -1,0 +1,121 @@
+#include <fmt/format.h>
+#include <iostream>
+
+#include "campaign/campaign_command.h"
+#include "campaign/table_format.h"
+#include "db/store.h"
+
+namespace flowarrest {
+
+namespace {
+
+// "(col = ? OR col = ? ...)" for the given values, appending them to the bound parameters.
+std::string any_of(const std::string& column, const std::vector<double>& values, std::vector<std::string>& params) {
+  std::string clause;
+  for (double v : values) {
+    clause += (clause.empty() ? "(" : " OR ") + fmt::format("abs({} - ?) < 1e-12", column);
+    params.push_back(fmt::format("{:.17g}", v));
+  }
+  return clause + ")";
+}
+
+std::string filtered_sql(const QueryCommandOptions& o, std::vector<std::string>& params) {
+  std::string sql;
+  std::string where;
+  auto add = [&](const std::string& clause) { where += (where.empty() ? " WHERE " : " AND ") + clause; };
+  if (o.state_points) {
+    sql = "SELECT * FROM state_points sp";
+    if (!o.campaign.empty()) {
+      add("sp.campaign = ?");
+      params.push_back(o.campaign);
+    }
+    if (!o.mu_s.empty()) add(any_of("sp.mu_s", o.mu_s, params));
+    if (!o.stress_ratio.empty()) add(any_of("sp.stress_ratio", o.stress_ratio, params));
+    if (!o.outcome.empty()) {
+      add("sp.outcome = ?");
+      params.push_back(o.outcome);
+    }
+    return sql + where + " ORDER BY sp.campaign, sp.mu_s, sp.pressure, sp.n, sp.stress_ratio";
+  }
+  sql =
+      "SELECT r.id, c.name AS campaign, r.mu_s, r.stress_ratio, r.pressure, r.n, r.seed, r.status, "
+      "r.attempts, res.outcome, res.t_arrest_tc, res.phi, res.phi_err, res.mu, res.mu_err, res.Z, "
+      "res.ac, res.I, r.hash FROM runs r JOIN campaign_runs cr ON cr.run_id = r.id "
+      "JOIN campaigns c ON c.id = cr.campaign_id LEFT JOIN results res ON res.run_id = r.id";
+  if (!o.campaign.empty()) {
+    add("c.name = ?");
+    params.push_back(o.campaign);
+  }
+  if (!o.mu_s.empty()) add(any_of("r.mu_s", o.mu_s, params));
+  if (!o.stress_ratio.empty()) add(any_of("r.stress_ratio", o.stress_ratio, params));
+  if (!o.outcome.empty()) {
+    add("res.outcome = ?");
+    params.push_back(o.outcome);
+  }
+  return sql + where + " ORDER BY c.name, r.mu_s, r.pressure, r.n, r.stress_ratio, r.seed";
+}
+
+}  // namespace
+
+int query_command(const QueryCommandOptions& o) {
+  try {
+    const TableFormat format = parse_table_format(o.format);
+    const db::Store store = db::Store::open(o.db_path, db::Store::Mode::kReadOnly);
+    if (!o.outcome.empty() && o.outcome != "arrest" && o.outcome != "flow" && o.outcome != "undecided" &&
+        o.outcome != "failed" && o.outcome != "mixed" && o.outcome != "pending") {
+      throw std::invalid_argument(
+          fmt::format("--outcome must be arrest, flow, undecided, failed (runs) or mixed, pending (state points); got '{}'",
+                      o.outcome));
+    }
+    if (!o.campaign.empty() && !store.find_campaign(o.campaign)) {
+      throw db::StoreError(fmt::format("{}: no campaign named '{}'", o.db_path, o.campaign));
+    }
+    std::vector<std::string> params = o.parameters;
+    const std::string sql = o.sql.empty() ? filtered_sql(o, params) : o.sql;
+    const db::Store::Table t = store.query(sql, params);
+    print_table(std::cout, TextTable{t.columns, t.rows}, format);
+    return 0;
+  } catch (const db::StoreError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "error: " << e.what() << "\n";
+  }
+  return 2;
+}
+
+void add_campaign_commands(CLI::App& app, CampaignCommandOptions& o, QueryCommandOptions& q) {
+  CLI::App* campaign = app.add_subcommand("campaign", "Phase-diagram campaigns recorded in SQLite");
+  campaign->require_subcommand(1);
+  CLI::App* launch = campaign->add_subcommand(
+      "launch", "Plan and run a campaign (JSON config, documented in README.md); relaunching reuses every run already done");
+  launch->add_option("CONFIG", o.config_path, "Campaign config (JSON)")->required();
+  CLI::App* resume = campaign->add_subcommand(
+      "resume", "Continue a stopped or killed campaign exactly where it stopped; running runs restart from their checkpoints");
+  CLI::App* status = campaign->add_subcommand("status", "Counts per status, the bracket per mu_s and an ETA");
+  for (CLI::App* sub : {launch, resume, status}) {
+    sub->add_option("--db", o.db_path, "Results database (SQLite); run directories go next to it in DB.runs/")
+        ->required();
+  }
+  for (CLI::App* sub : {resume, status}) {
+    sub->add_option("--campaign", o.campaign, "Campaign name (needed when the database holds several)");
+  }
+  for (CLI::App* sub : {launch, resume}) {
+    sub->add_option("--workers", o.workers, "Worker processes (default: the config's, else one per core)")
+        ->check(CLI::PositiveNumber);
+    sub->add_flag("--quiet,-q", o.quiet, "No progress output");
+  }
+
+  CLI::App* query = app.add_subcommand(
+      "query", "List runs or state points of the results database, or run a read-only SQL query");
+  query->add_option("--db", q.db_path, "Results database (SQLite), opened read-only")->required();
+  query->add_option("--campaign", q.campaign, "Only this campaign");
+  query->add_option("--mu-s", q.mu_s, "Only these friction coefficients");
+  query->add_option("--stress-ratio", q.stress_ratio, "Only these tau_a/p_a");
+  query->add_option("--outcome", q.outcome, "Only this outcome: arrest, flow, undecided, failed; mixed or pending with --state-points");
+  query->add_flag("--state-points", q.state_points, "List state points (aggregated over seeds) instead of runs");
+  query->add_option("--format", q.format, "table, csv or json")->default_str("table");
+  query->add_option("--sql", q.sql, "A read-only SQL query (the database is opened read-only; writes fail)");
+  query->add_option("--param", q.parameters, "A value bound to the next ? of --sql (repeatable), never spliced");
+}
+
+}  // namespace flowarrest

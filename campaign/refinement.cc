@@ -1,0 +1,84 @@
+#include "campaign/refinement.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+namespace flowarrest::campaign {
+namespace {
+
+constexpr double kRatioResolution = 1e-6;
+constexpr double kRatioSteps = 1e6;  // 1 / kRatioResolution, exact as a double
+
+// Dividing the integer count of steps by an exact 1e6 gives the double nearest to the decimal,
+// so 0.35 comes out as the literal 0.35 of a config file.
+double rounded_ratio(double ratio) { return std::round(ratio * kRatioSteps) / kRatioSteps; }
+
+struct RatioBracket {
+  double arrested = 0, flowing = 0;
+};
+
+std::optional<RatioBracket> applied_ratio_bracket(const std::vector<db::StatePoint>& points) {
+  double lowest_flowing = std::numeric_limits<double>::infinity();
+  for (const auto& point : points) {
+    if (point.outcome == "flow") lowest_flowing = std::min(lowest_flowing, point.at.stress_ratio);
+  }
+  double highest_arrested = -std::numeric_limits<double>::infinity();
+  for (const auto& point : points) {
+    if (point.outcome == "arrest" && point.at.stress_ratio < lowest_flowing) {
+      highest_arrested = std::max(highest_arrested, point.at.stress_ratio);
+    }
+  }
+  if (!std::isfinite(lowest_flowing) || !std::isfinite(highest_arrested)) return std::nullopt;
+  return RatioBracket{highest_arrested, lowest_flowing};
+}
+
+struct Interval {
+  double low = 0, high = 0;
+  double width() const { return high - low; }
+};
+
+// Only mixed points can lie strictly inside the bracket: an arrested or flowing one there
+// would have become a side.
+Interval widest_free_part(const RatioBracket& bracket, const std::vector<db::StatePoint>& points) {
+  std::vector<double> edges{bracket.arrested, bracket.flowing};
+  for (const auto& point : points) {
+    if (point.at.stress_ratio > bracket.arrested && point.at.stress_ratio < bracket.flowing) {
+      edges.push_back(point.at.stress_ratio);
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  Interval widest{edges[0], edges[1]};
+  for (std::size_t i = 1; i + 1 < edges.size(); ++i) {
+    const Interval part{edges[i], edges[i + 1]};
+    if (part.width() > widest.width()) widest = part;
+  }
+  return widest;
+}
+
+bool exists_at(const std::vector<db::StatePoint>& points, double ratio) {
+  return std::any_of(points.begin(), points.end(), [&](const db::StatePoint& point) {
+    return std::abs(point.at.stress_ratio - ratio) < kRatioResolution / 2;
+  });
+}
+
+}  // namespace
+
+std::vector<double> next_stress_ratios(const std::vector<db::StatePoint>& group_points,
+                                       const RefinementSettings& settings, int points_already_added) {
+  const bool any_pending = std::any_of(group_points.begin(), group_points.end(),
+                                       [](const db::StatePoint& point) { return point.outcome == "pending"; });
+  if (any_pending || points_already_added >= settings.max_points) return {};
+  const auto bracket = applied_ratio_bracket(group_points);
+  if (!bracket || bracket->flowing - bracket->arrested <= settings.tolerance) return {};
+  const double midpoint = rounded_ratio((bracket->arrested + bracket->flowing) / 2);
+  if (!exists_at(group_points, midpoint)) return {midpoint};
+  const Interval part = widest_free_part(*bracket, group_points);
+  if (part.width() <= settings.tolerance) return {};
+  const double proposal = rounded_ratio((part.low + part.high) / 2);
+  if (exists_at(group_points, proposal)) return {};
+  return {proposal};
+}
+
+}  // namespace flowarrest::campaign

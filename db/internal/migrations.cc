@@ -1,0 +1,170 @@
+#include "db/internal/migrations.h"
+
+namespace flowarrest::db::internal {
+namespace {
+
+// Timestamps are ISO 8601 UTC text with milliseconds: readable in sqlite3, sortable, and
+// understood by julianday() for durations.
+constexpr std::string_view kVersion1 = R"sql(
+CREATE TABLE campaigns (
+  id          INTEGER PRIMARY KEY,
+  name        TEXT NOT NULL UNIQUE,
+  config_json TEXT NOT NULL,
+  created_at  TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')),
+  updated_at  TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))
+);
+
+CREATE TABLE runs (
+  id           INTEGER PRIMARY KEY,
+  hash         TEXT NOT NULL UNIQUE,
+  spec_json    TEXT NOT NULL,
+  mu_s         REAL NOT NULL,
+  stress_ratio REAL NOT NULL,
+  pressure     REAL NOT NULL,
+  n            INTEGER NOT NULL,
+  seed         INTEGER NOT NULL,
+  status       TEXT NOT NULL DEFAULT 'queued'
+               CHECK (status IN ('queued', 'running', 'done', 'failed', 'lost')),
+  attempts     INTEGER NOT NULL DEFAULT 0,
+  created_at   TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')),
+  started_at   TEXT,
+  finished_at  TEXT,
+  worker_host  TEXT,
+  worker_pid   INTEGER,
+  error        TEXT
+);
+CREATE INDEX runs_by_status ON runs (status);
+CREATE INDEX runs_by_state_point ON runs (mu_s, stress_ratio, pressure, n);
+
+-- The primary key also serves "the runs of campaign C"; run_id has its own index for
+-- "the campaigns of run R".
+CREATE TABLE campaign_runs (
+  campaign_id INTEGER NOT NULL REFERENCES campaigns (id) ON DELETE CASCADE,
+  run_id      INTEGER NOT NULL REFERENCES runs (id) ON DELETE CASCADE,
+  PRIMARY KEY (campaign_id, run_id)
+) WITHOUT ROWID;
+CREATE INDEX campaign_runs_by_run ON campaign_runs (run_id);
+
+CREATE TABLE results (
+  run_id       INTEGER PRIMARY KEY REFERENCES runs (id) ON DELETE CASCADE,
+  outcome      TEXT NOT NULL CHECK (outcome IN ('arrest', 'flow', 'undecided', 'failed')),
+  t_arrest_tc  REAL,
+  phi REAL, phi_err REAL,
+  mu  REAL, mu_err  REAL,
+  p   REAL, p_err   REAL,
+  tau REAL, tau_err REAL,
+  Z   REAL, Z_err   REAL,
+  ac  REAL, ac_err  REAL,
+  gdot REAL, gdot_err REAL,
+  I   REAL, I_err   REAL,
+  sxx REAL, sxx_err REAL,
+  syy REAL, syy_err REAL,
+  szz REAL, szz_err REAL,
+  sxy REAL, sxy_err REAL,
+  sxz REAL, sxz_err REAL,
+  syz REAL, syz_err REAL,
+  Axx REAL, Axx_err REAL,
+  Ayy REAL, Ayy_err REAL,
+  Azz REAL, Azz_err REAL,
+  Axy REAL, Axy_err REAL,
+  Axz REAL, Axz_err REAL,
+  Ayz REAL, Ayz_err REAL,
+  strain       REAL NOT NULL,
+  steps        INTEGER NOT NULL,
+  wall_seconds REAL NOT NULL,
+  summary_json TEXT NOT NULL
+);
+
+CREATE TABLE timeseries (
+  run_id  INTEGER NOT NULL REFERENCES runs (id) ON DELETE CASCADE,
+  time_tc REAL NOT NULL,
+  phi REAL, mu REAL, p REAL, gdot REAL, I REAL, Z REAL
+);
+CREATE INDEX timeseries_by_run ON timeseries (run_id, time_tc);
+
+CREATE TABLE critical_values (
+  id          INTEGER PRIMARY KEY,
+  campaign_id INTEGER NOT NULL REFERENCES campaigns (id) ON DELETE CASCADE,
+  mu_s        REAL NOT NULL,
+  pressure    REAL NOT NULL,
+  n           INTEGER NOT NULL,
+  name        TEXT NOT NULL,
+  value       REAL,
+  error       REAL NOT NULL DEFAULT 0,
+  bound       TEXT NOT NULL DEFAULT '',
+  note        TEXT NOT NULL DEFAULT '',
+  computed_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')),
+  UNIQUE (campaign_id, mu_s, pressure, n, name)
+);
+
+CREATE VIEW state_points AS
+SELECT
+  cr.campaign_id,
+  c.name AS campaign,
+  r.mu_s, r.stress_ratio, r.pressure, r.n,
+  count(*) AS runs,
+  count(*) FILTER (WHERE r.status = 'done') AS done,
+  count(*) FILTER (WHERE r.status = 'done' AND res.outcome = 'arrest') AS arrested,
+  count(*) FILTER (WHERE r.status = 'done' AND res.outcome = 'flow') AS flowing,
+  count(*) FILTER (WHERE r.status = 'done' AND res.outcome = 'undecided') AS undecided,
+  count(*) FILTER (WHERE r.status = 'done' AND res.outcome = 'failed') AS failed,
+  CASE
+    WHEN count(*) FILTER (WHERE r.status = 'done') < count(*) THEN 'pending'
+    WHEN count(*) FILTER (WHERE r.status = 'done' AND res.outcome = 'arrest') = count(*)
+      THEN 'arrest'
+    WHEN count(*) FILTER (WHERE r.status = 'done' AND res.outcome = 'flow') = count(*)
+      THEN 'flow'
+    ELSE 'mixed'
+  END AS outcome,
+  avg(res.t_arrest_tc) FILTER (WHERE r.status = 'done' AND res.outcome = 'arrest')
+    AS mean_t_arrest_tc,
+  avg(res.phi) FILTER (WHERE r.status = 'done') AS phi,
+  avg(res.mu)  FILTER (WHERE r.status = 'done') AS mu,
+  avg(res.p)   FILTER (WHERE r.status = 'done') AS p,
+  avg(res.tau) FILTER (WHERE r.status = 'done') AS tau,
+  avg(res.Z)   FILTER (WHERE r.status = 'done') AS Z,
+  avg(res.ac)  FILTER (WHERE r.status = 'done') AS ac,
+  avg(res.gdot) FILTER (WHERE r.status = 'done') AS gdot,
+  avg(res.I)   FILTER (WHERE r.status = 'done') AS I,
+  avg(res.sxx) FILTER (WHERE r.status = 'done') AS sxx,
+  avg(res.syy) FILTER (WHERE r.status = 'done') AS syy,
+  avg(res.szz) FILTER (WHERE r.status = 'done') AS szz,
+  avg(res.sxy) FILTER (WHERE r.status = 'done') AS sxy,
+  avg(res.sxz) FILTER (WHERE r.status = 'done') AS sxz,
+  avg(res.syz) FILTER (WHERE r.status = 'done') AS syz,
+  avg(res.Axx) FILTER (WHERE r.status = 'done') AS Axx,
+  avg(res.Ayy) FILTER (WHERE r.status = 'done') AS Ayy,
+  avg(res.Azz) FILTER (WHERE r.status = 'done') AS Azz,
+  avg(res.Axy) FILTER (WHERE r.status = 'done') AS Axy,
+  avg(res.Axz) FILTER (WHERE r.status = 'done') AS Axz,
+  avg(res.Ayz) FILTER (WHERE r.status = 'done') AS Ayz
+FROM campaign_runs cr
+JOIN campaigns c ON c.id = cr.campaign_id
+JOIN runs r ON r.id = cr.run_id
+LEFT JOIN results res ON res.run_id = r.id
+GROUP BY cr.campaign_id, r.mu_s, r.stress_ratio, r.pressure, r.n;
+
+CREATE VIEW critical AS
+SELECT
+  c.name AS campaign,
+  cv.mu_s, cv.pressure, cv.n, cv.name,
+  cv.value, cv.error, cv.bound,
+  CASE WHEN cv.value IS NULL THEN 'unbracketed ' || cv.bound
+       ELSE printf('%.6g +- %.2g', cv.value, cv.error)
+  END AS shown,
+  cv.note, cv.computed_at,
+  cv.campaign_id
+FROM critical_values cv
+JOIN campaigns c ON c.id = cv.campaign_id;
+)sql";
+
+}  // namespace
+
+const std::vector<Migration>& migrations() {
+  static const std::vector<Migration> all = {
+      {1, "campaigns, runs, results, time series, critical values", kVersion1},
+  };
+  return all;
+}
+
+}  // namespace flowarrest::db::internal

@@ -1,0 +1,39 @@
+#include "db/internal/run_rows.h"
+
+#include "db/internal/store_error.h"
+
+namespace flowarrest::db::internal {
+
+RunStatus parse_status(const std::string& text, const std::string& path) {
+  for (RunStatus s : {RunStatus::kQueued, RunStatus::kRunning, RunStatus::kDone,
+                      RunStatus::kFailed, RunStatus::kLost}) {
+    if (to_string(s) == text) return s;
+  }
+  throw store_error(path, "unknown run status '" + text + "'");
+}
+
+std::string select_runs_sql(std::string_view campaign_id, std::string_view rest) {
+  return "SELECT " + std::string(campaign_id) +
+         ", r.id, r.hash, r.spec_json, r.mu_s, r.stress_ratio, r.pressure, r.n, r.seed,"
+         " r.status, r.attempts, coalesce(r.error, ''), coalesce(r.worker_host, ''),"
+         " coalesce(r.worker_pid, 0) " +
+         std::string(rest);
+}
+
+RunRecord read_run(const SQLite::Statement& s, const std::string& path) {
+  RunRecord run;
+  run.campaign_id = s.getColumn(0).getInt64();
+  run.id = s.getColumn(1).getInt64();
+  run.hash = s.getColumn(2).getString();
+  run.spec_json = s.getColumn(3).getString();
+  run.at = {s.getColumn(4).getDouble(), s.getColumn(5).getDouble(), s.getColumn(6).getDouble(),
+            s.getColumn(7).getInt64(), s.getColumn(8).getInt64()};
+  run.status = parse_status(s.getColumn(9).getString(), path);
+  run.attempts = s.getColumn(10).getInt();
+  run.error = s.getColumn(11).getString();
+  run.worker_host = s.getColumn(12).getString();
+  run.worker_pid = s.getColumn(13).getInt64();
+  return run;
+}
+
+}  // namespace flowarrest::db::internal

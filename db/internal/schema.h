@@ -1,0 +1,21 @@
+#pragma once
+// Recognising a flowarrest database and bringing its schema up to this build's version.
+#include <SQLiteCpp/Database.h>
+
+#include <string>
+
+namespace flowarrest::db::internal {
+
+// The version the last migration of this build produces.
+int current_schema_version();
+
+// The schema version of a flowarrest database, 0 for an empty file. Refuses (StoreError
+// naming `path`) a file that is not a flowarrest database or whose schema is newer than this
+// build's; without `writable`, also an empty file or an older schema, which only migration
+// could make usable. Changes nothing.
+int inspect_schema(SQLite::Database& db, const std::string& path, bool writable);
+
+// Applies the migrations after `from_version`, one transaction each.
+void migrate_schema(SQLite::Database& db, int from_version);
+
+}  // namespace flowarrest::db::internal

@@ -1,0 +1,351 @@
+#include "db/store.h"
+
+#include <SQLiteCpp/Column.h>
+#include <SQLiteCpp/Database.h>
+#include <SQLiteCpp/Statement.h>
+#include <SQLiteCpp/Transaction.h>
+
+#include "db/internal/connection.h"
+#include "db/internal/nullable.h"
+#include "db/internal/result_rows.h"
+#include "db/internal/run_rows.h"
+#include "db/internal/schema.h"
+#include "db/internal/store_error.h"
+#include "db/internal/text_query.h"
+
+namespace flowarrest::db {
+
+using internal::bind_optional;
+using internal::optional_double;
+using internal::parse_status;
+using internal::read_run;
+using internal::select_runs_sql;
+using internal::store_error;
+
+const std::vector<std::string> kMeasuredNames = {
+    "phi", "mu",  "p",   "tau", "Z",   "ac",  "gdot", "I",   "sxx", "syy",
+    "szz", "sxy", "sxz", "syz", "Axx", "Ayy", "Azz",  "Axy", "Axz", "Ayz"};
+
+std::string to_string(RunStatus s) {
+  switch (s) {
+    case RunStatus::kQueued: return "queued";
+    case RunStatus::kRunning: return "running";
+    case RunStatus::kDone: return "done";
+    case RunStatus::kFailed: return "failed";
+    case RunStatus::kLost: return "lost";
+  }
+  return "unknown";
+}
+
+namespace {
+
+constexpr const char* kNow = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')";
+constexpr const char* kInterrupted = "interrupted: requeued after the manager stopped";
+
+}  // namespace
+
+struct Store::Impl {
+  Impl(const std::string& file, Mode m, SQLite::Database database)
+      : path(file), mode(m), db(std::move(database)) {}
+
+  template <typename Body>
+  auto guarded(Body&& body) const {
+    return internal::guarded(path, std::forward<Body>(body));
+  }
+
+  // A transition that changed no row names the reason: the run is missing or already done.
+  void require_changed(int changes, std::int64_t run_id, const std::string& action) const {
+    if (changes > 0) return;
+    SQLite::Statement s(db, "SELECT status FROM runs WHERE id = ?");
+    s.bind(1, run_id);
+    if (!s.executeStep()) throw store_error(path, "no run with id " + std::to_string(run_id));
+    throw store_error(path, "cannot " + action + " run " + std::to_string(run_id) +
+                                ": it is " + s.getColumn(0).getString());
+  }
+
+  std::string path;
+  Mode mode;
+  SQLite::Database db;
+};
+
+Store::Store(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Store::~Store() = default;
+Store::Store(Store&&) noexcept = default;
+Store& Store::operator=(Store&&) noexcept = default;
+
+int Store::schema_version() { return internal::current_schema_version(); }
+
+Store Store::open(const std::string& path, Mode mode) {
+  const bool writable = mode == Mode::kReadWrite;
+  return Store(std::make_unique<Impl>(path, mode, internal::open_database(path, writable)));
+}
+
+std::int64_t Store::create_or_get_campaign(const std::string& name,
+                                           const std::string& config_json) {
+  return impl_->guarded([&] {
+    SQLite::Transaction transaction(impl_->db, SQLite::TransactionBehavior::IMMEDIATE);
+    SQLite::Statement upsert(impl_->db,
+                             std::string("INSERT INTO campaigns (name, config_json) VALUES (?, ?)"
+                                         " ON CONFLICT (name) DO UPDATE SET"
+                                         " config_json = excluded.config_json, updated_at = ") +
+                                 kNow);
+    upsert.bind(1, name);
+    upsert.bind(2, config_json);
+    upsert.exec();
+    const std::int64_t id = *find_campaign(name);
+    transaction.commit();
+    return id;
+  });
+}
+
+std::optional<std::int64_t> Store::find_campaign(const std::string& name) const {
+  return impl_->guarded([&]() -> std::optional<std::int64_t> {
+    SQLite::Statement s(impl_->db, "SELECT id FROM campaigns WHERE name = ?");
+    s.bind(1, name);
+    if (!s.executeStep()) return std::nullopt;
+    return s.getColumn(0).getInt64();
+  });
+}
+
+std::vector<std::string> Store::campaign_names() const {
+  return impl_->guarded([&] {
+    SQLite::Statement s(impl_->db, "SELECT name FROM campaigns ORDER BY name");
+    std::vector<std::string> names;
+    while (s.executeStep()) names.push_back(s.getColumn(0).getString());
+    return names;
+  });
+}
+
+std::string Store::campaign_config(std::int64_t campaign_id) const {
+  return impl_->guarded([&] {
+    SQLite::Statement s(impl_->db, "SELECT config_json FROM campaigns WHERE id = ?");
+    s.bind(1, campaign_id);
+    if (!s.executeStep()) {
+      throw store_error(impl_->path, "no campaign with id " + std::to_string(campaign_id));
+    }
+    return s.getColumn(0).getString();
+  });
+}
+
+std::pair<std::int64_t, bool> Store::add_run(std::int64_t campaign_id, const std::string& hash,
+                                             const std::string& spec_json,
+                                             const RunCoordinates& at) {
+  return impl_->guarded([&] {
+    SQLite::Transaction transaction(impl_->db, SQLite::TransactionBehavior::IMMEDIATE);
+    SQLite::Statement insert(impl_->db,
+                             "INSERT INTO runs (hash, spec_json, mu_s, stress_ratio, pressure,"
+                             " n, seed) VALUES (?, ?, ?, ?, ?, ?, ?)"
+                             " ON CONFLICT (hash) DO NOTHING");
+    insert.bind(1, hash);
+    insert.bind(2, spec_json);
+    insert.bind(3, at.mu_s);
+    insert.bind(4, at.stress_ratio);
+    insert.bind(5, at.pressure);
+    insert.bind(6, at.n);
+    insert.bind(7, at.seed);
+    const bool is_new = insert.exec() == 1;
+    SQLite::Statement find(impl_->db, "SELECT id FROM runs WHERE hash = ?");
+    find.bind(1, hash);
+    find.executeStep();
+    const std::int64_t run_id = find.getColumn(0).getInt64();
+    SQLite::Statement link(impl_->db, "INSERT OR IGNORE INTO campaign_runs (campaign_id, run_id)"
+                                      " VALUES (?, ?)");
+    link.bind(1, campaign_id);
+    link.bind(2, run_id);
+    link.exec();
+    transaction.commit();
+    return std::pair{run_id, is_new};
+  });
+}
+
+std::optional<RunRecord> Store::run_by_hash(const std::string& hash) const {
+  return impl_->guarded([&]() -> std::optional<RunRecord> {
+    // A shared run is reported under the first campaign that planned it.
+    SQLite::Statement s(impl_->db,
+                        select_runs_sql("(SELECT min(campaign_id) FROM campaign_runs"
+                                        " WHERE run_id = r.id)",
+                                        "FROM runs r WHERE r.hash = ?"));
+    s.bind(1, hash);
+    if (!s.executeStep()) return std::nullopt;
+    return read_run(s, impl_->path);
+  });
+}
+
+std::vector<RunRecord> Store::runs(std::int64_t campaign_id,
+                                   std::optional<RunStatus> status) const {
+  return impl_->guarded([&] {
+    SQLite::Statement s(impl_->db,
+                        select_runs_sql("cr.campaign_id",
+                                        "FROM campaign_runs cr JOIN runs r ON r.id = cr.run_id"
+                                        " WHERE cr.campaign_id = ?1"
+                                        " AND (?2 IS NULL OR r.status = ?2) ORDER BY r.id"));
+    s.bind(1, campaign_id);
+    if (status) s.bind(2, to_string(*status));
+    std::vector<RunRecord> records;
+    while (s.executeStep()) records.push_back(read_run(s, impl_->path));
+    return records;
+  });
+}
+
+void Store::mark_running(std::int64_t run_id, const std::string& host, std::int64_t pid) {
+  impl_->guarded([&] {
+    SQLite::Statement s(impl_->db, std::string("UPDATE runs SET status = 'running',"
+                                               " attempts = attempts + 1, started_at = ") +
+                                       kNow +
+                                       ", worker_host = ?, worker_pid = ?"
+                                       " WHERE id = ? AND status <> 'done'");
+    s.bind(1, host);
+    s.bind(2, pid);
+    s.bind(3, run_id);
+    impl_->require_changed(s.exec(), run_id, "start");
+  });
+}
+
+void Store::mark_done(std::int64_t run_id, const ResultRecord& result,
+                      const std::vector<TimeseriesPoint>& series) {
+  if (result.measured.size() != kMeasuredNames.size()) {
+    throw store_error(impl_->path, "result of run " + std::to_string(run_id) + " has " +
+                                       std::to_string(result.measured.size()) +
+                                       " measured values, expected " +
+                                       std::to_string(kMeasuredNames.size()));
+  }
+  impl_->guarded([&] {
+    SQLite::Transaction transaction(impl_->db, SQLite::TransactionBehavior::IMMEDIATE);
+    SQLite::Statement s(impl_->db, std::string("UPDATE runs SET status = 'done', error = NULL,"
+                                               " finished_at = ") +
+                                       kNow + " WHERE id = ?");
+    s.bind(1, run_id);
+    impl_->require_changed(s.exec(), run_id, "finish");
+    // Storing a result again replaces it, so ingesting the same result twice is harmless.
+    for (const char* table : {"results", "timeseries"}) {
+      SQLite::Statement clear(impl_->db,
+                              std::string("DELETE FROM ") + table + " WHERE run_id = ?");
+      clear.bind(1, run_id);
+      clear.exec();
+    }
+    internal::insert_result(impl_->db, run_id, result);
+    internal::insert_series(impl_->db, run_id, series);
+    transaction.commit();
+  });
+}
+
+void Store::mark_failed(std::int64_t run_id, const std::string& error) {
+  impl_->guarded([&] {
+    SQLite::Statement s(impl_->db, std::string("UPDATE runs SET status = 'failed', error = ?,"
+                                               " finished_at = ") +
+                                       kNow + " WHERE id = ? AND status <> 'done'");
+    s.bind(1, error);
+    s.bind(2, run_id);
+    impl_->require_changed(s.exec(), run_id, "fail");
+  });
+}
+
+void Store::requeue(std::int64_t run_id, const std::string& reason) {
+  impl_->guarded([&] {
+    SQLite::Statement s(impl_->db, "UPDATE runs SET status = 'queued', error = ?"
+                                   " WHERE id = ? AND status <> 'done'");
+    s.bind(1, reason);
+    s.bind(2, run_id);
+    impl_->require_changed(s.exec(), run_id, "requeue");
+  });
+}
+
+int Store::requeue_interrupted(std::int64_t campaign_id) {
+  return impl_->guarded([&] {
+    SQLite::Statement s(impl_->db, "UPDATE runs SET status = 'queued', error = ?"
+                                   " WHERE status = 'running' AND id IN"
+                                   " (SELECT run_id FROM campaign_runs WHERE campaign_id = ?)");
+    s.bind(1, kInterrupted);
+    s.bind(2, campaign_id);
+    return s.exec();
+  });
+}
+
+StatusCounts Store::counts(std::int64_t campaign_id) const {
+  return impl_->guarded([&] {
+    SQLite::Statement s(impl_->db, "SELECT r.status, count(*) FROM campaign_runs cr"
+                                   " JOIN runs r ON r.id = cr.run_id"
+                                   " WHERE cr.campaign_id = ? GROUP BY r.status");
+    s.bind(1, campaign_id);
+    StatusCounts counts;
+    while (s.executeStep()) {
+      const std::int64_t count = s.getColumn(1).getInt64();
+      switch (parse_status(s.getColumn(0).getString(), impl_->path)) {
+        case RunStatus::kQueued: counts.queued = count; break;
+        case RunStatus::kRunning: counts.running = count; break;
+        case RunStatus::kDone: counts.done = count; break;
+        case RunStatus::kFailed: counts.failed = count; break;
+        case RunStatus::kLost: counts.lost = count; break;
+      }
+    }
+    return counts;
+  });
+}
+
+std::optional<ResultRecord> Store::result(std::int64_t run_id) const {
+  return impl_->guarded([&] { return internal::select_result(impl_->db, run_id); });
+}
+
+std::vector<StatePoint> Store::state_points(std::int64_t campaign_id) const {
+  return impl_->guarded([&] { return internal::select_state_points(impl_->db, campaign_id); });
+}
+
+void Store::replace_critical_values(std::int64_t campaign_id,
+                                    const std::vector<CriticalValueRecord>& values) {
+  impl_->guarded([&] {
+    SQLite::Transaction transaction(impl_->db, SQLite::TransactionBehavior::IMMEDIATE);
+    SQLite::Statement clear(impl_->db, "DELETE FROM critical_values WHERE campaign_id = ?");
+    clear.bind(1, campaign_id);
+    clear.exec();
+    SQLite::Statement insert(impl_->db,
+                             "INSERT INTO critical_values (campaign_id, mu_s, pressure, n, name,"
+                             " value, error, bound, note) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    for (const CriticalValueRecord& v : values) {
+      insert.bind(1, campaign_id);
+      insert.bind(2, v.mu_s);
+      insert.bind(3, v.pressure);
+      insert.bind(4, v.n);
+      insert.bind(5, v.name);
+      bind_optional(insert, 6, v.value);
+      insert.bind(7, v.error);
+      insert.bind(8, v.bound);
+      insert.bind(9, v.note);
+      insert.exec();
+      insert.reset();
+    }
+    transaction.commit();
+  });
+}
+
+std::vector<CriticalValueRecord> Store::critical_values(std::int64_t campaign_id) const {
+  return impl_->guarded([&] {
+    SQLite::Statement s(impl_->db, "SELECT mu_s, pressure, n, name, value, error, bound, note"
+                                   " FROM critical_values WHERE campaign_id = ? ORDER BY id");
+    s.bind(1, campaign_id);
+    std::vector<CriticalValueRecord> values;
+    while (s.executeStep()) {
+      values.push_back({s.getColumn(0).getDouble(), s.getColumn(1).getDouble(),
+                        s.getColumn(2).getInt64(), s.getColumn(3).getString(),
+                        optional_double(s, 4), s.getColumn(5).getDouble(),
+                        s.getColumn(6).getString(), s.getColumn(7).getString()});
+    }
+    return values;
+  });
+}
+
+Store::Table Store::query(const std::string& sql,
+                          const std::vector<std::string>& parameters) const {
+  if (impl_->mode != Mode::kReadOnly) {
+    throw store_error(impl_->path, "query needs a read-only store");
+  }
+  return internal::run_text_query(impl_->db.getHandle(), impl_->path, sql, parameters);
+}
+
+bool Store::integrity_ok() const {
+  return impl_->guarded([&] {
+    SQLite::Statement s(impl_->db, "PRAGMA integrity_check");
+    return s.executeStep() && s.getColumn(0).getString() == "ok";
+  });
+}
+
+}  // namespace flowarrest::db

@@ -1,0 +1,155 @@
+#pragma once
+// The campaign results store: one SQLite database (WAL, foreign keys, busy timeout) with a
+// versioned schema. Only the campaign manager process writes it; workers never do.
+// Knows nothing of the engine: runs are identified by a hash and described by their JSON spec
+// and a few indexed coordinates.
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace flowarrest::db {
+
+// A database that cannot be used: not a flowarrest database, a newer schema, unreadable or
+// unwritable. The message names the file.
+class StoreError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// The coordinates of a run in the phase diagram, stored in indexed columns.
+struct RunCoordinates {
+  double mu_s = 0;
+  double stress_ratio = 0;
+  double pressure = 0;
+  std::int64_t n = 0;
+  std::int64_t seed = 0;
+};
+
+enum class RunStatus { kQueued, kRunning, kDone, kFailed, kLost };
+std::string to_string(RunStatus s);
+
+struct RunRecord {
+  std::int64_t id = 0;
+  std::int64_t campaign_id = 0;
+  std::string hash;
+  std::string spec_json;
+  RunCoordinates at;
+  RunStatus status = RunStatus::kQueued;
+  int attempts = 0;
+  std::string error;
+  std::string worker_host;
+  std::int64_t worker_pid = 0;
+};
+
+// One steady-state observable: mean and standard error.
+struct Measured {
+  double mean = 0;
+  double error = 0;
+};
+
+// The names of the measured observables, which are also the column names (name, name_err).
+extern const std::vector<std::string> kMeasuredNames;  // phi mu p tau Z ac gdot I sxx ... Ayz
+
+struct ResultRecord {
+  std::string outcome;                   // arrest | flow | undecided | failed
+  std::optional<double> t_arrest_tc;
+  std::vector<Measured> measured;        // in kMeasuredNames order
+  double strain = 0;
+  std::int64_t steps = 0;
+  double wall_seconds = 0;
+  std::string summary_json;              // the run's whole summary.json
+};
+
+struct TimeseriesPoint {
+  double time_tc, phi, mu, p, gdot, inertial_number, z;
+};
+
+// A state point (mu_s, stress_ratio, pressure, n) of a campaign, aggregated over its seeds.
+struct StatePoint {
+  RunCoordinates at;  // seed unused
+  int runs = 0, done = 0, arrested = 0, flowing = 0, undecided = 0, failed = 0;
+  std::string outcome;  // arrest | flow | mixed | pending (not every run done)
+  // Over the done runs: mean of the run means, and the standard error of that mean
+  // (combining the runs' own errors and their scatter).
+  std::vector<Measured> measured;  // in kMeasuredNames order
+  std::optional<double> mean_t_arrest_tc;
+};
+
+struct CriticalValueRecord {
+  double mu_s = 0, pressure = 0;
+  std::int64_t n = 0;
+  std::string name;              // mu_c, phi_c, Z_c, ac_c, phi_J, Z_J, mu_c_fit, ...
+  std::optional<double> value;   // empty when unbracketed
+  double error = 0;
+  std::string bound;             // "" bracketed, or e.g. "> 0.45" / "< 0.1" when unbracketed
+  std::string note;
+};
+
+struct StatusCounts {
+  std::int64_t queued = 0, running = 0, done = 0, failed = 0, lost = 0;
+};
+
+class Store {
+ public:
+  enum class Mode { kReadWrite, kReadOnly };
+  // Creates the file and the schema when missing (read-write only), migrates older schemas,
+  // refuses a newer schema or a file that is not a flowarrest database.
+  static Store open(const std::string& path, Mode mode = Mode::kReadWrite);
+  ~Store();
+  Store(Store&&) noexcept;
+  Store& operator=(Store&&) noexcept;
+
+  static int schema_version();  // of this build
+
+  // Campaigns, by unique name. create_or_get keeps an existing campaign's id and replaces its
+  // config JSON.
+  std::int64_t create_or_get_campaign(const std::string& name, const std::string& config_json);
+  std::optional<std::int64_t> find_campaign(const std::string& name) const;
+  std::vector<std::string> campaign_names() const;
+  std::string campaign_config(std::int64_t campaign_id) const;
+
+  // Adds a run unless its hash is already present (in any campaign); returns the run's id and
+  // whether it was new. A run of another campaign with the same hash is shared, not copied:
+  // the link table campaign_runs records membership.
+  std::pair<std::int64_t, bool> add_run(std::int64_t campaign_id, const std::string& hash,
+                                        const std::string& spec_json, const RunCoordinates& at);
+  std::optional<RunRecord> run_by_hash(const std::string& hash) const;
+  std::vector<RunRecord> runs(std::int64_t campaign_id, std::optional<RunStatus> status = {}) const;
+
+  // State transitions, each one short transaction.
+  void mark_running(std::int64_t run_id, const std::string& host, std::int64_t pid);  // attempts += 1
+  void mark_done(std::int64_t run_id, const ResultRecord& result,
+                 const std::vector<TimeseriesPoint>& series);
+  void mark_failed(std::int64_t run_id, const std::string& error);
+  void requeue(std::int64_t run_id, const std::string& reason);  // back to queued, keeps attempts
+  // Runs left "running" by a manager that died: back to queued (status lost is not kept;
+  // the reason goes to error). Returns how many.
+  int requeue_interrupted(std::int64_t campaign_id);
+
+  StatusCounts counts(std::int64_t campaign_id) const;
+  std::optional<ResultRecord> result(std::int64_t run_id) const;
+  std::vector<StatePoint> state_points(std::int64_t campaign_id) const;
+
+  void replace_critical_values(std::int64_t campaign_id, const std::vector<CriticalValueRecord>& values);
+  std::vector<CriticalValueRecord> critical_values(std::int64_t campaign_id) const;
+
+  // A read-only query with bound parameters (the store must be open read-only, so any write
+  // fails in SQLite itself). Returns column names and rows of text (NULL as "").
+  struct Table {
+    std::vector<std::string> columns;
+    std::vector<std::vector<std::string>> rows;
+  };
+  Table query(const std::string& sql, const std::vector<std::string>& parameters = {}) const;
+
+  bool integrity_ok() const;  // PRAGMA integrity_check
+
+ private:
+  struct Impl;
+  explicit Store(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace flowarrest::db

@@ -1,0 +1,606 @@
+// The SQLite results store: schema creation and refusal of foreign or newer files, run
+// deduplication, status transitions, results and state points, critical values, and the
+// read-only query path.
+#include "db/store.h"
+
+#include <SQLiteCpp/Database.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+
+#include "tests/cli_support.h"
+#include "tests/test_support.h"
+
+namespace flowarrest::db {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::read_text;
+
+std::string scratch_file(const std::string& test, const std::string& name = "results.sqlite") {
+  return (flowarrest::testing::scratch_dir("store_" + test) / name).string();
+}
+
+// The error is one line, starts with the database file, and says `expected`.
+void expect_store_error(const std::function<void()>& action, const std::string& path,
+                        const std::string& expected) {
+  try {
+    action();
+    ADD_FAILURE() << "no StoreError; expected one saying: " << expected;
+  } catch (const StoreError& e) {
+    const std::string message = e.what();
+    EXPECT_EQ(message.rfind(path + ": ", 0), 0u) << message;
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    EXPECT_NE(message.find(expected), std::string::npos) << message;
+  }
+}
+
+RunCoordinates at(double mu_s, double stress_ratio, std::int64_t seed = 1) {
+  return {mu_s, stress_ratio, 1e-4, 1000, seed};
+}
+
+// A result whose measured means and errors are all different, for round trips.
+ResultRecord distinct_result(const std::string& outcome, double offset = 0) {
+  ResultRecord r;
+  r.outcome = outcome;
+  if (outcome == "arrest") r.t_arrest_tc = 1234.5 + offset;
+  for (std::size_t i = 0; i < kMeasuredNames.size(); ++i) {
+    r.measured.push_back({offset + 0.1 * static_cast<double>(i) + 1.0 / 3.0,
+                          1e-3 * static_cast<double>(i + 1)});
+  }
+  r.strain = 0.75;
+  r.steps = 123456;
+  r.wall_seconds = 12.25;
+  r.summary_json = R"({"outcome": ")" + outcome + R"("})";
+  return r;
+}
+
+// Every measured mean is `mean` with error `error`.
+ResultRecord uniform_result(const std::string& outcome, double mean, double error,
+                            std::optional<double> t_arrest = {}) {
+  ResultRecord r = distinct_result(outcome);
+  r.t_arrest_tc = t_arrest;
+  for (Measured& m : r.measured) m = {mean, error};
+  return r;
+}
+
+void finish(Store& store, std::int64_t run_id, const ResultRecord& result) {
+  store.mark_running(run_id, "host", 42);
+  store.mark_done(run_id, result, {});
+}
+
+std::string query_one(const std::string& path, const std::string& sql,
+                      const std::vector<std::string>& parameters = {}) {
+  const Store reader = Store::open(path, Store::Mode::kReadOnly);
+  const Store::Table table = reader.query(sql, parameters);
+  if (table.rows.size() != 1 || table.rows[0].size() != 1) {
+    ADD_FAILURE() << "expected one value from: " << sql;
+    return "";
+  }
+  return table.rows[0][0];
+}
+
+void write_file(const std::string& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary) << bytes;
+}
+
+TEST(Store, CreatesTheSchemaAndReopensWithoutChangingIt) {
+  const std::string path = scratch_file("create");
+  {
+    Store store = Store::open(path);
+    store.create_or_get_campaign("sweep", R"({"a": 1})");
+    EXPECT_TRUE(store.integrity_ok());
+  }
+  {
+    Store store = Store::open(path);
+    EXPECT_EQ(store.campaign_names(), std::vector<std::string>{"sweep"});
+  }
+  EXPECT_EQ(Store::schema_version(), 1);
+  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1");
+  EXPECT_EQ(query_one(path, "PRAGMA journal_mode"), "wal");
+  EXPECT_EQ(query_one(path, "SELECT count(*) FROM sqlite_master WHERE type = 'view'"), "2");
+}
+
+TEST(Store, ResultsTableHasAColumnPairPerMeasuredName) {
+  const std::string path = scratch_file("columns");
+  Store::open(path);
+  const Store reader = Store::open(path, Store::Mode::kReadOnly);
+  const auto columns = reader.query("SELECT name FROM pragma_table_info('results')");
+  std::vector<std::string> names;
+  for (const auto& row : columns.rows) names.push_back(row[0]);
+  for (const std::string& name : kMeasuredNames) {
+    EXPECT_NE(std::find(names.begin(), names.end(), name), names.end()) << name;
+    EXPECT_NE(std::find(names.begin(), names.end(), name + "_err"), names.end()) << name;
+  }
+}
+
+TEST(Store, RefusesANewerSchemaVersion) {
+  const std::string path = scratch_file("newer");
+  Store::open(path);
+  {
+    SQLite::Database raw(path, SQLite::OPEN_READWRITE);
+    raw.exec("INSERT INTO schema_migrations (version, description) VALUES (7, 'from the future')");
+  }
+  const std::string expected = "schema version 7 is newer than this build's 1";
+  expect_store_error([&] { Store::open(path); }, path, expected);
+  expect_store_error([&] { Store::open(path, Store::Mode::kReadOnly); }, path, expected);
+}
+
+TEST(Store, RefusesAnSqliteFileThatIsNotFlowarrestAndLeavesItAlone) {
+  const std::string path = scratch_file("foreign");
+  {
+    SQLite::Database raw(path, SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
+    raw.exec("CREATE TABLE notes (text TEXT); INSERT INTO notes VALUES ('mine')");
+  }
+  const std::string before = read_text(path);
+  expect_store_error([&] { Store::open(path); }, path, "not a flowarrest database");
+  expect_store_error([&] { Store::open(path, Store::Mode::kReadOnly); }, path,
+                     "not a flowarrest database");
+  EXPECT_TRUE(read_text(path) == before) << "the foreign database was modified";
+}
+
+TEST(Store, RefusesAGarbageFileAndLeavesItAlone) {
+  const std::string dir = flowarrest::testing::scratch_dir("store_garbage").string();
+  std::string long_garbage;
+  for (int i = 0; i < 100; ++i) long_garbage += "phi,mu,p\n0.58,0.3,1e-4\n";
+  for (const std::string& bytes : {std::string("not a database\n"), long_garbage}) {
+    const std::string path = dir + "/garbage.sqlite";
+    write_file(path, bytes);
+    expect_store_error([&] { Store::open(path); }, path, "not a flowarrest database");
+    expect_store_error([&] { Store::open(path, Store::Mode::kReadOnly); }, path,
+                       "not a flowarrest database");
+    EXPECT_TRUE(read_text(path) == bytes) << "the garbage file was modified";
+  }
+}
+
+TEST(Store, ReadOnlyOpenCreatesNothing) {
+  const std::string missing = scratch_file("read_only_missing");
+  expect_store_error([&] { Store::open(missing, Store::Mode::kReadOnly); }, missing,
+                     "no such database");
+  EXPECT_FALSE(fs::exists(missing));
+
+  const std::string empty = scratch_file("read_only_empty");
+  write_file(empty, "");
+  expect_store_error([&] { Store::open(empty, Store::Mode::kReadOnly); }, empty,
+                     "not a flowarrest database");
+  EXPECT_EQ(fs::file_size(empty), 0u);
+}
+
+TEST(Store, AnEmptyFileBecomesADatabase) {
+  const std::string path = scratch_file("empty");
+  write_file(path, "");
+  Store store = Store::open(path);
+  EXPECT_TRUE(store.campaign_names().empty());
+  EXPECT_TRUE(store.integrity_ok());
+}
+
+TEST(Store, CampaignsAreFoundByNameAndKeepTheirIdWhenTheConfigChanges) {
+  Store store = Store::open(scratch_file("campaigns"));
+  const auto id = store.create_or_get_campaign("sweep", R"({"v": 1})");
+  EXPECT_EQ(store.create_or_get_campaign("sweep", R"({"v": 2})"), id);
+  EXPECT_EQ(store.campaign_config(id), R"({"v": 2})");
+  EXPECT_EQ(store.find_campaign("sweep"), id);
+  EXPECT_EQ(store.find_campaign("other"), std::nullopt);
+  expect_store_error([&] { store.campaign_config(id + 100); }, scratch_file("campaigns"),
+                     "no campaign with id");
+}
+
+TEST(Store, AddRunDeduplicatesByHashAcrossCampaigns) {
+  Store store = Store::open(scratch_file("dedup"));
+  const auto first = store.create_or_get_campaign("first", "{}");
+  const auto second = store.create_or_get_campaign("second", "{}");
+  const auto [id, is_new] = store.add_run(first, "hash-a", R"({"seed": 1})", at(0.3, 0.5));
+  EXPECT_TRUE(is_new);
+  const auto again = store.add_run(first, "hash-a", R"({"seed": 1})", at(0.3, 0.5));
+  EXPECT_EQ(again, std::pair(id, false));
+  const auto shared = store.add_run(second, "hash-a", R"({"seed": 1})", at(0.3, 0.5));
+  EXPECT_EQ(shared, std::pair(id, false));
+  store.add_run(second, "hash-b", R"({"seed": 2})", at(0.3, 0.5, 2));
+
+  ASSERT_EQ(store.runs(first).size(), 1u);
+  ASSERT_EQ(store.runs(second).size(), 2u);
+  EXPECT_EQ(store.runs(second)[0].id, id);
+  EXPECT_EQ(store.runs(second)[0].campaign_id, second);
+
+  const auto record = store.run_by_hash("hash-a");
+  ASSERT_TRUE(record);
+  EXPECT_EQ(record->id, id);
+  EXPECT_EQ(record->spec_json, R"({"seed": 1})");
+  EXPECT_EQ(record->at.mu_s, 0.3);
+  EXPECT_EQ(record->at.stress_ratio, 0.5);
+  EXPECT_EQ(record->at.pressure, 1e-4);
+  EXPECT_EQ(record->at.n, 1000);
+  EXPECT_EQ(record->status, RunStatus::kQueued);
+  EXPECT_EQ(store.run_by_hash("hash-z"), std::nullopt);
+
+  // Marking the shared run done marks it done in both campaigns.
+  finish(store, id, distinct_result("flow"));
+  EXPECT_EQ(store.counts(first).done, 1);
+  EXPECT_EQ(store.counts(second).done, 1);
+  EXPECT_EQ(store.counts(second).queued, 1);
+}
+
+TEST(Store, AddRunToAMissingCampaignFails) {
+  const std::string path = scratch_file("missing_campaign");
+  Store store = Store::open(path);
+  expect_store_error([&] { store.add_run(99, "hash", "{}", at(0, 0)); }, path,
+                     "FOREIGN KEY constraint failed");
+  EXPECT_EQ(store.run_by_hash("hash"), std::nullopt);
+}
+
+TEST(Store, StatusTransitionsAndCounts) {
+  const std::string path = scratch_file("transitions");
+  Store store = Store::open(path);
+  const auto campaign = store.create_or_get_campaign("sweep", "{}");
+  const auto a = store.add_run(campaign, "a", "{}", at(0.3, 0.5, 1)).first;
+  const auto b = store.add_run(campaign, "b", "{}", at(0.3, 0.5, 2)).first;
+  store.add_run(campaign, "c", "{}", at(0.3, 0.5, 3));
+
+  store.mark_running(a, "node7", 4242);
+  RunRecord run = *store.run_by_hash("a");
+  EXPECT_EQ(run.status, RunStatus::kRunning);
+  EXPECT_EQ(run.attempts, 1);
+  EXPECT_EQ(run.worker_host, "node7");
+  EXPECT_EQ(run.worker_pid, 4242);
+
+  store.mark_failed(a, "worker killed by signal 9");
+  run = *store.run_by_hash("a");
+  EXPECT_EQ(run.status, RunStatus::kFailed);
+  EXPECT_EQ(run.error, "worker killed by signal 9");
+
+  store.requeue(a, "retry 2 of 3");
+  run = *store.run_by_hash("a");
+  EXPECT_EQ(run.status, RunStatus::kQueued);
+  EXPECT_EQ(run.attempts, 1);
+  EXPECT_EQ(run.error, "retry 2 of 3");
+
+  store.mark_running(a, "node8", 99);
+  EXPECT_EQ(store.run_by_hash("a")->attempts, 2);
+  store.mark_done(a, distinct_result("arrest"), {});
+  EXPECT_EQ(store.run_by_hash("a")->status, RunStatus::kDone);
+  EXPECT_EQ(store.run_by_hash("a")->error, "");
+  store.mark_running(b, "node8", 100);
+
+  const StatusCounts counts = store.counts(campaign);
+  EXPECT_EQ(counts.queued, 1);
+  EXPECT_EQ(counts.running, 1);
+  EXPECT_EQ(counts.done, 1);
+  EXPECT_EQ(counts.failed, 0);
+  EXPECT_EQ(counts.lost, 0);
+  EXPECT_EQ(store.runs(campaign, RunStatus::kRunning).size(), 1u);
+  EXPECT_EQ(store.runs(campaign, RunStatus::kRunning)[0].id, b);
+  EXPECT_EQ(store.runs(campaign, RunStatus::kFailed).size(), 0u);
+
+  // A done run is never run again, and a missing one is named.
+  expect_store_error([&] { store.mark_running(a, "node9", 1); }, path, "it is done");
+  expect_store_error([&] { store.mark_failed(a, "late"); }, path, "it is done");
+  expect_store_error([&] { store.requeue(a, "again"); }, path, "it is done");
+  expect_store_error([&] { store.mark_running(12345, "node9", 1); }, path, "no run with id 12345");
+  expect_store_error([&] { store.mark_done(12345, distinct_result("flow"), {}); }, path,
+                     "no run with id 12345");
+  EXPECT_EQ(store.run_by_hash("a")->attempts, 2);
+  EXPECT_TRUE(store.integrity_ok());
+}
+
+TEST(Store, RequeueInterruptedMovesOnlyThatCampaignsRunningRuns) {
+  Store store = Store::open(scratch_file("requeue"));
+  const auto mine = store.create_or_get_campaign("mine", "{}");
+  const auto other = store.create_or_get_campaign("other", "{}");
+  const auto running = store.add_run(mine, "r1", "{}", at(0, 0.1, 1)).first;
+  const auto also_running = store.add_run(mine, "r2", "{}", at(0, 0.1, 2)).first;
+  const auto done = store.add_run(mine, "r3", "{}", at(0, 0.1, 3)).first;
+  const auto elsewhere = store.add_run(other, "r4", "{}", at(0, 0.1, 4)).first;
+  for (auto id : {running, also_running, elsewhere}) store.mark_running(id, "host", 1);
+  finish(store, done, distinct_result("flow"));
+
+  EXPECT_EQ(store.requeue_interrupted(mine), 2);
+  const RunRecord requeued = *store.run_by_hash("r1");
+  EXPECT_EQ(requeued.status, RunStatus::kQueued);
+  EXPECT_EQ(requeued.attempts, 1);
+  EXPECT_EQ(requeued.error, "interrupted: requeued after the manager stopped");
+  EXPECT_EQ(store.run_by_hash("r3")->status, RunStatus::kDone);
+  EXPECT_EQ(store.run_by_hash("r4")->status, RunStatus::kRunning);
+  EXPECT_EQ(store.requeue_interrupted(mine), 0);
+}
+
+TEST(Store, ResultRoundTripsEveryMeasuredValue) {
+  const std::string path = scratch_file("result");
+  Store store = Store::open(path);
+  const auto campaign = store.create_or_get_campaign("sweep", "{}");
+  const auto id = store.add_run(campaign, "a", "{}", at(0.3, 0.5)).first;
+  EXPECT_EQ(store.result(id), std::nullopt);
+
+  ResultRecord written = distinct_result("arrest");
+  written.measured[7].error = std::numeric_limits<double>::quiet_NaN();  // stored as NULL
+  const std::vector<TimeseriesPoint> series = {{0.5, 0.55, 0.4, 1e-4, 1e-3, 1e-2, 4.5},
+                                               {1.0, 0.56, 0.35, 1.1e-4, 1e-4, 1e-3, 4.9}};
+  store.mark_running(id, "host", 1);
+  store.mark_done(id, written, series);
+
+  const auto read = store.result(id);
+  ASSERT_TRUE(read);
+  EXPECT_EQ(read->outcome, "arrest");
+  EXPECT_EQ(read->t_arrest_tc, written.t_arrest_tc);
+  ASSERT_EQ(read->measured.size(), kMeasuredNames.size());
+  for (std::size_t i = 0; i < kMeasuredNames.size(); ++i) {
+    EXPECT_EQ(read->measured[i].mean, written.measured[i].mean) << kMeasuredNames[i];
+    if (i == 7) {
+      EXPECT_TRUE(std::isnan(read->measured[i].error));
+    } else {
+      EXPECT_EQ(read->measured[i].error, written.measured[i].error) << kMeasuredNames[i];
+    }
+  }
+  EXPECT_EQ(read->strain, written.strain);
+  EXPECT_EQ(read->steps, written.steps);
+  EXPECT_EQ(read->wall_seconds, written.wall_seconds);
+  EXPECT_EQ(read->summary_json, written.summary_json);
+
+  EXPECT_EQ(query_one(path, "SELECT count(*) FROM timeseries WHERE run_id = ?",
+                      {std::to_string(id)}),
+            "2");
+  EXPECT_EQ(query_one(path, "SELECT I FROM timeseries WHERE run_id = ? AND time_tc = 1",
+                      {std::to_string(id)}),
+            "0.001");
+  EXPECT_EQ(query_one(path, "SELECT Z FROM timeseries WHERE time_tc = 0.5"), "4.5");
+}
+
+TEST(Store, ResultWithTheWrongNumberOfMeasuredValuesIsRefused) {
+  const std::string path = scratch_file("short_result");
+  Store store = Store::open(path);
+  const auto campaign = store.create_or_get_campaign("sweep", "{}");
+  const auto id = store.add_run(campaign, "a", "{}", at(0.3, 0.5)).first;
+  ResultRecord result = distinct_result("flow");
+  result.measured.pop_back();
+  expect_store_error([&] { store.mark_done(id, result, {}); }, path, "expected 20");
+  EXPECT_EQ(store.run_by_hash("a")->status, RunStatus::kQueued);
+}
+
+TEST(Store, AnUnknownOutcomeIsRefusedAndTheRunStaysUnfinished) {
+  const std::string path = scratch_file("bad_outcome");
+  Store store = Store::open(path);
+  const auto campaign = store.create_or_get_campaign("sweep", "{}");
+  const auto id = store.add_run(campaign, "a", "{}", at(0.3, 0.5)).first;
+  store.mark_running(id, "host", 1);
+  expect_store_error([&] { store.mark_done(id, distinct_result("exploded"), {}); }, path,
+                     "CHECK constraint failed");
+  EXPECT_EQ(store.run_by_hash("a")->status, RunStatus::kRunning);
+  EXPECT_EQ(store.result(id), std::nullopt);
+}
+
+const StatePoint& point_at(const std::vector<StatePoint>& points, double stress_ratio) {
+  for (const StatePoint& p : points) {
+    if (p.at.stress_ratio == stress_ratio) return p;
+  }
+  throw std::runtime_error("no state point at stress ratio " + std::to_string(stress_ratio));
+}
+
+TEST(Store, StatePointsAggregateTheirSeeds) {
+  const std::string path = scratch_file("state_points");
+  Store store = Store::open(path);
+  const auto campaign = store.create_or_get_campaign("sweep", "{}");
+  int seed = 0;
+  auto run = [&](double stress_ratio) {
+    ++seed;
+    return store.add_run(campaign, "run" + std::to_string(seed), "{}", at(0.3, stress_ratio, seed))
+        .first;
+  };
+  // 0.1: two arrested seeds with means 1 and 3 (errors 0.3 and 0.4).
+  finish(store, run(0.1), uniform_result("arrest", 1.0, 0.3, 100.0));
+  finish(store, run(0.1), uniform_result("arrest", 3.0, 0.4, 300.0));
+  // 0.2: arrest and flow.  0.3: arrest and undecided.  0.4: one flowing run, one queued.
+  finish(store, run(0.2), uniform_result("arrest", 1.0, 0.1, 50.0));
+  finish(store, run(0.2), uniform_result("flow", 2.0, 0.1));
+  finish(store, run(0.3), uniform_result("arrest", 1.0, 0.1, 70.0));
+  finish(store, run(0.3), uniform_result("undecided", 1.0, 0.1));
+  finish(store, run(0.4), uniform_result("flow", 5.0, 0.25));
+  run(0.4);
+  // 0.5: two flowing seeds.
+  finish(store, run(0.5), uniform_result("flow", 2.0, 0.0));
+  finish(store, run(0.5), uniform_result("flow", 2.0, 0.0));
+
+  const std::vector<StatePoint> points = store.state_points(campaign);
+  ASSERT_EQ(points.size(), 5u);
+
+  const StatePoint& arrest = point_at(points, 0.1);
+  EXPECT_EQ(arrest.outcome, "arrest");
+  EXPECT_EQ(arrest.runs, 2);
+  EXPECT_EQ(arrest.done, 2);
+  EXPECT_EQ(arrest.arrested, 2);
+  EXPECT_EQ(arrest.at.mu_s, 0.3);
+  EXPECT_EQ(arrest.at.pressure, 1e-4);
+  EXPECT_EQ(arrest.at.n, 1000);
+  ASSERT_EQ(arrest.measured.size(), kMeasuredNames.size());
+  // scatter^2 = 2 over k = 2 runs, mean(err^2) = 0.125: sqrt(2/2 + 0.125/2).
+  EXPECT_DOUBLE_EQ(arrest.measured[0].mean, 2.0);
+  EXPECT_DOUBLE_EQ(arrest.measured[0].error, std::sqrt(1.0625));
+  EXPECT_DOUBLE_EQ(arrest.measured.back().error, std::sqrt(1.0625));
+  EXPECT_DOUBLE_EQ(*arrest.mean_t_arrest_tc, 200.0);
+
+  const StatePoint& mixed = point_at(points, 0.2);
+  EXPECT_EQ(mixed.outcome, "mixed");
+  EXPECT_EQ(mixed.arrested, 1);
+  EXPECT_EQ(mixed.flowing, 1);
+  EXPECT_DOUBLE_EQ(*mixed.mean_t_arrest_tc, 50.0);
+
+  const StatePoint& undecided = point_at(points, 0.3);
+  EXPECT_EQ(undecided.outcome, "mixed");
+  EXPECT_EQ(undecided.undecided, 1);
+
+  const StatePoint& pending = point_at(points, 0.4);
+  EXPECT_EQ(pending.outcome, "pending");
+  EXPECT_EQ(pending.runs, 2);
+  EXPECT_EQ(pending.done, 1);
+  // One done run: its own mean and error, no scatter term.
+  EXPECT_DOUBLE_EQ(pending.measured[3].mean, 5.0);
+  EXPECT_DOUBLE_EQ(pending.measured[3].error, 0.25);
+  EXPECT_EQ(pending.mean_t_arrest_tc, std::nullopt);
+
+  const StatePoint& flow = point_at(points, 0.5);
+  EXPECT_EQ(flow.outcome, "flow");
+  EXPECT_EQ(flow.flowing, 2);
+  EXPECT_DOUBLE_EQ(flow.measured[0].error, 0.0);
+
+  // The state_points view agrees.
+  const Store reader = Store::open(path, Store::Mode::kReadOnly);
+  const auto view = reader.query(
+      "SELECT stress_ratio, outcome, runs, done, arrested, flowing, undecided, phi,"
+      " mean_t_arrest_tc FROM state_points WHERE campaign = ? ORDER BY stress_ratio",
+      {"sweep"});
+  const std::vector<std::vector<std::string>> expected = {
+      {"0.1", "arrest", "2", "2", "2", "0", "0", "2", "200"},
+      {"0.2", "mixed", "2", "2", "1", "1", "0", "1.5", "50"},
+      {"0.3", "mixed", "2", "2", "1", "0", "1", "1", "70"},
+      {"0.4", "pending", "2", "1", "0", "1", "0", "5", ""},
+      {"0.5", "flow", "2", "2", "0", "2", "0", "2", ""}};
+  EXPECT_EQ(view.rows, expected);
+}
+
+TEST(Store, CriticalValuesAreReplacedAsAWhole) {
+  const std::string path = scratch_file("critical");
+  Store store = Store::open(path);
+  const auto campaign = store.create_or_get_campaign("sweep", "{}");
+  CriticalValueRecord mu_c{0.3, 1e-4, 1000, "mu_c", 0.41, 0.02, "", "bracket 0.4..0.42"};
+  CriticalValueRecord phi_c{0.3, 1e-4, 1000, "phi_c", std::nullopt, 0, "> 0.45", "no flow side"};
+  store.replace_critical_values(campaign, {mu_c, phi_c});
+
+  const auto read = store.critical_values(campaign);
+  ASSERT_EQ(read.size(), 2u);
+  EXPECT_EQ(read[0].name, "mu_c");
+  EXPECT_EQ(read[0].value, 0.41);
+  EXPECT_EQ(read[0].error, 0.02);
+  EXPECT_EQ(read[0].note, "bracket 0.4..0.42");
+  EXPECT_EQ(read[1].name, "phi_c");
+  EXPECT_EQ(read[1].value, std::nullopt);
+  EXPECT_EQ(read[1].bound, "> 0.45");
+  EXPECT_EQ(read[1].mu_s, 0.3);
+  EXPECT_EQ(read[1].pressure, 1e-4);
+  EXPECT_EQ(read[1].n, 1000);
+
+  EXPECT_EQ(query_one(path, "SELECT shown FROM critical WHERE campaign = ? AND name = 'phi_c'",
+                      {"sweep"}),
+            "unbracketed > 0.45");
+  EXPECT_EQ(query_one(path, "SELECT shown FROM critical WHERE name = 'mu_c'"), "0.41 +- 0.02");
+
+  mu_c.value = 0.415;
+  store.replace_critical_values(campaign, {mu_c});
+  const auto replaced = store.critical_values(campaign);
+  ASSERT_EQ(replaced.size(), 1u);
+  EXPECT_EQ(replaced[0].value, 0.415);
+}
+
+class StoreQuery : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    path_ = scratch_file("query");
+    Store store = Store::open(path_);
+    const auto campaign = store.create_or_get_campaign("sweep", "{}");
+    store.add_run(campaign, "a", "{}", at(0.3, 0.1, 1));
+    store.add_run(campaign, "b", "{}", at(0.3, 0.2, 2));
+    const auto done = store.add_run(campaign, "c", "{}", at(0.3, 0.3, 3)).first;
+    finish(store, done, distinct_result("flow"));
+  }
+  std::string run_count() const { return query_one(path_, "SELECT count(*) FROM runs"); }
+  std::string path_;
+};
+
+TEST_F(StoreQuery, BindsParameters) {
+  const Store reader = Store::open(path_, Store::Mode::kReadOnly);
+  EXPECT_EQ(reader.query("SELECT count(*) FROM runs WHERE status = ?", {"queued"}).rows[0][0], "2");
+  EXPECT_EQ(reader.query("SELECT count(*) FROM runs WHERE status = ?", {"queued' OR '1'='1"})
+                .rows[0][0],
+            "0");
+  // Text parameters meet numeric columns through SQLite's affinity.
+  EXPECT_EQ(reader.query("SELECT hash FROM runs WHERE stress_ratio = ?", {"0.2"}).rows,
+            std::vector<std::vector<std::string>>{{"b"}});
+  const auto table = reader.query("SELECT hash, mu_s, n, error FROM runs WHERE hash = ?1", {"a"});
+  EXPECT_EQ(table.columns, (std::vector<std::string>{"hash", "mu_s", "n", "error"}));
+  EXPECT_EQ(table.rows, (std::vector<std::vector<std::string>>{{"a", "0.3", "1000", ""}}));
+  // Shortest text that reads back as the same double.
+  EXPECT_EQ(reader.query("SELECT 0.1 + 0.2").rows[0][0], "0.30000000000000004");
+  EXPECT_EQ(std::stod(reader.query("SELECT 1.0 / 3").rows[0][0]), 1.0 / 3);
+  expect_store_error([&] { reader.query("SELECT ?", {}); }, path_, "1 parameter(s) but 0");
+  expect_store_error([&] { reader.query("SELECT nonsense FROM runs"); }, path_, "no such column");
+}
+
+TEST_F(StoreQuery, RefusesWritesAndLeavesTheDatabaseUnchanged) {
+  const Store reader = Store::open(path_, Store::Mode::kReadOnly);
+  for (const char* sql : {"INSERT INTO campaigns (name, config_json) VALUES ('x', '{}')",
+                          "UPDATE runs SET status = 'lost'", "DELETE FROM runs",
+                          "DROP TABLE results", "CREATE INDEX more ON runs (seed)",
+                          "SELECT 1; DELETE FROM runs", "PRAGMA user_version = 5"}) {
+    EXPECT_THROW(reader.query(sql), StoreError) << sql;
+  }
+  EXPECT_EQ(run_count(), "3");
+  EXPECT_EQ(query_one(path_, "SELECT count(*) FROM runs WHERE status = 'lost'"), "0");
+  EXPECT_EQ(query_one(path_, "SELECT count(*) FROM results"), "1");
+  EXPECT_EQ(query_one(path_, "PRAGMA journal_mode"), "wal");
+  EXPECT_TRUE(reader.integrity_ok());
+}
+
+TEST_F(StoreQuery, NeedsAReadOnlyStore) {
+  const Store writer = Store::open(path_);
+  expect_store_error([&] { writer.query("SELECT 1"); }, path_, "query needs a read-only store");
+}
+
+TEST_F(StoreQuery, AReadOnlyStoreCannotWriteThroughItsOwnMethods) {
+  Store reader = Store::open(path_, Store::Mode::kReadOnly);
+  const auto id = reader.run_by_hash("a")->id;
+  expect_store_error([&] { reader.mark_failed(id, "x"); }, path_, "readonly");
+  expect_store_error([&] { reader.create_or_get_campaign("new", "{}"); }, path_, "readonly");
+  EXPECT_EQ(reader.run_by_hash("a")->status, RunStatus::kQueued);
+  EXPECT_EQ(reader.campaign_names(), std::vector<std::string>{"sweep"});
+}
+
+TEST_F(StoreQuery, AReaderSeesTheWritersCommits) {
+  Store writer = Store::open(path_);
+  const Store reader = Store::open(path_, Store::Mode::kReadOnly);
+  writer.add_run(*writer.find_campaign("sweep"), "d", "{}", at(0.3, 0.4, 4));
+  EXPECT_EQ(reader.query("SELECT count(*) FROM runs").rows[0][0], "4");
+}
+
+// Root ignores file permissions, so these cases cannot be staged when running as root.
+TEST(Store, OpeningAWriteProtectedDatabaseForWritingFails) {
+  if (::geteuid() == 0) GTEST_SKIP() << "running as root: chmod does not stop root writing";
+  const fs::path dir = flowarrest::testing::scratch_dir("store_write_protected");
+  const std::string path = (dir / "results.sqlite").string();
+  Store::open(path);
+
+  fs::permissions(path, fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
+  expect_store_error([&] { Store::open(path); }, path, "cannot open for writing: Permission denied");
+  EXPECT_FALSE(fs::exists(path + "-shm"));
+  EXPECT_FALSE(fs::exists(path + "-wal"));
+
+  // A reader of the write-protected file leaves -wal and -shm files as write-protected as the
+  // file was; a writer names them.
+  Store::open(path, Store::Mode::kReadOnly);
+  fs::permissions(path, fs::perms::owner_read | fs::perms::owner_write);
+  bool named_one = false;
+  for (const std::string suffix : {"-wal", "-shm"}) {
+    if (!fs::exists(path + suffix)) continue;
+    if (!named_one) {
+      expect_store_error([&] { Store::open(path); }, path,
+                         "results.sqlite" + suffix + ": Permission denied");
+      named_one = true;
+    }
+    fs::permissions(path + suffix, fs::perms::owner_read | fs::perms::owner_write);
+  }
+
+  const std::string fresh = (dir / "fresh.sqlite").string();
+  fs::permissions(dir, fs::perms::owner_read | fs::perms::owner_exec);
+  expect_store_error([&] { Store::open(path); }, path, "cannot open for writing in its directory");
+  expect_store_error([&] { Store::open(fresh); }, fresh, "cannot open for writing in its directory");
+  fs::permissions(dir, fs::perms::owner_all);
+  EXPECT_FALSE(fs::exists(fresh));
+  EXPECT_TRUE(Store::open(path).integrity_ok());
+}
+
+}  // namespace
+}  // namespace flowarrest::db
