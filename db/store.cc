@@ -211,7 +211,7 @@ void Store::mark_done(std::int64_t run_id, const ResultRecord& result,
   }
   impl_->guarded([&] {
     SQLite::Transaction transaction(impl_->db, SQLite::TransactionBehavior::IMMEDIATE);
-    SQLite::Statement s(impl_->db, std::string("UPDATE runs SET status = 'done', error = NULL,"
+    SQLite::Statement s(impl_->db, std::string("UPDATE runs SET status = 'done',"
                                                " finished_at = ") +
                                        kNow + " WHERE id = ?");
     s.bind(1, run_id);

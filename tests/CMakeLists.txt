@@ -1,5 +1,6 @@
 add_executable(flowarrest_tests
   box_test.cc
+  campaign_test.cc
   checkpoint_test.cc
   cli_test.cc
   collision_test.cc
@@ -20,7 +21,7 @@ add_executable(flowarrest_tests
   stress_control_test.cc
   stress_runs_test.cc
 )
-target_link_libraries(flowarrest_tests PRIVATE flowarrest_engine flowarrest_db SQLiteCpp GTest::gtest_main flowarrest_campaign_core)
+target_link_libraries(flowarrest_tests PRIVATE flowarrest_campaign flowarrest_engine flowarrest_db SQLiteCpp GTest::gtest_main)
 target_compile_definitions(flowarrest_tests PRIVATE
   FLOWARREST_BINARY="$<TARGET_FILE:flowarrest>"
   FLOWARREST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -94,6 +94,28 @@ TEST(NeighborList, SmallCellsWithFewBinsAndCellTooSmall) {
   Particles q = random_cloud(5, box, 5);
   NeighborList thick(0.5);
   EXPECT_THROW(thick.build(q, box), CellTooSmallError);
+  // The message states the limit itself: twice the range (largest diameter + skin).
+  Particles unit = random_cloud(5, box, 6);
+  for (double& r : unit.radius) r = 0.5;
+  NeighborList wide(0.3);
+  try {
+    wide.build(unit, TriclinicBox::cubic(2.5));
+    ADD_FAILURE() << "no CellTooSmallError";
+  } catch (const CellTooSmallError& e) {
+    EXPECT_NE(std::string(e.what()).find("is less than 2.6 = twice the interaction range 1.3"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+// A cell blown up far beyond the particles' extent gets a bounded number of bins and still
+// lists every pair.
+TEST(NeighborList, HugeCellHasBoundedBins) {
+  const TriclinicBox box(Vec3::Zero(), 1e5, 1e5, 1e5, 0, 0, 0);
+  Particles p = random_cloud(20, TriclinicBox::cubic(3), 8);
+  NeighborList list(0.2);
+  list.build(p, box);
+  EXPECT_EQ(listed_pairs(list, p, box), brute_force_pairs(p, box, 0.2));
 }
 
 std::map<std::pair<int, int>, Vec3> history_of(const NeighborList& list) {

@@ -266,7 +266,7 @@ TEST(Store, StatusTransitionsAndCounts) {
   EXPECT_EQ(store.run_by_hash("a")->attempts, 2);
   store.mark_done(a, distinct_result("arrest"), {});
   EXPECT_EQ(store.run_by_hash("a")->status, RunStatus::kDone);
-  EXPECT_EQ(store.run_by_hash("a")->error, "");
+  EXPECT_EQ(store.run_by_hash("a")->error, "retry 2 of 3") << "the reason of the earlier attempt is kept";
   store.mark_running(b, "node8", 100);
 
   const StatusCounts counts = store.counts(campaign);

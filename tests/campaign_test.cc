@@ -1,0 +1,182 @@
+// Campaigns end to end: run identity and deduplication, bad configs, and the process pool
+// surviving a killed worker and a killed manager.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "campaign/campaign_config.h"
+#include "campaign/campaign_manager.h"
+#include "campaign/run_identity.h"
+#include "db/store.h"
+#include "engine/run_config.h"
+#include "tests/cli_support.h"
+#include "tests/test_support.h"
+
+namespace flowarrest {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// Two state points at mu_s = 0.3, two seeds each: one arrests quickly, one flows.
+json tiny_campaign(const std::string& name, std::vector<double> ratios = {0.1, 0.8}) {
+  return {{"name", name},
+          {"base", {{"start", {{"kind", "random"}, {"phi", 0.1}}}, {"sample_every", 200}}},
+          {"sweep", {{"mu_s", {0.3}}, {"stress_ratio", ratios}, {"pressure", {1e-4}}, {"N", {120}}, {"seeds", 2}}},
+          {"duration_tc", 800},
+          {"refinement", {{"max_points", 0}}},
+          {"executor", {{"workers", 2}}}};
+}
+
+TEST(RunIdentity, CanonicalAndStable) {
+  const json a = json::parse(R"({"N": 100, "seed": 2, "protocol": {"kind": "stress", "stress_ratio": 0.2}})");
+  const json b = json::parse(R"({"protocol": {"stress_ratio": 0.2, "kind": "stress"}, "seed": 2, "N": 100,
+                                 "contact": {"mu_s": 0.3}, "checkpoint_every_seconds": 5})");
+  EXPECT_EQ(run_hash(a, "a"), run_hash(b, "b")) << "key order, explicit defaults and checkpoint cadence do not matter";
+  json c = a;
+  c["seed"] = 3;
+  EXPECT_NE(run_hash(a, "a"), run_hash(c, "c"));
+  json d = a;
+  d["protocol"]["stress_ratio"] = 0.2000001;
+  EXPECT_NE(run_hash(a, "a"), run_hash(d, "d"));
+  EXPECT_EQ(run_hash(a, "a").size(), 16u);
+}
+
+TEST(CampaignPlan, RelaunchAndExtensionReuseRuns) {
+  const fs::path dir = testing::scratch_dir("campaign_plan");
+  db::Store store = db::Store::open((dir / "r.sqlite").string());
+  const auto first = parse_campaign_config(tiny_campaign("c").dump(), "c.json");
+  const std::int64_t id = plan_campaign(store, first);
+  EXPECT_EQ(store.runs(id).size(), 4u);
+  plan_campaign(store, first);
+  EXPECT_EQ(store.runs(id).size(), 4u) << "relaunching adds nothing";
+  const auto extended = parse_campaign_config(tiny_campaign("c", {0.1, 0.4, 0.8}).dump(), "c.json");
+  plan_campaign(store, extended);
+  EXPECT_EQ(store.runs(id).size(), 6u) << "an extended sweep adds only the new state point";
+  // Another campaign with an overlapping sweep shares the runs it has in common.
+  const auto other = parse_campaign_config(tiny_campaign("other", {0.4}).dump(), "o.json");
+  const std::int64_t other_id = plan_campaign(store, other);
+  EXPECT_EQ(store.runs(other_id).size(), 2u);
+  const auto table = db::Store::open((dir / "r.sqlite").string(), db::Store::Mode::kReadOnly)
+                         .query("SELECT count(*) FROM runs");
+  EXPECT_EQ(table.rows.at(0).at(0), "6");
+  fs::remove_all(dir);
+}
+
+struct BadCampaign {
+  const char* name;
+  std::function<void(json&)> damage;
+  const char* field;
+};
+
+TEST(CampaignConfig, BadConfigsNameTheField) {
+  const BadCampaign cases[] = {
+      {"unknown field", [](json& c) { c["sweeps"] = 1; }, "sweeps"},
+      {"no name", [](json& c) { c.erase("name"); }, "name"},
+      {"negative mu_s", [](json& c) { c["sweep"]["mu_s"] = {-0.1}; }, "sweep.mu_s"},
+      {"empty ratios", [](json& c) { c["sweep"]["stress_ratio"] = json::array(); }, "sweep.stress_ratio"},
+      {"N in base", [](json& c) { c["base"]["N"] = 10; }, "base.N"},
+      {"mu_s in base", [](json& c) { c["base"]["contact"] = {{"mu_s", 0.1}}; }, "base.contact.mu_s"},
+      {"nve protocol", [](json& c) { c["base"]["protocol"] = {{"kind", "nve"}}; }, "base.protocol.kind"},
+      {"bad base field", [](json& c) { c["base"]["skin"] = -1; }, "base.skin"},
+      {"zero duration", [](json& c) { c["duration_tc"] = 0; }, "duration_tc"},
+      {"bad tolerance", [](json& c) { c["refinement"]["tolerance"] = 0; }, "refinement.tolerance"},
+      {"bad workers", [](json& c) { c["executor"]["workers"] = -2; }, "executor.workers"},
+  };
+  for (const BadCampaign& b : cases) {
+    json c = tiny_campaign("bad");
+    b.damage(c);
+    try {
+      parse_campaign_config(c.dump(), "bad.json");
+      ADD_FAILURE() << b.name << ": accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.field(), b.field) << b.name << ": " << e.what();
+      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
+      EXPECT_EQ(std::string(e.what()).rfind("bad.json: ", 0), 0u) << e.what();
+    }
+  }
+}
+
+// The real program, killed in the middle.
+class CampaignProcess : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = testing::scratch_dir(std::string("campaign_process_") +
+                                ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    testing::write_text(dir_ / "c.json", tiny_campaign("kill").dump());
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string db() const { return (dir_ / "r.sqlite").string(); }
+  std::string launch() const {
+    return testing::flowarrest_command({"campaign", "launch", (dir_ / "c.json").string(), "--db", db(), "--quiet"});
+  }
+  // Matches a worker's command line but not this test's shell, whose line also holds the words.
+  static constexpr const char* kWorker = "'^[^ ]*flowarrest run spec[.]json'";
+  // Shell snippet: wait until `condition` holds (up to 60 s).
+  static std::string wait_for(const std::string& condition) {
+    return "for i in $(seq 1 3000); do " + condition + " && break; sleep 0.02; done; ";
+  }
+  void expect_every_run_done_once() const {
+    db::Store store = db::Store::open(db(), db::Store::Mode::kReadOnly);
+    const auto id = store.find_campaign("kill");
+    ASSERT_TRUE(id);
+    const auto runs = store.runs(*id);
+    ASSERT_EQ(runs.size(), 4u);
+    for (const auto& r : runs) {
+      EXPECT_EQ(r.status, db::RunStatus::kDone) << r.hash << ": " << r.error;
+      EXPECT_TRUE(store.result(r.id).has_value());
+    }
+    EXPECT_EQ(store.query("SELECT count(*) FROM results").rows.at(0).at(0), "4");
+    EXPECT_TRUE(store.integrity_ok());
+  }
+  fs::path dir_;
+};
+
+TEST_F(CampaignProcess, AKilledWorkerIsRecordedAndRetried) {
+  // Kill -9 the first worker that starts; the manager records why and runs it again.
+  const auto r = testing::run_shell(
+      launch() + " & manager=$!; " +
+          wait_for(std::string("pid=$(pgrep -f -n ") + kWorker + "); [ -n \"$pid\" ]") +
+          "kill -9 $pid; wait $manager",
+      dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  expect_every_run_done_once();
+  db::Store store = db::Store::open(db(), db::Store::Mode::kReadOnly);
+  const auto retried = store.query("SELECT count(*) FROM runs WHERE attempts = 2 AND error LIKE '%signal 9%'");
+  EXPECT_EQ(retried.rows.at(0).at(0), "1") << "the killed run was retried once, with the reason kept";
+}
+
+TEST_F(CampaignProcess, AManagerKilledMidCampaignResumesWithoutLossOrDuplicates) {
+  const auto r = testing::run_shell(
+      launch() + " & manager=$!; " + wait_for(std::string("pgrep -f ") + kWorker + " >/dev/null") +
+          "sleep 0.3; kill -9 $manager; wait $manager; " +
+          // Orphaned workers got SIGTERM (death signal) and checkpoint; resume waits for their locks.
+          testing::flowarrest_command({"campaign", "resume", "--db", db(), "--quiet"}),
+      dir_);
+  ASSERT_EQ(r.status, 0) << r.err << r.out;
+  expect_every_run_done_once();
+}
+
+TEST_F(CampaignProcess, BadDatabasesAndNamesAreRefused) {
+  testing::write_text(dir_ / "not.sqlite", "this is not a database");
+  auto r = testing::run_shell(
+      testing::flowarrest_command({"campaign", "launch", (dir_ / "c.json").string(), "--db", (dir_ / "not.sqlite").string()}),
+      dir_);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("not.sqlite"), std::string::npos) << r.err;
+  EXPECT_EQ(testing::read_text(dir_ / "not.sqlite"), "this is not a database") << "left untouched";
+  r = testing::run_shell(testing::flowarrest_command({"campaign", "status", "--db", db()}), dir_);
+  EXPECT_EQ(r.status, 2) << "a missing database is not created by status";
+  EXPECT_FALSE(fs::exists(db()));
+  db::Store::open(db());
+  r = testing::run_shell(testing::flowarrest_command({"campaign", "resume", "--db", db(), "--campaign", "nope"}), dir_);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("no campaign named 'nope'"), std::string::npos) << r.err;
+  r = testing::run_shell(testing::flowarrest_command({"query", "--db", db(), "--sql", "DELETE FROM runs"}), dir_);
+  EXPECT_EQ(r.status, 2) << "query opens the database read-only";
+}
+
+}  // namespace
+}  // namespace flowarrest
