@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # Quick start: installs what is missing, builds, and runs flowarrest's main job on its
-# embedded default (configs/demo.json), printing the result.
+# embedded default: the quick campaign (configs/quick.json, about 10 minutes on 2 cores),
+# which maps flow and arrest at mu_s = 0 and 0.3 and prints the critical-value table.
+# Relaunching reuses every run already in the database.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 
-OUT_DIR="$ROOT_DIR/out/demo"
 mkdir -p "$ROOT_DIR/out"
-echo "==> flowarrest run (embedded configs/demo.json) -> $OUT_DIR"
-"$BUILD_DIR/campaign/flowarrest" run --out "$OUT_DIR" --force
+DB="$ROOT_DIR/out/quick.sqlite"
+echo "==> flowarrest campaign launch configs/quick.json --db $DB"
+"$BUILD_DIR/campaign/flowarrest" campaign launch "$ROOT_DIR/configs/quick.json" --db "$DB"
