@@ -2,6 +2,9 @@
 
 #include <atomic>
 #include <csignal>
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
 #include <filesystem>
 #include <fmt/format.h>
 #include <iostream>
@@ -70,6 +73,27 @@ TextTable critical_value_table(const std::vector<db::CriticalValueRecord>& recor
   return t;
 }
 
+// One manager per database: the lock is held (flock) for the manager's lifetime and released
+// by the kernel however it ends.
+class ManagerLock {
+ public:
+  explicit ManagerLock(const std::string& db_path) : path_(db_path + ".lock") {
+    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT, 0644);
+    if (fd_ < 0) throw db::StoreError(fmt::format("{}: cannot create the manager lock {}", db_path, path_));
+    if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd_);
+      throw db::StoreError(fmt::format("{}: another campaign manager is running on this database", db_path));
+    }
+  }
+  ~ManagerLock() { ::close(fd_); }
+  ManagerLock(const ManagerLock&) = delete;
+  ManagerLock& operator=(const ManagerLock&) = delete;
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
+
 int run_and_report(db::Store& store, std::int64_t id, const CampaignConfig& config, const CampaignCommandOptions& o) {
   CampaignOptions options;
   options.workers = o.workers;
@@ -111,6 +135,7 @@ int guarded(F&& body) {
 int campaign_launch(const CampaignCommandOptions& o) {
   return guarded([&] {
     const CampaignConfig config = load_campaign_config(o.config_path);
+    ManagerLock lock(o.db_path);
     db::Store store = db::Store::open(o.db_path);
     const std::int64_t id = plan_campaign(store, config);
     return run_and_report(store, id, config, o);
@@ -119,6 +144,8 @@ int campaign_launch(const CampaignCommandOptions& o) {
 
 int campaign_resume(const CampaignCommandOptions& o) {
   return guarded([&] {
+    if (!std::filesystem::exists(o.db_path)) throw db::StoreError(fmt::format("{}: no such database", o.db_path));
+    ManagerLock lock(o.db_path);
     db::Store store = db::Store::open(o.db_path);
     const std::int64_t id = resolve_campaign(store, o.db_path, o.campaign);
     const CampaignConfig config =

@@ -1,5 +1,6 @@
 #include "campaign/campaign_config.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -95,8 +96,10 @@ CampaignConfig parse_campaign_config(const std::string& text, const std::string&
   json doc;
   try {
     doc = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw ConfigError(file, "", std::string("malformed JSON: ") + e.what());
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for numbers like 1e999
+    std::string message = e.what();
+    std::replace(message.begin(), message.end(), '\n', ' ');
+    throw ConfigError(file, "", "malformed JSON: " + message);
   }
   JsonObjectReader top(doc, file, "");
   CampaignConfig c;

@@ -63,16 +63,16 @@ class CampaignProgress {
       std::fprintf(stderr, "\r\033[K%s", line.c_str());
       std::fflush(stderr);
       line_open_ = true;
-    } else if (line != last_) {
+    } else if (c.done + c.failed != last_finished_) {  // a log line per finished run
       spdlog::info("{}", line);
     }
-    last_ = line;
+    last_finished_ = c.done + c.failed;
   }
 
  private:
   bool enabled_, terminal_, line_open_ = false;
   std::chrono::steady_clock::time_point start_;
-  std::string last_;
+  long last_finished_ = -1;
 };
 
 class Manager {

@@ -14,12 +14,20 @@ ProgressReporter::ProgressReporter(bool enabled, double collision_time)
       start_(std::chrono::steady_clock::now()),
       last_draw_(start_) {}
 
+void ProgressReporter::start(long first_step) {
+  first_step_ = first_step;
+  start_ = std::chrono::steady_clock::now();
+}
+
 void ProgressReporter::update(const Sample& s, long total_steps) {
   if (!enabled_ || total_steps <= 0) return;
   const auto now = std::chrono::steady_clock::now();
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   const double fraction = static_cast<double>(s.step) / static_cast<double>(total_steps);
-  const double eta = fraction > 0 ? elapsed * (1 - fraction) / fraction : 0;
+  // The pace of this process: steps done since it started, not since the run began.
+  const long done = s.step - first_step_;
+  const double eta =
+      done > 0 ? elapsed * static_cast<double>(total_steps - s.step) / static_cast<double>(done) : 0;
   const std::string line = fmt::format(
       "step {}/{} ({:.0f}%)  t = {:.4g} t_c  phi = {:.4f}  Z = {:.3f}  p = {:.3e}  mu = {:.3f}  "
       "I = {:.2e}  ETA {:.0f} s",

@@ -57,12 +57,20 @@ std::string config_name(const RunCommandOptions& o) {
   return o.config_path.empty() ? "configs/demo.json (embedded)" : o.config_path;
 }
 
+// Whether a path exists; an OutputError naming it when that cannot be told.
+bool path_exists(const std::filesystem::path& path) {
+  std::error_code ec;
+  const bool found = std::filesystem::exists(path, ec);
+  if (ec) throw OutputError(fmt::format("{}: cannot access: {}", path.string(), ec.message()));
+  return found;
+}
+
 RunConfig load(const RunCommandOptions& o) {
   if (!o.resume_dir.empty()) {
-    if (!std::filesystem::exists(checkpoint_path(o.resume_dir))) {
+    if (!path_exists(checkpoint_path(o.resume_dir))) {
       throw OutputError(fmt::format("{}: no checkpoint to resume from ({} has {})", o.resume_dir,
                                     partial_directory(o.resume_dir).string(),
-                                    std::filesystem::exists(o.resume_dir)
+                                    path_exists(o.resume_dir)
                                         ? "no checkpoint; the run has completed"
                                         : "no checkpoint"));
     }
@@ -109,9 +117,20 @@ void print_summary(const RunResult& r, const std::string& out_dir, double tc) {
   std::cout << fmt::format("results in {}/\n", out_dir);
 }
 
+// An exception's message on one line.
+std::string one_line(std::string text) {
+  for (char& c : text) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  return text;
+}
+
 }  // namespace
 
 int run_command(const RunCommandOptions& o) {
+  // Set once the run is under way: what goes wrong after that is a failed run (exit 1), not
+  // bad input (exit 2).
+  bool started = false;
   try {
     const RunConfig config = load(o);
     if (o.print_config) {
@@ -129,6 +148,10 @@ int run_command(const RunCommandOptions& o) {
     options.resume = !o.resume_dir.empty();
     options.stop_requested = &g_stop_requested;
     options.on_sample = [&](const Sample& s, long total) { progress.update(s, total); };
+    options.on_start = [&](long first_step) {
+      started = true;
+      progress.start(first_step);
+    };
     std::signal(SIGTERM, request_stop);
     std::signal(SIGINT, request_stop);
     const RunResult result = run_to_directory(config, out_dir, options);
@@ -156,10 +179,14 @@ int run_command(const RunCommandOptions& o) {
     std::cerr << "error: " << config_name(o) << ": field 'start.phi': " << e.what() << "\n";
   } catch (const CellTooSmallError& e) {
     std::cerr << "error: " << config_name(o) << ": initial state: " << e.what() << "\n";
-  } catch (const OutputError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-  } catch (const CheckpointError& e) {
-    std::cerr << "error: " << e.what() << "\n";
+  } catch (const std::exception& e) {
+    // Output and checkpoint errors, and anything unexpected (a std::filesystem or allocation
+    // error, say): bad input before the run starts, a failed run after.
+    if (started) {
+      std::cerr << "error: run failed: " << one_line(e.what()) << "\n";
+      return 1;
+    }
+    std::cerr << "error: " << one_line(e.what()) << "\n";
   }
   return 2;
 }

@@ -19,4 +19,4 @@ add_library(flowarrest_engine
   steady_state.cc
 )
 target_include_directories(flowarrest_engine PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
-target_link_libraries(flowarrest_engine PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json)
+target_link_libraries(flowarrest_engine PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json spdlog::spdlog)

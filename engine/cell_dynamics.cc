@@ -1,6 +1,8 @@
 #include "engine/cell_dynamics.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace flowarrest {
 
@@ -20,13 +22,15 @@ Mat3 project_onto_cell_dof(const Mat3& m, CellDof dof) {
 }
 
 Mat3 upper_triangular_exp(const Mat3& a) {
-  // Halve until the norm is below 1/2, where 14 Taylor terms are exact to rounding.
-  int squarings = 0;
-  double norm = a.cwiseAbs().rowwise().sum().maxCoeff();
-  while (norm > 0.5) {
-    norm /= 2;
-    ++squarings;
-  }
+  if (!a.allFinite()) return Mat3::Constant(std::numeric_limits<double>::quiet_NaN());
+  // Scale by 2^-squarings, the least power that brings the norm to 1/2 or below, where 14
+  // Taylor terms are exact to rounding. With norm = m 2^e, m in [1/2, 1), that is e + 1, or e
+  // when m is exactly 1/2. Capped so that 2^squarings stays finite: a norm beyond 2^999 is a
+  // diverged cell, whose result overflows anyway.
+  const double norm = a.cwiseAbs().rowwise().sum().maxCoeff();
+  int exponent = 0;
+  const double mantissa = std::frexp(norm, &exponent);
+  const int squarings = norm <= 0.5 ? 0 : std::min(mantissa == 0.5 ? exponent : exponent + 1, 1000);
   const Mat3 x = a / std::ldexp(1.0, squarings);
   Mat3 term = Mat3::Identity();
   Mat3 sum = Mat3::Identity();

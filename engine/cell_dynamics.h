@@ -17,7 +17,7 @@ Mat3 project_onto_cell_dof(const Mat3& m, CellDof dof);
 
 // exp(a) for an upper-triangular a, by scaling and squaring of the Taylor series. The result
 // is upper triangular, and exp(a) exp(-a) = 1 to rounding, which keeps the splitting
-// time-reversible.
+// time-reversible. A non-finite a gives a matrix of NaN.
 Mat3 upper_triangular_exp(const Mat3& a);
 
 // sum_i m_i v_i v_i: the kinetic stress times the volume.

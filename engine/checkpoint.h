@@ -6,6 +6,7 @@
 // Layout: magic "FLOWARCK", format version (u32), byte-order mark (u32), payload size (u64),
 // FNV-1a-64 of the payload (u64), payload. Checkpoints are for resuming on the same build and
 // machine type; the byte-order mark refuses a file from a machine of the other endianness.
+#include <cstdint>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -17,8 +18,12 @@ class CheckpointError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-inline constexpr std::uint32_t kCheckpointFormatVersion = 1;
+// 2: the run's payload also holds the last recorded sample (checkpoints at any step) and the
+// outcome detector's bounded history.
+inline constexpr std::uint32_t kCheckpointFormatVersion = 2;
 
+// Throws CheckpointError naming the file when it cannot be written; the temporary file is then
+// removed and a previous checkpoint at `path` stays as it was.
 void write_checkpoint_file(const std::filesystem::path& path, const std::string& payload);
 // Throws CheckpointError naming the file when it is missing, truncated, of another format
 // version or byte order, or fails its checksum.

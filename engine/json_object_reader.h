@@ -9,6 +9,8 @@
 #include <utility>
 #include <vector>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 
 #include "engine/run_config.h"
 
@@ -35,13 +37,16 @@ class JsonObjectReader {
     const nlohmann::json* v = find(key);
     if (!v) return fallback;
     if (!v->is_number_integer()) fail(key, "must be an integer");
-    return v->get<long>();
+    return to_long(key, *v);
   }
   // A non-empty array of numbers; a single number is taken as a list of one.
   std::vector<double> numbers(const std::string& key, const std::vector<double>& fallback) {
     const nlohmann::json* v = find(key);
     if (!v) return fallback;
-    if (v->is_number()) return {v->get<double>()};
+    if (v->is_number()) {
+      if (!std::isfinite(v->get<double>())) fail(key, "must hold only finite numbers");
+      return {v->get<double>()};
+    }
     if (!v->is_array() || v->empty()) fail(key, "must be a number or a non-empty array of numbers");
     std::vector<double> out;
     for (const auto& x : *v) {
@@ -53,12 +58,12 @@ class JsonObjectReader {
   std::vector<long> integers(const std::string& key, const std::vector<long>& fallback) {
     const nlohmann::json* v = find(key);
     if (!v) return fallback;
-    if (v->is_number_integer()) return {v->get<long>()};
+    if (v->is_number_integer()) return {to_long(key, *v)};
     if (!v->is_array() || v->empty()) fail(key, "must be an integer or a non-empty array of integers");
     std::vector<long> out;
     for (const auto& x : *v) {
       if (!x.is_number_integer()) fail(key, "must hold only integers");
-      out.push_back(x.get<long>());
+      out.push_back(to_long(key, x));
     }
     return out;
   }
@@ -110,6 +115,15 @@ class JsonObjectReader {
   void ignore(const std::string& key) { seen_.insert(key); }
 
  private:
+  // JSON integers above LONG_MAX arrive as unsigned; converted, they would wrap negative.
+  long to_long(const std::string& key, const nlohmann::json& v) const {
+    if (v.is_number_unsigned() &&
+        v.get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<long>::max())) {
+      fail(key, "is too large");
+    }
+    return v.get<long>();
+  }
+
   const nlohmann::json* find(const std::string& key) {
     seen_.insert(key);
     auto it = object_.find(key);

@@ -48,11 +48,11 @@ void NeighborList::build(Particles& p, const TriclinicBox& box) {
   for (double r : p.radius) rmax = std::max(rmax, r);
   range_ = 2 * rmax + skin_;
   const double width = box.min_width();
-  if (width < 2 * range_) {
+  if (!(width >= 2 * range_)) {
     throw CellTooSmallError(fmt::format(
-        "cell too small: its thinnest width {:.6g} is less than twice the interaction range "
-        "{:.6g} (2 x (largest diameter + skin))",
-        width, range_));
+        "cell too small: its thinnest width {:.6g} is less than {:.6g} = twice the interaction "
+        "range {:.6g} (largest diameter + skin)",
+        width, 2 * range_, range_));
   }
   for (std::size_t i = 0; i < p.size(); ++i) {
     const Vec3 shift = box.wrap_shift(Vec3(p.x[i], p.y[i], p.z[i]));
@@ -77,7 +77,17 @@ void NeighborList::build(Particles& p, const TriclinicBox& box) {
 
 void NeighborList::bin_particles(const Particles& p, const TriclinicBox& box) {
   const Vec3 w = box.perpendicular_widths();
-  for (int k = 0; k < 3; ++k) ncell_[k] = std::max(1, static_cast<int>(w[k] / range_));
+  // Cells at least range_ wide. Their number is bounded (by halving the most divided axis),
+  // so that a cell blown up by a diverging barostat cannot overflow the counts or exhaust
+  // memory; no real run comes near the bound (it is reached below phi ~ 0.004).
+  std::array<double, 3> cells;
+  for (int k = 0; k < 3; ++k) cells[k] = std::max(1.0, std::floor(w[k] / range_));
+  const double max_cells = std::max(double(1 << 21), 64.0 * static_cast<double>(p.size()));
+  while (cells[0] * cells[1] * cells[2] > max_cells) {
+    double& most = *std::max_element(cells.begin(), cells.end());
+    most = std::max(1.0, std::floor(most / 2));
+  }
+  for (int k = 0; k < 3; ++k) ncell_[k] = static_cast<int>(cells[k]);
   const std::size_t n = p.size();
   sx_.resize(n);
   sy_.resize(n);

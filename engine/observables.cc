@@ -12,7 +12,7 @@ double deviatoric_magnitude(const Mat3& a) {
 }
 
 double inertial_number(double strain_rate, double pressure) {
-  return pressure > 0 ? strain_rate * std::sqrt(kMaterialDensity / pressure) : 0.0;
+  return pressure > 0 ? strain_rate * std::sqrt(kUnitDensity / pressure) : 0.0;
 }
 
 Sample take_sample(const Simulation& sim) {

@@ -39,8 +39,8 @@ Sample take_sample(const Simulation& sim);
 // sqrt(A : A / 2) of the deviatoric part of a symmetric tensor.
 double deviatoric_magnitude(const Mat3& a);
 
-// Material density rho in I = gdot d sqrt(rho / p): a sphere of diameter d has mass 1.
-inline constexpr double kMaterialDensity = 1.909859317102744;  // 6 / pi
+// I = gdot d sqrt(rho / p) with rho = kUnitDensity (particles.h): a sphere of diameter d has
+// mass 1.
 double inertial_number(double strain_rate, double pressure);
 
 }  // namespace flowarrest

@@ -8,7 +8,10 @@
 //              confirmation_tc; t_arrest is when it first fell below.
 //   flow:      at the end, the smoothed I is above flow_inertial_number and steady: the mean
 //              I over the third and the fourth quarter of the run differ by less than
-//              steady_tolerance (relative).
+//              steady_tolerance (relative). The quarters are judged on a bounded history:
+//              past max_history records, neighbouring records are merged in pairs and later
+//              samples are grouped twice as many a record (each record then holds the same
+//              number of samples), so memory and checkpoints stay bounded however long the run.
 //   undecided: at the end, neither (for instance a slow creep between the two thresholds).
 //   failed:    a non-finite I (the run also fails for other reasons, recorded elsewhere).
 #include <deque>
@@ -33,7 +36,9 @@ std::string to_string(Outcome o);
 class OutcomeDetector {
  public:
   // times are in simulation units; collision_time converts the criteria's windows.
-  OutcomeDetector(const OutcomeCriteria& criteria, double collision_time);
+  // max_history (rounded up to an even number, at least 2) bounds the steadiness history.
+  OutcomeDetector(const OutcomeCriteria& criteria, double collision_time,
+                  std::size_t max_history = 1 << 14);
 
   // Feed samples in time order.
   void add(double time, double inertial_number);
@@ -41,6 +46,7 @@ class OutcomeDetector {
   bool failed() const { return failed_; }
   double arrest_time() const { return arrest_start_; }  // valid once arrest_confirmed()
   double smoothed() const { return smoothed_; }
+  std::size_t history_records() const { return history_.size(); }
   // The verdict once the run has ended (at t_max or at a confirmed arrest).
   Outcome classify() const;
 
@@ -59,7 +65,16 @@ class OutcomeDetector {
   double arrest_start_ = -1;  // when the smoothed I last went below the threshold
   bool confirmed_ = false;
   bool failed_ = false;
-  std::vector<TimedValue> history_;  // (time, I), for the steadiness test
+  // The steadiness history: records of stride_ consecutive samples each, as (time of the
+  // record's last sample, sum of their I), and the partial record being filled.
+  void halve_history();
+  std::size_t max_history_;
+  long stride_ = 1;
+  std::vector<TimedValue> history_;
+  double pending_sum_ = 0;
+  long pending_count_ = 0;
+  long samples_ = 0;  // samples added to the history
+  double first_time_ = 0, last_time_ = 0;
 };
 
 }  // namespace flowarrest

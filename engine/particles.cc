@@ -35,12 +35,6 @@ void Particles::zero_forces() {
   }
 }
 
-double Particles::total_mass() const {
-  double m = 0;
-  for (double mi : mass) m += mi;
-  return m;
-}
-
 double Particles::solid_volume() const {
   double v = 0;
   for (double r : radius) v += 4.0 * std::numbers::pi / 3.0 * r * r * r;

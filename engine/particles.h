@@ -32,7 +32,6 @@ struct Particles {
            double pz);
   void zero_forces();
 
-  double total_mass() const;
   double solid_volume() const;  // sum of pi d_i^3 / 6
   double translational_kinetic_energy() const;
   double rotational_kinetic_energy() const;

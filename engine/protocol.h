@@ -26,7 +26,10 @@ enum class CellDof {
 // The internal stress that drives the cell.
 enum class DriveStress {
   kContactAndKinetic,  // contact plus kinetic (peculiar) stress: stationary flow balances it
-  kContact,            // contact stress only
+  // Contact stress only: the kinetic stress sum m v v is left out of sigma_drive, while the
+  // MTK term (2K/3N) 1 stays. These equations are not Hamiltonian: the extended energy is not
+  // conserved, even without damping and friction.
+  kContact,
 };
 
 // Constant applied pressure p_a and shear stress tau_a = stress_ratio p_a: the paper's
@@ -37,11 +40,12 @@ enum class DriveStress {
 // with P_g and H upper triangular and W_g = cell_mass N m d^2. Compression is positive;
 // sigma_a = p_a 1 except sigma_a,xy = -tau_a, so that tau_a > 0 makes the xy tilt grow.
 struct StressControlled {
-  double pressure = 1e-4;   // p_a, in k_n/d
+  double pressure = 1e-4;   // p_a, in k_n/d (configs accept (0, 1])
   double stress_ratio = 0;  // tau_a / p_a
   CellDof cell_dof = CellDof::kVolumeAndShear;
   DriveStress drive_stress = DriveStress::kContactAndKinetic;
-  double cell_mass = 4.84;  // c_W in W_g = c_W N m d^2 (the paper's omega_g = 2.2, squared)
+  double cell_mass = 4.84;  // c_W in W_g = c_W N m d^2 (the paper's omega_g = 2.2, squared);
+                            // configs accept >= 1e-3
 
   double shear_stress() const { return stress_ratio * pressure; }
 };

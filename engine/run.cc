@@ -6,9 +6,11 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <spdlog/spdlog.h>
 
 #include "engine/checkpoint.h"
 #include "engine/internal/binary_io.h"
+#include "engine/internal/state_io.h"
 #include "engine/lammps_data.h"
 #include "engine/lammps_dump.h"
 #include "engine/random_start.h"
@@ -110,14 +112,26 @@ std::ofstream open_output(const fs::path& path, std::ios::openmode mode = std::i
   return out;
 }
 
-fs::path prepare_partial_directory(const fs::path& out_dir, bool overwrite) {
-  if (fs::exists(out_dir) && !overwrite) {
+// Whether a path exists; an OutputError naming it when that cannot be told (permissions).
+bool output_path_exists(const fs::path& path) {
+  std::error_code ec;
+  const bool exists = fs::exists(path, ec);
+  if (ec) throw OutputError(fmt::format("{}: cannot access: {}", path.string(), ec.message()));
+  return exists;
+}
+
+void refuse_existing_output(const fs::path& out_dir, bool overwrite) {
+  if (output_path_exists(out_dir) && !overwrite) {
     throw OutputError(fmt::format(
         "{}: output directory already exists (choose another --out, or --force to replace it)",
         out_dir.string()));
   }
+}
+
+fs::path prepare_partial_directory(const fs::path& out_dir, bool overwrite) {
+  refuse_existing_output(out_dir, overwrite);
   const fs::path partial = partial_directory(out_dir);
-  if (fs::exists(partial / "checkpoint.bin") && !overwrite) {
+  if (output_path_exists(partial / "checkpoint.bin") && !overwrite) {
     throw OutputError(fmt::format(
         "{}: holds the checkpoint of an interrupted run: continue it with --resume {}, or use "
         "--force to discard it",
@@ -125,6 +139,7 @@ fs::path prepare_partial_directory(const fs::path& out_dir, bool overwrite) {
   }
   std::error_code ec;
   fs::remove_all(partial, ec);
+  if (ec) throw OutputError(fmt::format("{}: cannot remove: {}", partial.string(), ec.message()));
   if (!fs::create_directories(partial, ec) || ec) {
     throw OutputError(fmt::format("{}: cannot create directory: {}", partial.string(),
                                   ec ? ec.message() : "unknown error"));
@@ -132,11 +147,17 @@ fs::path prepare_partial_directory(const fs::path& out_dir, bool overwrite) {
   return partial;
 }
 
+// DIR.partial becomes DIR; only then does its checkpoint go, so that a crash at any moment
+// leaves either a resumable DIR.partial or the complete result (perhaps still holding a
+// checkpoint, which is harmless).
 void publish(const fs::path& partial, const fs::path& out_dir) {
   std::error_code ec;
   fs::remove_all(out_dir, ec);
+  if (ec) throw OutputError(fmt::format("{}: cannot remove to replace it: {}", out_dir.string(), ec.message()));
   fs::rename(partial, out_dir, ec);
   if (ec) throw OutputError(fmt::format("{}: cannot rename into place: {}", out_dir.string(), ec.message()));
+  fs::remove(out_dir / "checkpoint.bin", ec);
+  if (ec) spdlog::warn("{}: cannot remove: {}", (out_dir / "checkpoint.bin").string(), ec.message());
 }
 
 // Everything a run writes and judges while it goes.
@@ -176,7 +197,11 @@ class RunRecorder {
   bool arrested() const { return stress_ && detector_.arrest_confirmed(); }
   bool stop_early() const { return arrested() && config_.outcome.stop_at_arrest; }
 
-  // The outputs so far become durable, then the state that continues them.
+  // The outputs so far are flushed, then the state that continues them is written. Valid
+  // after any step: the tally level of a step changes only observables, never the trajectory,
+  // and the last recorded sample is saved rather than recomputed on resume. Throws
+  // OutputError when the outputs cannot be written and CheckpointError when the checkpoint
+  // cannot (the previous checkpoint then stays valid).
   void write_checkpoint(const Simulation& sim) {
     flush_outputs();
     internal::BinaryWriter w;
@@ -187,6 +212,7 @@ class RunRecorder {
     sim.save(w);
     detector_.save(w);
     steady_.save(w);
+    internal::put_sample(w, last_);
     write_checkpoint_file(dir_ / "checkpoint.bin", w.bytes());
     has_checkpoint_ = true;
   }
@@ -212,13 +238,13 @@ class RunRecorder {
       sim.restore(r);
       detector_.restore(r);
       steady_.restore(r);
+      last_ = internal::get_sample(r);
       if (!r.at_end()) throw internal::TruncatedData("trailing data");
       reopen_truncated(dir_ / "timeseries.csv", series_size, series_);
       if (config_.dump_every > 0) reopen_truncated(dir_ / "dump.lammpstrj", dump_size, dump_);
     } catch (const internal::TruncatedData& e) {
       throw CheckpointError(fmt::format("{}: refusing the checkpoint: {}", path.string(), e.what()));
     }
-    last_ = take_sample(sim);
     has_checkpoint_ = true;
   }
 
@@ -246,7 +272,12 @@ class RunRecorder {
  private:
   // The resolved config as the checkpoint's key: a checkpoint only resumes its own run.
   static std::string config_identity(const RunConfig& c) { return to_json(c).dump(); }
-  static std::uint64_t file_size(const fs::path& p) { return fs::file_size(p); }
+  static std::uint64_t file_size(const fs::path& p) {
+    std::error_code ec;
+    const std::uint64_t size = fs::file_size(p, ec);
+    if (ec) throw CheckpointError(fmt::format("{}: cannot read its size: {}", p.string(), ec.message()));
+    return size;
+  }
 
   void flush_outputs() {
     series_.flush();
@@ -257,7 +288,9 @@ class RunRecorder {
   }
   void reopen_truncated(const fs::path& path, std::uint64_t size, std::ofstream& out) {
     std::error_code ec;
-    if (!fs::exists(path) || fs::file_size(path) < size) {
+    const std::uint64_t actual = fs::file_size(path, ec);
+    if (ec) throw CheckpointError(fmt::format("{}: cannot resume: {}", path.string(), ec.message()));
+    if (actual < size) {
       throw CheckpointError(fmt::format("{}: shorter than the checkpoint records; cannot resume", path.string()));
     }
     fs::resize_file(path, size, ec);
@@ -322,6 +355,28 @@ json summary_json(const RunConfig& config, const Simulation& sim, const RunResul
   return j;
 }
 
+// Coincident atoms (r = 0) give NaN forces at once, and a run would only record a failure.
+void check_initial_forces(const Simulation& sim, const std::string& path) {
+  const Particles& p = sim.particles();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (const auto* column : {&p.fx, &p.fy, &p.fz, &p.tx, &p.ty, &p.tz}) {
+      if (!std::isfinite((*column)[i])) {
+        throw DataFileError(fmt::format(
+            "{}: atoms: the initial force on atom {} is not finite (it coincides with another "
+            "atom, or overlaps it deeply)",
+            path, p.id[i]));
+      }
+    }
+  }
+  const ContactTally& t = sim.last_tally();
+  if (!t.virial.allFinite() || !std::isfinite(t.potential_energy)) {
+    throw DataFileError(fmt::format(
+        "{}: atoms: the initial state has non-finite forces (coincident or deeply overlapping "
+        "atoms)",
+        path));
+  }
+}
+
 }  // namespace
 
 Simulation make_simulation(const RunConfig& config) {
@@ -337,7 +392,9 @@ Simulation make_simulation(const RunConfig& config) {
             throw DataFileError(fmt::format("{}: atoms: need at least 2 atoms, got {}", start.path,
                                             s.particles.size()));
           }
-          return Simulation(std::move(s.particles), s.box, simulation_params(config));
+          Simulation sim(std::move(s.particles), s.box, simulation_params(config));
+          check_initial_forces(sim, start.path);
+          return sim;
         }
       },
       config.start);
@@ -370,17 +427,28 @@ RunResult advance(const RunConfig& config, const RunOptions& options, Simulation
     } catch (const CellTooSmallError& e) {
       failure = fmt::format("at step {}: {}", step, e.what());
       break;
+    } catch (const DivergedError& e) {
+      failure = fmt::format("at step {}: {}", step, e.what());
+      break;
     }
     if (sample) failure = recorder.record(take_sample(sim));
     recorder.maybe_dump(sim);
-    if (!sample || failure || step == config.steps) continue;
+    if (options.on_step) options.on_step(step);
+    if (failure || step == config.steps) continue;
+    // A requested stop is honoured at any step; the checkpoint must then be written.
     if (options.stop_requested && options.stop_requested->load()) {
       recorder.write_checkpoint(sim);
       result.interrupted = true;
       break;
     }
-    if (clock.due(step)) {
-      recorder.write_checkpoint(sim);
+    if (sample && clock.due(step)) {
+      // A periodic checkpoint is a convenience: one that fails (disk full, say) leaves the
+      // previous one in place, and the run goes on.
+      try {
+        recorder.write_checkpoint(sim);
+      } catch (const CheckpointError& e) {
+        spdlog::warn("at step {}: checkpoint not written, continuing: {}", step, e.what());
+      }
       clock.reset(step);
     }
   }
@@ -398,6 +466,7 @@ RunResult advance(const RunConfig& config, const RunOptions& options, Simulation
 RunResult run_to_directory(const RunConfig& config, const fs::path& out_dir,
                            const RunOptions& options) {
   Simulation sim = make_simulation(config);
+  if (options.resume) refuse_existing_output(out_dir, options.overwrite);
   const fs::path partial = options.resume ? partial_directory(out_dir)
                                           : prepare_partial_directory(out_dir, options.overwrite);
   RunRecorder recorder(config, partial, options);
@@ -411,6 +480,7 @@ RunResult run_to_directory(const RunConfig& config, const fs::path& out_dir,
       failure = recorder.record(take_sample(sim));
       recorder.maybe_dump(sim);
     }
+    if (options.on_start) options.on_start(sim.step_count());
     RunResult result = advance(config, options, sim, recorder, failure);
     if (result.interrupted) {
       recorder.close();
@@ -420,8 +490,6 @@ RunResult run_to_directory(const RunConfig& config, const fs::path& out_dir,
     open_output(partial / "summary.json")
         << summary_json(config, sim, result, recorder.tc()).dump(2) << "\n";
     recorder.close();
-    std::error_code ec;
-    fs::remove(partial / "checkpoint.bin", ec);
     publish(partial, out_dir);
     return result;
   } catch (...) {

@@ -6,14 +6,16 @@
 //                        also the outcome, t_arrest and steady-state means with errors
 //   DIR/dump.lammpstrj   LAMMPS text dump snapshots, when dump_every > 0
 // The files are written into DIR.partial and renamed to DIR when the run ends. A run whose
-// dynamics failed (non-finite values, a collapsed or too thin cell) is still a result, with
-// status "failed" and the reason; a run stopped by bad input or an exception never leaves a
-// directory that looks like a result.
+// dynamics failed (non-finite values, a diverged, collapsed or too thin cell) is still a
+// result, with status "failed" and the reason; a run stopped by bad input or an exception
+// never leaves a directory that looks like a result.
 //
-// Checkpoints (DIR.partial/checkpoint.bin) are written at sample steps: every
-// checkpoint_every steps and every checkpoint_every_seconds of wall time (each rounded up to
-// the next sample), and when a stop is requested. A run resumed from one writes the same
-// bytes as an uninterrupted run, apart from wall-clock figures in summary.json.
+// Checkpoints (DIR.partial/checkpoint.bin) are written every checkpoint_every steps and every
+// checkpoint_every_seconds of wall time (each rounded up to the next sample step), and after
+// the step during which a stop is requested (any step). A periodic checkpoint that cannot be
+// written is logged and the run goes on with the previous one; a requested one that cannot be
+// written is an error. A run resumed from a checkpoint writes the same bytes as an
+// uninterrupted run, apart from wall-clock figures in summary.json.
 #include <atomic>
 #include <filesystem>
 #include <functional>
@@ -36,12 +38,21 @@ class OutputError : public std::runtime_error {
 struct RunOptions {
   bool overwrite = false;  // replace an existing DIR once the new run has completed
   // Continue from DIR.partial/checkpoint.bin instead of starting afresh. The config must be
-  // the one the checkpoint was written with (DIR.partial/config.json).
+  // the one the checkpoint was written with (DIR.partial/config.json). DIR itself must not
+  // exist unless overwrite is set.
   bool resume = false;
-  // Polled at every sample step; when set, the run writes a checkpoint and returns with
+  // Polled after every step; when set, the run writes a checkpoint and returns with
   // interrupted = true, leaving DIR.partial for a later resume (signal handlers set it).
+  // The last step of the run is completed instead.
   const std::atomic<bool>* stop_requested = nullptr;
   std::function<void(const Sample&, long total_steps)> on_sample;
+  // Called once the run is set up (output directory, initial state or checkpoint restored),
+  // before the first step, with the step it starts from (0, or the checkpoint's): what fails
+  // after it is a failure of the run, not of its input.
+  std::function<void(long first_step)> on_start;
+  // Called after every step, before stop_requested is polled; for tests (to stop at a given
+  // step), not for production use.
+  std::function<void(long step)> on_step;
 };
 
 // Where a run keeps its work until it ends: DIR.partial, and its checkpoint inside.
@@ -62,8 +73,9 @@ struct RunResult {
   SteadyState steady;           // means over the arrested plateau or the flowing window
 };
 
-// Builds the initial simulation a config describes. Throws ConfigError, DataFileError,
-// PlacementError or CellTooSmallError for bad input.
+// Builds the initial simulation a config describes. Throws ConfigError, DataFileError (also
+// for a data file whose initial forces are not finite: coincident or deeply overlapping
+// atoms), PlacementError or CellTooSmallError for bad input.
 Simulation make_simulation(const RunConfig& config);
 
 RunResult run_to_directory(const RunConfig& config, const std::filesystem::path& out_dir,

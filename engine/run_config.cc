@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fmt/format.h>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -60,6 +61,7 @@ ContactParams parse_contact(const json* node, const std::string& file) {
       {{"full", ContactVelocity::kFull}, {"peculiar", ContactVelocity::kPeculiar}});
   r.reject_unknown();
   r.require(c.k_n > 0, "k_n", "must be positive");
+  r.require(c.k_n <= 1e6, "k_n", "must be <= 1e6 (k_n = 1 is the unit of stiffness)");
   r.require(c.k_t >= 0, "k_t", "must be >= 0");
   r.require(c.nu_n >= 0, "nu_n", "must be >= 0");
   r.require(c.nu_t >= 0, "nu_t", "must be >= 0");
@@ -85,6 +87,7 @@ StartSpec parse_start(JsonObjectReader& top, const std::string& file) {
     s.n = n;
     s.seed = static_cast<std::uint64_t>(seed);
     top.require(n >= 2, "N", "must be at least 2");
+    top.require(n <= 100000000, "N", "must be at most 1e8 (particle indices are int)");
     top.require(seed >= 0, "seed", "must be >= 0");
     if (!node) return s;
     JsonObjectReader r(*node, file, "start");
@@ -94,8 +97,9 @@ StartSpec parse_start(JsonObjectReader& top, const std::string& file) {
     s.diameter_max = r.number("diameter_max", s.diameter_max);
     r.reject_unknown();
     r.require(s.phi > 0 && s.phi <= 0.5, "phi", "must be in (0, 0.5] for a random start");
-    r.require(s.diameter_min > 0, "diameter_min", "must be positive");
+    r.require(s.diameter_min >= 0.01, "diameter_min", "must be >= 0.01 (in units of d)");
     r.require(s.diameter_max >= s.diameter_min, "diameter_max", "must be >= diameter_min");
+    r.require(s.diameter_max <= 100, "diameter_max", "must be <= 100 (in units of d)");
     return s;
   }
   JsonObjectReader r(*node, file, "start");
@@ -123,8 +127,10 @@ StressControlled parse_stress_control(JsonObjectReader& r) {
       {{"contact+kinetic", DriveStress::kContactAndKinetic}, {"contact", DriveStress::kContact}});
   s.cell_mass = r.number("cell_mass", s.cell_mass);
   r.require(s.pressure > 0, "pressure", "must be positive");
+  r.require(s.pressure <= 1, "pressure", "must be <= 1 (in units of k_n/d; a larger pressure squeezes overlaps to the order of the diameter)");
   r.require(s.stress_ratio >= 0, "stress_ratio", "must be >= 0");
-  r.require(s.cell_mass > 0, "cell_mass", "must be positive");
+  r.require(s.cell_mass >= 1e-3, "cell_mass",
+            "must be >= 1e-3 (a lighter cell diverges within a few steps)");
   return s;
 }
 
@@ -159,7 +165,10 @@ void parse_outcome(const json* node, const std::string& file, RunConfig& c) {
   o.steady_tolerance = r.number("steady_tolerance", o.steady_tolerance);
   o.stop_at_arrest = r.boolean("stop_at_arrest", o.stop_at_arrest);
   c.flow_window_from = r.number("flow_window_from", c.flow_window_from);
-  c.blocks = static_cast<int>(r.integer("blocks", c.blocks));
+  const long blocks = r.integer("blocks", c.blocks);
+  r.require(blocks >= 2, "blocks", "must be at least 2");
+  r.require(blocks <= 1000, "blocks", "must be at most 1000");
+  c.blocks = static_cast<int>(blocks);
   r.reject_unknown();
   r.require(o.arrest_inertial_number > 0, "arrest_inertial_number", "must be positive");
   r.require(o.flow_inertial_number >= o.arrest_inertial_number, "flow_inertial_number",
@@ -169,7 +178,6 @@ void parse_outcome(const json* node, const std::string& file, RunConfig& c) {
   r.require(o.steady_tolerance > 0, "steady_tolerance", "must be positive");
   r.require(c.flow_window_from >= 0 && c.flow_window_from < 1, "flow_window_from",
             "must be in [0, 1)");
-  r.require(c.blocks >= 2, "blocks", "must be at least 2");
 }
 
 }  // namespace
@@ -178,7 +186,7 @@ RunConfig parse_run_config(const std::string& text, const std::string& file) {
   json doc;
   try {
     doc = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // a parse error, or a number out of range (1e999)
     std::string message = e.what();
     std::replace(message.begin(), message.end(), '\n', ' ');
     throw ConfigError(file, "", "malformed JSON: " + message);
@@ -191,6 +199,12 @@ RunConfig parse_run_config(const std::string& text, const std::string& file) {
   c.dt_tc = top.number("dt_tc", c.dt_tc);
   top.require(c.dt_tc > 0, "dt_tc", "must be positive");
   top.require(c.dt_tc <= 0.2, "dt_tc", "must be <= 0.2 (a contact needs several steps)");
+  {
+    const double dt = c.dt();
+    top.require(std::isfinite(dt) && dt > 0, "dt_tc",
+                "gives a time step dt_tc * t_c that is not a positive finite number (check "
+                "contact.k_n and contact.nu_n)");
+  }
   c.skin = top.number("skin", c.skin);
   c.protocol = parse_protocol(top.object("protocol"), file);
   const bool has_steps = top.has("steps");
@@ -205,7 +219,8 @@ RunConfig parse_run_config(const std::string& text, const std::string& file) {
   top.require(!top.has("outcome") || std::holds_alternative<StressControlled>(c.protocol),
               "outcome", "applies only to the \"stress\" protocol");
   parse_outcome(top.object("outcome"), file, c);
-  c.sample_every = top.integer("sample_every", c.sample_every);
+  // By default a short run samples at its end only.
+  c.sample_every = top.integer("sample_every", std::min(c.sample_every, std::max(1L, c.steps)));
   c.dump_every = top.integer("dump_every", c.dump_every);
   c.checkpoint_every = top.integer("checkpoint_every", c.checkpoint_every);
   c.checkpoint_every_seconds = top.number("checkpoint_every_seconds", c.checkpoint_every_seconds);
@@ -215,6 +230,17 @@ RunConfig parse_run_config(const std::string& text, const std::string& file) {
   top.require(c.skin > 0, "skin", "must be positive");
   top.require(c.steps >= 0, "steps", "must be >= 0");
   top.require(c.sample_every >= 1, "sample_every", "must be >= 1");
+  top.require(c.sample_every <= std::max(1L, c.steps), "sample_every",
+              "is larger than the run (" + std::to_string(c.steps) + " steps)");
+  if (std::holds_alternative<StressControlled>(c.protocol)) {
+    // The detector smooths I over smoothing_tc: it needs several samples in that window.
+    top.require(static_cast<double>(c.sample_every) * c.dt_tc <= c.outcome.smoothing_tc / 4,
+                "sample_every",
+                fmt::format("is too long for the outcome detector: sample_every * dt_tc = {:g} "
+                            "t_c must be <= outcome.smoothing_tc / 4 = {:g} t_c",
+                            static_cast<double>(c.sample_every) * c.dt_tc,
+                            c.outcome.smoothing_tc / 4));
+  }
   top.require(c.dump_every >= 0, "dump_every", "must be >= 0 (0 disables dumps)");
   return c;
 }

@@ -94,11 +94,21 @@ void Simulation::kick_cell() {
   if (!s) return;
   const double n = static_cast<double>(p_.size());
   Mat3 force = (tally_.virial + tally_.virial.transpose()) / 2 - box_.volume() * applied_stress(*s);
+  // The MTK term (2K/3N) 1 belongs to the equations of motion in both modes; only the kinetic
+  // stress sum_i m v v is left out of a contact-only drive.
+  const Mat3 kinetic = kinetic_stress_volume(p_);
+  const Mat3 mtk = kinetic.trace() / (3 * n) * Mat3::Identity();
   if (s->drive_stress == DriveStress::kContactAndKinetic) {
-    const Mat3 kinetic = kinetic_stress_volume(p_);
-    force += kinetic + kinetic.trace() / (3 * n) * Mat3::Identity();
+    force += kinetic + mtk;
+  } else {
+    force += mtk;
   }
   cell_rate_ += 0.5 * params_.dt / cell_mass() * project_onto_cell_dof(force, s->cell_dof);
+  if (!cell_rate_.allFinite()) {
+    throw DivergedError(
+        "the dynamics diverged: the cell's rate became non-finite (is cell_mass too small or the "
+        "time step too long?)");
+  }
 }
 
 // Half a step of the streaming terms dv/dt = -A v: A = L (SLLOD) under rate control, and
@@ -148,8 +158,19 @@ void Simulation::move_cell(double duration) {
     next = box_.with_matrix(h);
   } else if (const auto* s = std::get_if<StressControlled>(&params_.protocol)) {
     if (cell_rate_ == Mat3::Zero()) return;
-    applied_work_ += s->shear_stress() * box_.volume() * cell_rate_(0, 1) * duration;
-    next = box_.with_matrix(upper_triangular_exp(duration * cell_rate_) * box_.h());
+    // The exact work of tau_a over the move: L is constant and V(t) = V0 e^{tr(L) t}, so
+    // int tau_a L_xy V dt = tau_a L_xy V0 (e^{tr(L) duration} - 1) / tr(L).
+    const double trace = cell_rate_.trace();
+    const double volume_time = trace != 0 ? box_.volume() * std::expm1(trace * duration) / trace
+                                          : box_.volume() * duration;
+    applied_work_ += s->shear_stress() * cell_rate_(0, 1) * volume_time;
+    const Mat3 h = upper_triangular_exp(duration * cell_rate_) * box_.h();
+    if (!h.allFinite() || !(h.diagonal().minCoeff() > 0)) {
+      throw DivergedError(
+          "the dynamics diverged: the cell became non-finite or degenerate (is cell_mass too "
+          "small or the time step too long?)");
+    }
+    next = box_.with_matrix(h);
   } else {
     return;
   }

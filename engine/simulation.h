@@ -9,7 +9,16 @@
 #include "engine/protocol.h"
 #include "engine/internal/binary_io_fwd.h"
 
+#include <stdexcept>
+
 namespace flowarrest {
+
+// The dynamics produced a non-finite cell rate or cell: the run cannot go on. The state of the
+// Simulation is then unspecified (it is partway through a step).
+class DivergedError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 struct SimulationParams {
   ContactParams contact;
@@ -37,7 +46,9 @@ class Simulation {
   Simulation(Particles particles, TriclinicBox box, SimulationParams params);
 
   // Advances one step. With tally, the force call also sums contact observables into
-  // last_tally(). Throws CellTooSmallError when the cell has become too thin.
+  // last_tally(); the tally level changes only the observables, never the trajectory. Throws
+  // CellTooSmallError when the cell has become too thin and DivergedError when the cell's rate
+  // or the cell itself becomes non-finite (or degenerate).
   void step(bool tally = false);
   void run(long steps);
 
@@ -46,8 +57,9 @@ class Simulation {
   const TriclinicBox& box() const { return box_; }
   const SimulationParams& params() const { return params_; }
   const NeighborList& neighbor_list() const { return list_; }
-  // Recomputes forces and the full tally from the current state without touching the history
-  // (as at set-up).
+  // Recomputes forces and the full tally from the current state without advancing the
+  // history (as the set-up force call does): the history of pairs that no longer overlap is
+  // still reset, and a history beyond the Coulomb cap is rescaled onto it.
   void refresh();
 
   long step_count() const { return step_; }

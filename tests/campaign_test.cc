@@ -180,3 +180,27 @@ TEST_F(CampaignProcess, BadDatabasesAndNamesAreRefused) {
 
 }  // namespace
 }  // namespace flowarrest
+
+namespace flowarrest {
+namespace {
+
+// Every shipped config stays valid as the rules evolve.
+TEST(ShippedConfigs, AllParse) {
+  int campaigns = 0, runs = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(testing::source_path("configs"))) {
+    const std::string path = entry.path().string();
+    const std::string text = testing::read_text(entry.path());
+    if (nlohmann::json::parse(text).contains("sweep")) {
+      EXPECT_NO_THROW(load_campaign_config(path)) << path;
+      ++campaigns;
+    } else {
+      EXPECT_NO_THROW(load_run_config(path)) << path;
+      ++runs;
+    }
+  }
+  EXPECT_GE(campaigns, 3);  // quick, standard, paper
+  EXPECT_GE(runs, 4);
+}
+
+}  // namespace
+}  // namespace flowarrest

@@ -44,8 +44,10 @@ void expect_same_results(const fs::path& a, const fs::path& b) {
   EXPECT_EQ(reproducible_summary(a), reproducible_summary(b));
 }
 
-// Runs `config` once straight through and once stopped at `stop_step` and resumed.
-void check_resume_is_bit_identical(const char* text, long stop_step, const std::string& name) {
+// Runs `config` once straight through and once stopped after `stop_step` and resumed. The stop
+// is requested from on_sample (at a sample step) or, with any_step, from on_step.
+void check_resume_is_bit_identical(const char* text, long stop_step, const std::string& name,
+                                   bool any_step = false) {
   const RunConfig config = parse_run_config(text, name + ".json");
   const fs::path dir = testing::scratch_dir("checkpoint_" + name);
   run_to_directory(config, dir / "straight");
@@ -53,7 +55,11 @@ void check_resume_is_bit_identical(const char* text, long stop_step, const std::
   std::atomic<bool> stop{false};
   RunOptions options;
   options.stop_requested = &stop;
-  options.on_sample = [&](const Sample& s, long) { stop = s.step >= stop_step; };
+  if (any_step) {
+    options.on_step = [&](long step) { stop = step >= stop_step; };
+  } else {
+    options.on_sample = [&](const Sample& s, long) { stop = s.step >= stop_step; };
+  }
   const RunResult first = run_to_directory(config, dir / "resumed", options);
   ASSERT_TRUE(first.interrupted);
   EXPECT_EQ(first.steps, stop_step);
@@ -62,9 +68,13 @@ void check_resume_is_bit_identical(const char* text, long stop_step, const std::
 
   RunOptions resume;
   resume.resume = true;
+  long first_step = -1;
+  resume.on_start = [&](long step) { first_step = step; };
   const RunResult second = run_to_directory(config, dir / "resumed", resume);
+  EXPECT_EQ(first_step, stop_step);
   EXPECT_FALSE(second.interrupted);
   EXPECT_FALSE(fs::exists(partial_directory(dir / "resumed")));
+  EXPECT_FALSE(fs::exists(dir / "resumed" / "checkpoint.bin"));
   expect_same_results(dir / "straight", dir / "resumed");
   fs::remove_all(dir);
 }
@@ -75,6 +85,63 @@ TEST(Checkpoint, StressRunResumesBitIdentically) {
 
 TEST(Checkpoint, ShearRunWithPeriodicCheckpointsResumesBitIdentically) {
   check_resume_is_bit_identical(kShearRun, 2500, "shear");
+}
+
+// A stop is honoured at the step it is requested, not at the next sample: the checkpoint of a
+// step without a full tally resumes bit for bit too (the final sample comes from the
+// checkpoint, not from the state).
+TEST(Checkpoint, StopBetweenSamplesResumesBitIdentically) {
+  check_resume_is_bit_identical(kStressRun, 12345, "stress_between", true);
+  check_resume_is_bit_identical(kShearRun, 2501, "shear_between", true);
+}
+
+// --resume must not silently replace a directory that already holds results.
+TEST(Checkpoint, ResumeRefusesAnExistingOutputDirectory) {
+  const RunConfig config = parse_run_config(kShearRun, "shear.json");
+  const fs::path dir = testing::scratch_dir("checkpoint_resume_existing");
+  std::atomic<bool> stop{false};
+  RunOptions options;
+  options.stop_requested = &stop;
+  options.on_step = [&](long step) { stop = step >= 1500; };
+  ASSERT_TRUE(run_to_directory(config, dir / "out", options).interrupted);
+  fs::create_directories(dir / "out");
+  testing::write_text(dir / "out" / "keep.txt", "earlier results\n");
+  RunOptions resume;
+  resume.resume = true;
+  EXPECT_THROW(run_to_directory(config, dir / "out", resume), OutputError);
+  EXPECT_TRUE(fs::exists(dir / "out" / "keep.txt"));
+  EXPECT_TRUE(fs::exists(checkpoint_path(dir / "out")));
+  resume.overwrite = true;
+  EXPECT_FALSE(run_to_directory(config, dir / "out", resume).interrupted);
+  EXPECT_FALSE(fs::exists(dir / "out" / "keep.txt"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "summary.json"));
+  fs::remove_all(dir);
+}
+
+// A periodic checkpoint that cannot be written (here a directory is in the way of its
+// temporary file) is logged and the run completes; a requested one that fails is an error.
+TEST(Checkpoint, FailedPeriodicCheckpointDoesNotStopTheRun) {
+  const RunConfig config = parse_run_config(kShearRun, "shear.json");
+  const fs::path dir = testing::scratch_dir("checkpoint_unwritable");
+  fs::path out = dir / "out";
+  RunOptions options;
+  options.on_start = [&](long) {
+    fs::create_directories(partial_directory(out) / "checkpoint.bin.tmp" / "x");
+  };
+  const RunResult r = run_to_directory(config, out, options);
+  EXPECT_TRUE(r.failure.empty()) << r.failure;
+  EXPECT_EQ(r.steps, config.steps);
+  EXPECT_TRUE(fs::exists(dir / "out" / "summary.json"));
+  EXPECT_FALSE(fs::exists(dir / "out" / "checkpoint.bin"));
+
+  std::atomic<bool> stop{false};
+  options.stop_requested = &stop;
+  options.on_step = [&](long step) { stop = step >= 500; };
+  out = dir / "again";
+  EXPECT_THROW(run_to_directory(config, out, options), CheckpointError);
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(partial_directory(out)));
+  fs::remove_all(dir);
 }
 
 // A run interrupted by SIGTERM from outside, resumed through the command line.
@@ -155,6 +222,16 @@ TEST_F(CheckpointCli, CorruptTruncatedOrMismatchedCheckpointsAreRefused) {
   testing::write_text(checkpoint(), good);
   testing::write_text(dir_ / "out.partial" / "config.json", config);
   EXPECT_EQ(resume().status, 0);
+}
+
+// A checkpoint that cannot be put in place leaves no temporary file behind and no checkpoint.
+TEST(CheckpointFile, FailedWriteLeavesNoTemporaryFile) {
+  const fs::path dir = testing::scratch_dir("checkpoint_file_fail");
+  fs::create_directories(dir / "c.bin" / "occupied");  // rename onto a non-empty directory fails
+  EXPECT_THROW(write_checkpoint_file(dir / "c.bin", "payload"), CheckpointError);
+  EXPECT_FALSE(fs::exists(dir / "c.bin.tmp"));
+  EXPECT_THROW(write_checkpoint_file(dir / "missing" / "c.bin", "payload"), CheckpointError);
+  fs::remove_all(dir);
 }
 
 TEST(CheckpointFile, RoundTripAndVersionCheck) {

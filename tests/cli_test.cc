@@ -239,6 +239,17 @@ constexpr const char* kMalformedDataFile =
     "1 1 1.0 1.9 1.0 1.0\n"
     "2 1 1.0 1.9 3.0 3.0 3.0\n";
 
+// Two atoms at the same position: the initial forces are NaN.
+constexpr const char* kCoincidentAtomsDataFile =
+    "LAMMPS data file\n"
+    "\n"
+    "2 atoms\n"
+    "1 atom types\n"
+    "0 5 xlo xhi\n0 5 ylo yhi\n0 5 zlo zhi\n"
+    "\nAtoms # sphere\n\n"
+    "1 1 1.0 1.9 1.0 1.0 1.0\n"
+    "2 1 1.0 1.9 1.0 1.0 1.0\n";
+
 const BadInput kBadInputs[] = {
     {"MalformedJson", "{\n  \"N\": 50,\n", "", {"malformed JSON"}},
     {"UnknownField", R"({"N": 50, "sample_evry": 10})", "", {"field 'sample_evry'"}},
@@ -249,6 +260,8 @@ const BadInput kBadInputs[] = {
      {"field 'start.path'", "missing.data", "cannot open"}},
     {"MalformedDataFile", R"({"start": {"kind": "data_file", "path": "bad.data"}})",
      kMalformedDataFile, {"field 'start.path'", "bad.data:11: Atoms: expected 7 or 10 columns"}},
+    {"CoincidentAtoms", R"({"start": {"kind": "data_file", "path": "bad.data"}})",
+     kCoincidentAtomsDataFile, {"field 'start.path'", "bad.data", "atom 1", "coincides"}},
 };
 
 class CliBadInputTest : public CliTest, public ::testing::WithParamInterface<BadInput> {};
@@ -277,6 +290,58 @@ TEST_F(CliTest, MissingConfigFileIsNamed) {
   expect_usage_error(run_cli({"run", missing.string(), "--out", (dir_ / "run").string()}),
                      {missing.string()});
   expect_no_output_directory(dir_ / "run");
+}
+
+// An output directory that cannot be created (its parent is a file) is one line, status 2.
+TEST_F(CliTest, UncreatableOutputDirectoryIsOneLine) {
+  const fs::path config = write_config("run.json", kSmallRun.dump());
+  write_text(dir_ / "file", "not a directory\n");
+  expect_usage_error(run_cli({"run", config.string(), "--out", (dir_ / "file" / "run").string()}),
+                     {"file"});
+}
+
+// --resume over an existing result is refused rather than replacing it.
+TEST_F(CliTest, ResumeOverAnExistingDirectoryIsRefused) {
+  const fs::path out = dir_ / "run";
+  // A run interrupted at once: SIGTERM from inside the shell before it starts stepping.
+  json slow = kSmallRun;
+  slow["steps"] = 2000000;
+  slow["N"] = 300;
+  write_config("slow.json", slow.dump());
+  const std::string series = testing::shell_quote((partial_of(out) / "timeseries.csv").string());
+  const CliResult interrupted = testing::run_shell(
+      testing::flowarrest_command({"run", (dir_ / "slow.json").string(), "--out", out.string(), "--quiet"}) +
+          " & pid=$!; for i in $(seq 1 2000); do [ $(cat " + series +
+          " 2>/dev/null | wc -l) -gt 2 ] && break; sleep 0.005; done; kill -TERM $pid; wait $pid",
+      dir_);
+  ASSERT_EQ(interrupted.status, 3) << interrupted.err;
+  fs::create_directories(out);
+  expect_usage_error(run_cli({"run", "--resume", out.string(), "--quiet"}), {out.string(), "exists"});
+  EXPECT_TRUE(fs::exists(partial_of(out) / "checkpoint.bin"));
+}
+
+// A stop requested by SIGTERM whose checkpoint cannot be written fails the run (status 1, one
+// line), after the run has started.
+TEST_F(CliTest, UnwritableCheckpointOnSigtermFailsTheRun) {
+  json slow = kSmallRun;
+  slow["steps"] = 2000000;
+  slow["N"] = 300;
+  const fs::path config = write_config("slow.json", slow.dump());
+  const fs::path out = dir_ / "run";
+  const std::string partial = testing::shell_quote(partial_of(out).string());
+  const std::string series = testing::shell_quote((partial_of(out) / "timeseries.csv").string());
+  const CliResult r = testing::run_shell(
+      testing::flowarrest_command({"run", config.string(), "--out", out.string(), "--quiet"}) +
+          " & pid=$!; for i in $(seq 1 2000); do [ $(cat " + series +
+          " 2>/dev/null | wc -l) -gt 2 ] && break; sleep 0.005; done; mkdir -p " + partial +
+          "/checkpoint.bin.tmp/x; kill -TERM $pid; wait $pid",
+      dir_);
+  EXPECT_EQ(r.status, 1) << r.err;
+  const std::vector<std::string> lines = lines_of(r.err);
+  ASSERT_EQ(lines.size(), 1u) << r.err;
+  EXPECT_EQ(lines[0].rfind("error: run failed: ", 0), 0u) << lines[0];
+  EXPECT_NE(lines[0].find("checkpoint.bin.tmp"), std::string::npos) << lines[0];
+  expect_no_output_directory(out);
 }
 
 }  // namespace

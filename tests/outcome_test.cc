@@ -19,14 +19,16 @@ struct Verdict {
   double stopped_at;
 };
 
-Verdict feed(const std::function<double(double)>& inertial_number, double t_max) {
+Verdict feed(const std::function<double(double)>& inertial_number, double t_max,
+             std::size_t max_history = 1 << 14, std::size_t* records = nullptr) {
   OutcomeCriteria c;  // I_arrest 1e-5, I_flow 1e-4, smoothing 50, confirmation 200
-  OutcomeDetector d(c, 1.0);
+  OutcomeDetector d(c, 1.0, max_history);
   Random noise(7);
   double t = 0;
   for (; t <= t_max && !d.arrest_confirmed(); t += 1) {
     d.add(t, inertial_number(t) * (1 + 0.3 * (noise.uniform() - 0.5)));
   }
+  if (records) *records = d.history_records();
   return {d.classify(), d.arrest_time(), t};
 }
 
@@ -72,6 +74,28 @@ TEST(OutcomeDetector, CreepBetweenThresholdsIsUndecided) {
 TEST(OutcomeDetector, NonFiniteInputFails) {
   const Verdict v = feed([](double t) { return t < 100 ? 1e-3 : std::numeric_limits<double>::quiet_NaN(); }, 1000);
   EXPECT_EQ(v.outcome, Outcome::kFailed);
+}
+
+// The steadiness history is bounded: past max_history records it merges neighbours, and the
+// verdicts stay those of the full history.
+TEST(OutcomeDetector, HistoryStaysBoundedAndKeepsTheVerdict) {
+  const std::function<double(double)> series[] = {
+      [](double) { return 2e-3; },
+      [](double t) { return 1e-2 * std::exp(-t / 20000); },
+      [](double t) { return (t > 10000 && t < 10150) ? 1e-8 : 5e-3; },
+      [](double t) { return t < 4000 ? 3e-3 : 1e-7; },
+      [](double t) { return 5e-3 * (1 + 0.5 * std::sin(t / 300)); },
+  };
+  for (std::size_t k = 0; k < std::size(series); ++k) {
+    std::size_t records = 0;
+    const Verdict full = feed(series[k], 40000);
+    const Verdict bounded = feed(series[k], 40000, 64, &records);
+    EXPECT_EQ(bounded.outcome, full.outcome) << "series " << k;
+    EXPECT_EQ(bounded.arrest_time, full.arrest_time) << "series " << k;
+    EXPECT_LE(records, 64u) << "series " << k;
+  }
+  EXPECT_EQ(feed(series[1], 40000, 64).outcome, Outcome::kUndecided);  // still decaying
+  EXPECT_EQ(feed(series[0], 40000, 64).outcome, Outcome::kFlow);
 }
 
 }  // namespace

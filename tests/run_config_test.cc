@@ -4,11 +4,13 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <variant>
 
+#include "engine/json_object_reader.h"
 #include "engine/version.h"
 #include "tests/test_support.h"
 
@@ -267,6 +269,28 @@ const ErrorCase kErrorCases[] = {
      "outcome.stop_at_arrest"},
     {"OneBlock", R"({"protocol": {"kind": "stress"}, "outcome": {"blocks": 1}})", "outcome.blocks"},
     {"NegativeCheckpointEvery", R"({"checkpoint_every": -1})", "checkpoint_every"},
+    // Bounds that keep the numbers representable and the dynamics sane.
+    {"PressureAboveOne", R"({"protocol": {"kind": "stress", "pressure": 2}})", "protocol.pressure"},
+    {"CellMassTooSmall", R"({"protocol": {"kind": "stress", "cell_mass": 1e-6}})",
+     "protocol.cell_mass"},
+    {"KnTooLarge", R"({"contact": {"k_n": 1e7}})", "contact.k_n"},
+    {"NTooLarge", R"({"N": 100000001})", "N"},
+    {"DiameterMinTooSmall", R"({"start": {"diameter_min": 0.001, "diameter_max": 1}})",
+     "start.diameter_min"},
+    {"DiameterMaxTooLarge", R"({"start": {"diameter_min": 1, "diameter_max": 101}})",
+     "start.diameter_max"},
+    {"HugeUnsignedSteps", R"({"steps": 18446744073709551615})", "steps"},
+    {"UnsignedSeedAboveLongMax", R"({"seed": 9223372036854775808})", "seed"},
+    {"TooManyBlocks", R"({"protocol": {"kind": "stress"}, "outcome": {"blocks": 1001}})",
+     "outcome.blocks"},
+    {"BlocksBeyondInt", R"({"protocol": {"kind": "stress"}, "outcome": {"blocks": 4294967298}})",
+     "outcome.blocks"},
+    {"SampleEveryLargerThanTheRun", R"({"steps": 50, "sample_every": 100})", "sample_every"},
+    {"SampleEveryTooLongForTheDetector",
+     R"({"protocol": {"kind": "stress"}, "duration_tc": 1000, "sample_every": 1000})",
+     "sample_every"},
+    {"SampleEveryTooLongForASmallWindow",
+     R"({"protocol": {"kind": "stress"}, "outcome": {"smoothing_tc": 4}})", "sample_every"},
     // A value or key the user typed with a line break must not break the message in two.
     {"NewlineInValue", R"({"contact": {"contact_velocity": "ful\nl"}})",
      "contact.contact_velocity"},
@@ -295,6 +319,36 @@ TEST(RunConfig, StressProtocolAndOutcomeRoundTrip) {
   EXPECT_EQ(c.steps, 50000);  // 1000 t_c at 0.02 t_c a step
   const RunConfig again = parse(to_json(c).dump());
   EXPECT_EQ(to_json(again), to_json(c));
+}
+
+TEST(RunConfig, SampleIntervalBounds) {
+  // A short run samples at its end by default, and its resolved config parses again.
+  const RunConfig short_run = parse(R"({"steps": 30})");
+  EXPECT_EQ(short_run.sample_every, 30);
+  EXPECT_EQ(to_json(parse(to_json(short_run).dump())), to_json(short_run));
+  EXPECT_EQ(parse(R"({"steps": 0})").sample_every, 1);
+  EXPECT_EQ(parse(R"({"steps": 50, "sample_every": 50})").sample_every, 50);
+  // Under stress control, four samples per smoothing window are the least accepted.
+  EXPECT_NO_THROW(parse(R"({"protocol": {"kind": "stress"}, "sample_every": 625})"));
+  const ConfigError e =
+      parse_error(R"({"protocol": {"kind": "stress"}, "duration_tc": 1000, "sample_every": 626})");
+  EXPECT_NE(std::string(e.what()).find("smoothing_tc"), std::string::npos) << e.what();
+}
+
+// nlohmann refuses 1e999 with an out_of_range error, not a parse_error: still a ConfigError.
+TEST(RunConfig, NumberOverflowIsMalformedJson) {
+  const ConfigError e = parse_error(R"({"dt_tc": 1e999})");
+  EXPECT_NE(std::string(e.what()).find("malformed JSON"), std::string::npos) << e.what();
+}
+
+TEST(RunConfig, NumbersRejectANonFiniteSingleNumber) {
+  const json doc = {{"x", std::numeric_limits<double>::infinity()}, {"y", {1, 2}}};
+  JsonObjectReader r(doc, "f.json", "");
+  EXPECT_THROW(r.numbers("x", {}), ConfigError);
+  EXPECT_EQ(r.numbers("y", {}), (std::vector<double>{1, 2}));
+  const json big = json::parse(R"({"n": [1, 9223372036854775808]})");
+  JsonObjectReader ints(big, "f.json", "");
+  EXPECT_THROW(ints.integers("n", {}), ConfigError);
 }
 
 TEST(RunConfig, UnknownFieldWithNewlineInItsNameIsOneLine) {

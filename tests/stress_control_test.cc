@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "engine/cell_dynamics.h"
 #include "engine/lammps_data.h"
@@ -134,6 +135,69 @@ TEST(CellDynamics, ExponentialOfUpperTriangular) {
   // A case the squaring branch handles.
   Mat3 big = 3 * a;
   EXPECT_NEAR((upper_triangular_exp(big) * upper_triangular_exp(-big) - Mat3::Identity()).norm(), 0, 1e-11);
+}
+
+// A non-finite argument gives NaN at once (it used to halve an infinite norm forever), and a
+// huge finite one ends too.
+TEST(CellDynamics, ExponentialOfNonFiniteOrHugeMatrixTerminates) {
+  for (double bad : {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()}) {
+    Mat3 a = Mat3::Zero();
+    a(0, 1) = bad;
+    EXPECT_TRUE(upper_triangular_exp(a).array().isNaN().all()) << bad;
+  }
+  Mat3 huge = Mat3::Zero();
+  huge(0, 0) = 1e300;
+  EXPECT_FALSE(upper_triangular_exp(huge).allFinite());
+  // Powers of two at the scaling boundary keep exp(a) exp(-a) = 1.
+  for (double norm : {0.5, 1.0, 2.0, 0.75, 3.0}) {
+    Mat3 a = Mat3::Zero();
+    a(0, 0) = norm;
+    EXPECT_NEAR(upper_triangular_exp(a)(0, 0), std::exp(norm), 1e-14 * std::exp(norm)) << norm;
+  }
+}
+
+Simulation two_free_particles(DriveStress drive) {
+  Particles p;
+  p.add(1, 1, 0.5, kUnitDensity, 2, 2, 2);
+  p.add(2, 1, 0.5, kUnitDensity, 7, 7, 7);
+  p.vx = {1.0, -1.0};  // kinetic stress diag(2, 0, 0), 2K = 2
+  StressControlled control;
+  control.pressure = 0;
+  control.cell_dof = CellDof::kAll;
+  control.drive_stress = drive;
+  SimulationParams params;
+  params.dt = 1e-3;
+  params.protocol = control;
+  return Simulation(std::move(p), TriclinicBox::cubic(10), params);
+}
+
+// Without contacts or applied stress, only the MTK term (2K/3N) 1 and the kinetic stress drive
+// the cell. A contact-only drive drops the kinetic stress but keeps the MTK term, which moves
+// the yy and zz components (the kinetic stress has none) as much as under the full drive.
+TEST(StressControl, ContactDriveKeepsTheMtkTerm) {
+  Simulation contact = two_free_particles(DriveStress::kContact);
+  Simulation full = two_free_particles(DriveStress::kContactAndKinetic);
+  contact.step();
+  full.step();
+  const Mat3 lc = contact.velocity_gradient(), lf = full.velocity_gradient();
+  EXPECT_GT(lc(1, 1), 0);
+  EXPECT_EQ(lc(1, 1), lc(2, 2));
+  EXPECT_NEAR(lc(1, 1), lf(1, 1), 1e-3 * lf(1, 1));
+  EXPECT_NEAR(lc(0, 0), lc(1, 1), 1e-3 * lc(1, 1)) << "no kinetic stress along x";
+  EXPECT_GT(lf(0, 0), 5 * lf(1, 1)) << "the full drive adds the kinetic stress";
+}
+
+// Compaction under shear: the applied shear work is integrated exactly over each cell move,
+// so the extended energy stays second-order accurate while the volume shrinks.
+TEST(StressControl, ExtendedEnergyIsConservedToSecondOrderUnderCompaction) {
+  StressControlled c = dilating_shear(CellDof::kVolumeAndShear);
+  c.pressure = 1.5e-2;  // above the packing's own 6e-3
+  c.stress_ratio = 0.5;
+  const double coarse = max_energy_error(c, 0.02, 20);
+  const double fine = max_energy_error(c, 0.01, 20);
+  EXPECT_LT(coarse, 2e-3);
+  EXPECT_GT(coarse / fine, 3.0) << coarse << " vs " << fine;
+  EXPECT_LT(coarse / fine, 5.5) << coarse << " vs " << fine;
 }
 
 TEST(CellDynamics, AppliedStressAndProjection) {

@@ -119,3 +119,27 @@ TEST(StressRuns, ACellTooThinFailsWithTheReason) {
 
 }  // namespace
 }  // namespace flowarrest
+
+namespace flowarrest {
+namespace {
+
+// A cell far too light for its time step (below what configs accept) diverges within a few
+// steps: the run is recorded as failed with the reason instead of aborting.
+TEST(StressRuns, ADivergingCellFailsWithTheReason) {
+  const auto dir = testing::scratch_dir("stress_diverged");
+  RunConfig config = parse_run_config(
+      R"({"N": 200, "steps": 20000, "protocol": {"kind": "stress"}})", "diverged.json");
+  std::get<StressControlled>(config.protocol).cell_mass = 1e-6;
+  const RunResult r = run_to_directory(config, dir / "run");
+  EXPECT_EQ(r.outcome, Outcome::kFailed);
+  EXPECT_NE(r.failure.find("diverged"), std::string::npos) << r.failure;
+  EXPECT_LT(r.steps, config.steps);
+  const std::string summary = testing::read_text(dir / "run" / "summary.json");
+  EXPECT_NE(summary.find("\"status\": \"failed\""), std::string::npos);
+  EXPECT_NE(summary.find("\"outcome\": \"failed\""), std::string::npos);
+  EXPECT_NE(summary.find("diverged"), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace flowarrest
