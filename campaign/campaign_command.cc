@@ -78,7 +78,7 @@ TextTable critical_value_table(const std::vector<db::CriticalValueRecord>& recor
 class ManagerLock {
  public:
   explicit ManagerLock(const std::string& db_path) : path_(db_path + ".lock") {
-    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT, 0644);
+    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);  // workers must not inherit it
     if (fd_ < 0) throw db::StoreError(fmt::format("{}: cannot create the manager lock {}", db_path, path_));
     if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
       ::close(fd_);
