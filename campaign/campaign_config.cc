@@ -93,14 +93,7 @@ ExecutorSpec parse_executor(const json* node, const std::string& file) {
 }  // namespace
 
 CampaignConfig parse_campaign_config(const std::string& text, const std::string& file) {
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::exception& e) {  // parse_error, and out_of_range for numbers like 1e999
-    std::string message = e.what();
-    std::replace(message.begin(), message.end(), '\n', ' ');
-    throw ConfigError(file, "", "malformed JSON: " + message);
-  }
+  const json doc = parse_config_json(text, file);
   JsonObjectReader top(doc, file, "");
   CampaignConfig c;
   c.file = file;
@@ -128,11 +121,7 @@ CampaignConfig parse_campaign_config(const std::string& text, const std::string&
 }
 
 CampaignConfig load_campaign_config(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path, "", "cannot open the file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_campaign_config(text.str(), path);
+  return parse_campaign_config(read_config_file(path), path);
 }
 
 json to_json(const CampaignConfig& c) {

@@ -19,40 +19,39 @@ std::string any_of(const std::string& column, const std::vector<double>& values,
   return clause + ")";
 }
 
-std::string filtered_sql(const QueryCommandOptions& o, std::vector<std::string>& params) {
-  std::string sql;
+// The columns the filters apply to, in the runs listing or the state-points view.
+struct FilterColumns {
+  const char *campaign, *mu_s, *stress_ratio, *outcome;
+};
+
+std::string where_clause(const QueryCommandOptions& o, const FilterColumns& c, std::vector<std::string>& params) {
   std::string where;
   auto add = [&](const std::string& clause) { where += (where.empty() ? " WHERE " : " AND ") + clause; };
-  if (o.state_points) {
-    sql = "SELECT * FROM state_points sp";
-    if (!o.campaign.empty()) {
-      add("sp.campaign = ?");
-      params.push_back(o.campaign);
-    }
-    if (!o.mu_s.empty()) add(any_of("sp.mu_s", o.mu_s, params));
-    if (!o.stress_ratio.empty()) add(any_of("sp.stress_ratio", o.stress_ratio, params));
-    if (!o.outcome.empty()) {
-      add("sp.outcome = ?");
-      params.push_back(o.outcome);
-    }
-    return sql + where + " ORDER BY sp.campaign, sp.mu_s, sp.pressure, sp.n, sp.stress_ratio";
-  }
-  sql =
-      "SELECT r.id, c.name AS campaign, r.mu_s, r.stress_ratio, r.pressure, r.n, r.seed, r.status, "
-      "r.attempts, res.outcome, res.t_arrest_tc, res.phi, res.phi_err, res.mu, res.mu_err, res.Z, "
-      "res.ac, res.I, r.hash FROM runs r JOIN campaign_runs cr ON cr.run_id = r.id "
-      "JOIN campaigns c ON c.id = cr.campaign_id LEFT JOIN results res ON res.run_id = r.id";
   if (!o.campaign.empty()) {
-    add("c.name = ?");
+    add(fmt::format("{} = ?", c.campaign));
     params.push_back(o.campaign);
   }
-  if (!o.mu_s.empty()) add(any_of("r.mu_s", o.mu_s, params));
-  if (!o.stress_ratio.empty()) add(any_of("r.stress_ratio", o.stress_ratio, params));
+  if (!o.mu_s.empty()) add(any_of(c.mu_s, o.mu_s, params));
+  if (!o.stress_ratio.empty()) add(any_of(c.stress_ratio, o.stress_ratio, params));
   if (!o.outcome.empty()) {
-    add("res.outcome = ?");
+    add(fmt::format("{} = ?", c.outcome));
     params.push_back(o.outcome);
   }
-  return sql + where + " ORDER BY c.name, r.mu_s, r.pressure, r.n, r.stress_ratio, r.seed";
+  return where;
+}
+
+std::string filtered_sql(const QueryCommandOptions& o, std::vector<std::string>& params) {
+  if (o.state_points) {
+    return "SELECT * FROM state_points sp" +
+           where_clause(o, {"sp.campaign", "sp.mu_s", "sp.stress_ratio", "sp.outcome"}, params) +
+           " ORDER BY sp.campaign, sp.mu_s, sp.pressure, sp.n, sp.stress_ratio";
+  }
+  return "SELECT r.id, c.name AS campaign, r.mu_s, r.stress_ratio, r.pressure, r.n, r.seed, r.status, "
+         "r.attempts, res.outcome, res.t_arrest_tc, res.phi, res.phi_err, res.mu, res.mu_err, res.Z, "
+         "res.ac, res.I, r.hash FROM runs r JOIN campaign_runs cr ON cr.run_id = r.id "
+         "JOIN campaigns c ON c.id = cr.campaign_id LEFT JOIN results res ON res.run_id = r.id" +
+         where_clause(o, {"c.name", "r.mu_s", "r.stress_ratio", "res.outcome"}, params) +
+         " ORDER BY c.name, r.mu_s, r.pressure, r.n, r.stress_ratio, r.seed";
 }
 
 }  // namespace

@@ -2,7 +2,10 @@
 // JsonObjectReader: strict reading of one JSON object of a config file. It remembers the
 // dotted path of each field for error messages (ConfigError names the file and the field) and
 // refuses fields it was never asked about, so a typo never silently falls back to a default.
+#include <algorithm>
+#include <fstream>
 #include <initializer_list>
+#include <sstream>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
@@ -15,6 +18,27 @@
 #include "engine/run_config.h"
 
 namespace flowarrest {
+
+// The whole text of a config file; ConfigError naming it when it cannot be read.
+inline std::string read_config_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path, "", "cannot open the file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Parses config text; malformed JSON (or a number out of range, like 1e999) is a one-line
+// ConfigError naming the file.
+inline nlohmann::json parse_config_json(const std::string& text, const std::string& file) {
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    std::string message = e.what();
+    std::replace(message.begin(), message.end(), '\n', ' ');
+    throw ConfigError(file, "", "malformed JSON: " + message);
+  }
+}
 
 // Reads one JSON object, remembering the path of each field for error messages and refusing
 // fields it was never asked about.

@@ -183,14 +183,7 @@ void parse_outcome(const json* node, const std::string& file, RunConfig& c) {
 }  // namespace
 
 RunConfig parse_run_config(const std::string& text, const std::string& file) {
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::exception& e) {  // a parse error, or a number out of range (1e999)
-    std::string message = e.what();
-    std::replace(message.begin(), message.end(), '\n', ' ');
-    throw ConfigError(file, "", "malformed JSON: " + message);
-  }
+  const json doc = parse_config_json(text, file);
   JsonObjectReader top(doc, file, "");
   RunConfig c;
   top.ignore("engine_version");  // written into resolved configs; informational on input
@@ -246,11 +239,7 @@ RunConfig parse_run_config(const std::string& text, const std::string& file) {
 }
 
 RunConfig load_run_config(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path, "", "cannot open the file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_run_config(text.str(), path);
+  return parse_run_config(read_config_file(path), path);
 }
 
 json to_json(const RunConfig& c) {
