@@ -14,14 +14,16 @@ add_executable(flowarrest_tests
   outcome_test.cc
   random_start_test.cc
   refinement_test.cc
+  report_test.cc
   run_config_test.cc
   shear_test.cc
   steady_state_test.cc
+  store_disk_test.cc
   store_test.cc
   stress_control_test.cc
   stress_runs_test.cc
 )
-target_link_libraries(flowarrest_tests PRIVATE flowarrest_campaign flowarrest_engine flowarrest_db SQLiteCpp GTest::gtest_main)
+target_link_libraries(flowarrest_tests PRIVATE flowarrest_campaign flowarrest_engine flowarrest_db flowarrest_reports SQLiteCpp GTest::gtest_main)
 target_compile_definitions(flowarrest_tests PRIVATE
   FLOWARREST_BINARY="$<TARGET_FILE:flowarrest>"
   FLOWARREST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

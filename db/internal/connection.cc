@@ -2,6 +2,7 @@
 
 #include <SQLiteCpp/Exception.h>
 #include <sqlite3.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -39,10 +40,35 @@ void require_write_access(const std::string& path) {
   }
 }
 
+bool on_read_only_filesystem(const std::string& path) {
+  struct statvfs fs_info;
+  return ::statvfs(path.c_str(), &fs_info) == 0 && (fs_info.f_flag & ST_RDONLY) != 0;
+}
+
+// A WAL database on a read-only filesystem cannot get its -shm file, so plain read-only
+// opening fails; nothing can write there, so SQLite may treat the file as immutable.
+std::string immutable_uri(const std::string& path) {
+  std::string uri = "file:";
+  for (char c : fs::absolute(path).string()) {
+    if (c == '?' || c == '#' || c == '%') {
+      static const char* hex = "0123456789ABCDEF";
+      uri += '%';
+      uri += hex[(c >> 4) & 0xF];
+      uri += hex[c & 0xF];
+    } else {
+      uri += c;
+    }
+  }
+  return uri + "?immutable=1";
+}
+
 SQLite::Database connect(const std::string& path, bool writable) {
   const int flags =
       writable ? SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE : SQLite::OPEN_READONLY;
   try {
+    if (!writable && on_read_only_filesystem(path)) {
+      return SQLite::Database(immutable_uri(path), flags | SQLite::OPEN_URI, kBusyTimeoutMs);
+    }
     return SQLite::Database(path, flags, kBusyTimeoutMs);
   } catch (const SQLite::Exception& e) {
     throw store_error(path, std::string("cannot open: ") + e.what());

@@ -1,0 +1,266 @@
+// The critical-value table (reports/) and `flowarrest report critical`: the table's numbers
+// against the records stored in the database, in every format, and the command's errors.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "db/store.h"
+#include "reports/critical_table.h"
+#include "tests/cli_support.h"
+#include "tests/test_support.h"
+
+namespace flowarrest {
+namespace {
+
+namespace fs = std::filesystem;
+using db::CriticalValueRecord;
+using db::Store;
+using testing::flowarrest_command;
+using testing::read_text;
+using testing::run_shell;
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+std::vector<std::string> split(const std::string& line, char sep) {
+  std::vector<std::string> fields;
+  std::string field;
+  std::istringstream in(line);
+  while (std::getline(in, field, sep)) fields.push_back(field);
+  if (!line.empty() && line.back() == sep) fields.push_back("");
+  return fields;
+}
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(' '), e = s.find_last_not_of(' ');
+  return b == std::string::npos ? "" : s.substr(b, e - b + 1);
+}
+
+// Two boundaries: mu_s = 0.1 bracketed on both sides, mu_s = 0.5 with arrested points only.
+std::vector<CriticalValueRecord> hand_made_records() {
+  auto at = [](double mu_s, const char* name, std::optional<double> value, double error, const char* bound = "") {
+    return CriticalValueRecord{mu_s, 1e-4, 1000, name, value, error, bound, ""};
+  };
+  return {
+      at(0.1, "state_points", 5, 0),
+      at(0.1, "runs", 10, 0),
+      at(0.1, "mu_c", 0.342, 0.012),
+      at(0.1, "phi_c", 0.5873, 0.0011),
+      at(0.1, "Z_c", 4.21, 0.13),
+      at(0.1, "ac_c", 0.061, 0.0042),
+      at(0.1, "phi_J", 0.6391, 0.0007),
+      at(0.1, "Z_J", 4.62, 0.05),
+      at(0.1, "bracket_low", 0.3, 0),
+      at(0.1, "bracket_high", 0.35, 0),
+      at(0.1, "bracket_width", 0.021, 0.004),
+      at(0.1, "mu_c_fit", 0.338, 0.017),
+      at(0.5, "state_points", 3, 0),
+      at(0.5, "runs", 6, 0),
+      at(0.5, "mu_c", std::nullopt, 0, "> 0.45"),
+      at(0.5, "phi_c", std::nullopt, 0, "unbracketed (no flowing state point)"),
+      at(0.5, "Z_c", std::nullopt, 0, "unbracketed (no flowing state point)"),
+      at(0.5, "ac_c", std::nullopt, 0, "unbracketed (no flowing state point)"),
+      at(0.5, "phi_J", 0.6312, 0.0009),
+      at(0.5, "Z_J", 4.41, 0.06),
+      at(0.5, "bracket_low", 0.4, 0),
+      at(0.5, "bracket_high", std::nullopt, 0, "no flowing state point"),
+      at(0.5, "bracket_width", std::nullopt, 0, "unbracketed (no flowing state point)"),
+      at(0.5, "mu_c_fit", std::nullopt, 0, "not fitted"),
+  };
+}
+
+// The records as stored and read back, so every check is against the database.
+class Report : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = testing::scratch_dir("report");
+    db_ = (dir_ / "results.sqlite").string();
+    Store store = Store::open(db_);
+    const auto id = store.create_or_get_campaign("sweep", "{}");
+    store.replace_critical_values(id, hand_made_records());
+    store.create_or_get_campaign("empty", "{}");
+    records_ = store.critical_values(id);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  reports::CriticalTable table() const { return reports::build_critical_table(records_); }
+
+  fs::path dir_;
+  std::string db_;
+  std::vector<CriticalValueRecord> records_;
+};
+
+TEST_F(Report, BuildsOneRowPerBoundaryWithTheStoredValues) {
+  ASSERT_EQ(records_.size(), hand_made_records().size());
+  const auto t = table();
+  ASSERT_EQ(t.rows.size(), 2u);
+  const auto& row = t.rows[0];
+  EXPECT_EQ(row.mu_s, 0.1);
+  EXPECT_EQ(row.pressure, 1e-4);
+  EXPECT_EQ(row.n, 1000);
+  EXPECT_EQ(row.state_points, 5);
+  EXPECT_EQ(row.runs, 10);
+  EXPECT_EQ(row.bracket_low, 0.3);
+  EXPECT_EQ(row.bracket_high, 0.35);
+  ASSERT_EQ(row.cells.size(), reports::kCriticalQuantities.size());
+  for (std::size_t k = 0; k < reports::kCriticalQuantities.size(); ++k) {
+    const std::string name = reports::kCriticalQuantities[k].record;
+    for (const auto& r : records_) {
+      if (r.mu_s == 0.1 && r.name == name) {
+        EXPECT_EQ(row.cells[k].value, r.value) << name;
+        EXPECT_EQ(row.cells[k].error, r.error) << name;
+      }
+    }
+  }
+  EXPECT_FALSE(t.rows[1].cells[0].value);
+  EXPECT_EQ(t.rows[1].cells[0].bound, "> 0.45");
+  EXPECT_FALSE(t.rows[1].bracket_high);
+}
+
+TEST_F(Report, MarkdownShowsValuesWithErrorsAndBoundsNeverNumbers) {
+  const auto lines = lines_of(reports::render_markdown(table()));
+  ASSERT_EQ(lines.size(), 4u);  // heading, rule, two rows
+  const auto heading = split(lines[0], '|');
+  std::map<std::string, std::size_t> column;
+  for (std::size_t k = 0; k < heading.size(); ++k) column[trim(heading[k])] = k;
+  const auto bracketed = split(lines[2], '|'), unbracketed = split(lines[3], '|');
+  auto cell = [&](const std::vector<std::string>& row, const std::string& name) { return trim(row.at(column.at(name))); };
+  EXPECT_EQ(cell(bracketed, "mu_s"), "0.1");
+  EXPECT_EQ(cell(bracketed, "mu_c"), "0.342 ± 0.012");
+  EXPECT_EQ(cell(bracketed, "phi_c"), "0.5873 ± 0.0011");
+  EXPECT_EQ(cell(bracketed, "Z_c"), "4.21 ± 0.13");
+  EXPECT_EQ(cell(bracketed, "ac_c"), "0.0610 ± 0.0042");
+  EXPECT_EQ(cell(bracketed, "phi_J"), "0.63910 ± 0.00070");
+  EXPECT_EQ(cell(bracketed, "Z_J"), "4.620 ± 0.050");
+  EXPECT_EQ(cell(bracketed, "points"), "5");
+  EXPECT_EQ(cell(bracketed, "runs"), "10");
+  EXPECT_EQ(cell(bracketed, "bracket width"), "0.0210 ± 0.0040");
+  EXPECT_EQ(cell(bracketed, "bracket tau_a/p_a"), "0.3 .. 0.35");
+
+  EXPECT_EQ(cell(unbracketed, "mu_s"), "0.5");
+  EXPECT_EQ(cell(unbracketed, "mu_c"), "> 0.45");
+  for (const char* name : {"phi_c", "Z_c", "ac_c", "bracket width"}) {
+    EXPECT_EQ(cell(unbracketed, name), "unbracketed") << name;
+  }
+  EXPECT_EQ(cell(unbracketed, "mu_c (fit)"), "not fitted");
+  EXPECT_EQ(cell(unbracketed, "phi_J"), "0.63120 ± 0.00090");
+  EXPECT_EQ(cell(unbracketed, "bracket tau_a/p_a"), "0.4 .. ?");
+}
+
+TEST_F(Report, CsvParsesBackToTheStoredDoubles) {
+  const auto lines = lines_of(reports::render_csv(table()));
+  ASSERT_EQ(lines.size(), 3u);
+  const auto heading = split(lines[0], ',');
+  std::map<std::string, std::size_t> column;
+  for (std::size_t k = 0; k < heading.size(); ++k) column[heading[k]] = k;
+  const auto bracketed = split(lines[1], ','), unbracketed = split(lines[2], ',');
+  ASSERT_EQ(bracketed.size(), heading.size());
+  ASSERT_EQ(unbracketed.size(), heading.size());
+  for (const auto& r : records_) {
+    const auto& row = r.mu_s == 0.1 ? bracketed : unbracketed;
+    if (!column.count(r.name)) continue;  // counts and bracket sides are checked below
+    if (r.value) {
+      EXPECT_EQ(std::stod(row[column.at(r.name)]), *r.value) << r.name;
+      EXPECT_EQ(std::stod(row[column.at(r.name + "_err")]), r.error) << r.name;
+      EXPECT_EQ(row[column.at(r.name + "_bound")], "") << r.name;
+    } else {
+      EXPECT_EQ(row[column.at(r.name)], "") << r.name;
+      EXPECT_EQ(row[column.at(r.name + "_err")], "") << r.name;
+      EXPECT_EQ(row[column.at(r.name + "_bound")], r.bound) << r.name;
+    }
+  }
+  EXPECT_EQ(std::stod(bracketed[column.at("mu_s")]), 0.1);
+  EXPECT_EQ(std::stod(bracketed[column.at("p_a")]), 1e-4);
+  EXPECT_EQ(bracketed[column.at("N")], "1000");
+  EXPECT_EQ(bracketed[column.at("state_points")], "5");
+  EXPECT_EQ(bracketed[column.at("runs")], "10");
+  EXPECT_EQ(std::stod(bracketed[column.at("bracket_low")]), 0.3);
+  EXPECT_EQ(std::stod(bracketed[column.at("bracket_high")]), 0.35);
+  EXPECT_EQ(unbracketed[column.at("mu_c_bound")], "> 0.45");
+  EXPECT_EQ(unbracketed[column.at("bracket_high")], "");
+}
+
+TEST_F(Report, LatexIsATabularWithPlusMinusAndEscapedBounds) {
+  const std::string tex = reports::render_latex(table());
+  EXPECT_TRUE(tex.starts_with("\\begin{tabular}{"));
+  EXPECT_NE(tex.find("\\end{tabular}"), std::string::npos);
+  EXPECT_NE(tex.find("0.342 $\\pm$ 0.012"), std::string::npos);
+  EXPECT_NE(tex.find("$a_c^c$"), std::string::npos);
+  EXPECT_NE(tex.find("$>$ 0.45"), std::string::npos);
+  EXPECT_EQ(tex.find("±"), std::string::npos);
+  const auto lines = lines_of(tex);
+  std::size_t rows = 0;
+  for (const auto& line : lines) {
+    if (!line.ends_with("\\\\")) continue;
+    ++rows;
+    std::size_t amps = 0;
+    for (char c : line) amps += c == '&';
+    EXPECT_EQ(amps, 3 + reports::kCriticalQuantities.size() + 3 - 1) << line;
+  }
+  EXPECT_EQ(rows, 3u);  // heading and two boundaries
+}
+
+TEST_F(Report, ParsesFormatNames) {
+  EXPECT_EQ(reports::parse_report_format("md"), reports::ReportFormat::kMarkdown);
+  EXPECT_EQ(reports::parse_report_format("csv"), reports::ReportFormat::kCsv);
+  EXPECT_EQ(reports::parse_report_format("tex"), reports::ReportFormat::kLatex);
+  EXPECT_THROW(reports::parse_report_format("pdf"), std::invalid_argument);
+}
+
+TEST_F(Report, CliPrintsMarkdownToStandardOutput) {
+  const auto r = run_shell(flowarrest_command({"report", "critical", "--db", db_, "--campaign", "sweep"}), dir_);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out, reports::render_markdown(table()));
+  EXPECT_NE(r.out.find("0.342 ± 0.012"), std::string::npos);
+  EXPECT_EQ(r.err, "");
+}
+
+TEST_F(Report, CliWritesOutFileAndPrintsNothing) {
+  const fs::path out = dir_ / "critical.csv";
+  const auto r = run_shell(
+      flowarrest_command({"report", "critical", "--db", db_, "--campaign", "sweep", "--format", "csv", "--out",
+                          out.string()}),
+      dir_);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(r.err, "");
+  EXPECT_EQ(read_text(out), reports::render_csv(table()));
+  for (const auto& entry : fs::directory_iterator(dir_)) {
+    EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+  }
+}
+
+TEST_F(Report, CliBadInputsGiveOneLineAndStatusTwo) {
+  struct Case {
+    std::vector<std::string> args;
+    std::string fragment;
+  };
+  const std::vector<Case> cases = {
+      {{"--db", db_, "--campaign", "sweep", "--format", "pdf"}, "--format"},
+      {{"--db", db_, "--campaign", "nope"}, "no campaign named 'nope'"},
+      {{"--db", db_}, "several campaigns"},
+      {{"--db", (dir_ / "missing.sqlite").string()}, "no such database"},
+      {{"--db", db_, "--campaign", "empty"}, "no critical values yet: run or resume the campaign"},
+  };
+  for (const auto& c : cases) {
+    std::string command = flowarrest_command({"report", "critical"});
+    for (const auto& a : c.args) command += " " + testing::shell_quote(a);
+    const auto r = run_shell(command, dir_);
+    EXPECT_EQ(r.status, 2) << command;
+    EXPECT_EQ(lines_of(r.err).size(), 1u) << r.err;
+    EXPECT_NE(r.err.find(c.fragment), std::string::npos) << r.err;
+    EXPECT_EQ(r.out, "") << command;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "missing.sqlite"));
+}
+
+}  // namespace
+}  // namespace flowarrest
