@@ -27,6 +27,7 @@ endif()
 
 add_subdirectory(engine)
 add_subdirectory(db)
+add_subdirectory(reports)
 add_subdirectory(campaign)
 add_subdirectory(bench)
 

@@ -18,11 +18,12 @@ add_library(flowarrest_campaign
   campaign_manager.cc
   local_executor.cc
   query_command.cc
+  report_command.cc
   run_identity.cc
   run_results.cc
   table_format.cc
 )
-target_link_libraries(flowarrest_campaign PUBLIC flowarrest_campaign_core CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(flowarrest_campaign PUBLIC flowarrest_campaign_core flowarrest_reports CLI11::CLI11 spdlog::spdlog)
 
 add_executable(flowarrest main.cc run_command.cc progress.cc)
 target_link_libraries(flowarrest PRIVATE flowarrest_campaign flowarrest_engine CLI11::CLI11 spdlog::spdlog)

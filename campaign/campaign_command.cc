@@ -8,9 +8,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <iostream>
-#include <map>
 #include <spdlog/spdlog.h>
-#include <tuple>
 
 #include "campaign/campaign_config.h"
 #include "campaign/campaign_manager.h"
@@ -18,17 +16,9 @@
 #include "campaign/table_format.h"
 #include "db/store.h"
 #include "engine/run_config.h"
+#include "reports/critical_table.h"
 
 namespace flowarrest {
-
-namespace {
-
-std::atomic<bool> g_campaign_stop{false};
-
-extern "C" void request_campaign_stop(int signal) {
-  g_campaign_stop.store(true);
-  std::signal(signal, SIG_DFL);
-}
 
 // A campaign by name, or the only one in the database.
 std::int64_t resolve_campaign(const db::Store& store, const std::string& db_path, const std::string& name) {
@@ -44,33 +34,19 @@ std::int64_t resolve_campaign(const db::Store& store, const std::string& db_path
   throw db::StoreError(fmt::format("{}: holds several campaigns ({}): choose one with --campaign", db_path, list));
 }
 
-// An unbracketed value shows its bound ("> 0.45") when it has one, never a number.
-std::string with_error(const db::CriticalValueRecord& r) {
-  if (!r.value) return r.bound.starts_with(">") || r.bound.starts_with("<") ? r.bound : "unbracketed";
-  return fmt::format("{:.4g} ± {:.2g}", *r.value, r.error);
+namespace {
+
+std::atomic<bool> g_campaign_stop{false};
+
+extern "C" void request_campaign_stop(int signal) {
+  g_campaign_stop.store(true);
+  std::signal(signal, SIG_DFL);
 }
 
+// The campaign commands print the shared critical-value table (reports/) as aligned text.
 TextTable critical_value_table(const std::vector<db::CriticalValueRecord>& records) {
-  using Key = std::tuple<double, double, std::int64_t>;
-  std::map<Key, std::map<std::string, db::CriticalValueRecord>> by_boundary;
-  for (const auto& r : records) by_boundary[{r.mu_s, r.pressure, r.n}][r.name] = r;
-  TextTable t{{"mu_s", "p_a", "N", "mu_c", "phi_c", "Z_c", "ac_c", "phi_J", "Z_J", "mu_c (fit)", "points", "runs",
-               "bracket tau_a/p_a"},
-              {}};
-  for (const auto& [key, m] : by_boundary) {
-    auto cell = [&](const char* name) { return m.count(name) ? with_error(m.at(name)) : std::string("-"); };
-    auto count = [&](const char* name) {
-      return m.count(name) && m.at(name).value ? fmt::format("{:.0f}", *m.at(name).value) : std::string("-");
-    };
-    auto ratio = [&](const char* name) {
-      return m.count(name) && m.at(name).value ? fmt::format("{:.4g}", *m.at(name).value) : std::string("?");
-    };
-    t.rows.push_back({fmt::format("{:g}", std::get<0>(key)), fmt::format("{:g}", std::get<1>(key)),
-                      std::to_string(std::get<2>(key)), cell("mu_c"), cell("phi_c"), cell("Z_c"), cell("ac_c"),
-                      cell("phi_J"), cell("Z_J"), cell("mu_c_fit"), count("state_points"), count("runs"),
-                      ratio("bracket_low") + " .. " + ratio("bracket_high")});
-  }
-  return t;
+  const reports::DisplayTable t = reports::display_table(reports::build_critical_table(records));
+  return TextTable{t.columns, t.rows};
 }
 
 // One manager per database: the lock is held (flock) for the manager's lifetime and released

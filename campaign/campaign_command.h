@@ -1,8 +1,11 @@
 #pragma once
 // `flowarrest campaign launch|resume|status` and `flowarrest query`.
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <string>
 #include <vector>
+
+#include "db/store.h"
 
 namespace flowarrest {
 
@@ -24,6 +27,10 @@ struct QueryCommandOptions {
   std::string sql;
   std::vector<std::string> parameters;
 };
+
+// A campaign's id by name, or the only campaign when name is empty; throws db::StoreError
+// (naming db_path) for an unknown name, an empty database, or several campaigns and no name.
+std::int64_t resolve_campaign(const db::Store& store, const std::string& db_path, const std::string& name);
 
 // Each returns the process exit status: 0 done, 2 bad input, 3 interrupted (resume later).
 void add_campaign_commands(CLI::App& app, CampaignCommandOptions& options, QueryCommandOptions& query);

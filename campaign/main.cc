@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "campaign/campaign_command.h"
+#include "campaign/report_command.h"
 #include "campaign/run_command.h"
 #include "engine/version.h"
 
@@ -36,6 +37,8 @@ int main(int argc, char** argv) {
   flowarrest::CampaignCommandOptions campaign_options;
   flowarrest::QueryCommandOptions query_options;
   flowarrest::add_campaign_commands(app, campaign_options, query_options);
+  flowarrest::ReportCommandOptions report_options;
+  flowarrest::add_report_commands(app, report_options);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -51,6 +54,9 @@ int main(int argc, char** argv) {
   }
   if (app.got_subcommand("run")) return flowarrest::run_command(run_options);
   if (app.got_subcommand("query")) return flowarrest::query_command(query_options);
+  if (CLI::App* report = app.get_subcommand("report"); report->parsed()) {
+    if (report->got_subcommand("critical")) return flowarrest::report_critical(report_options);
+  }
   if (CLI::App* campaign = app.get_subcommand("campaign"); campaign->parsed()) {
     if (campaign->got_subcommand("launch")) return flowarrest::campaign_launch(campaign_options);
     if (campaign->got_subcommand("resume")) return flowarrest::campaign_resume(campaign_options);

@@ -166,7 +166,7 @@ TEST_F(Report, CsvParsesBackToTheStoredDoubles) {
   ASSERT_EQ(unbracketed.size(), heading.size());
   for (const auto& r : records_) {
     const auto& row = r.mu_s == 0.1 ? bracketed : unbracketed;
-    if (!column.count(r.name)) continue;  // counts and bracket sides are checked below
+    if (!column.count(r.name + "_bound")) continue;  // counts and bracket sides: below
     if (r.value) {
       EXPECT_EQ(std::stod(row[column.at(r.name)]), *r.value) << r.name;
       EXPECT_EQ(std::stod(row[column.at(r.name + "_err")]), r.error) << r.name;
@@ -252,7 +252,10 @@ TEST_F(Report, CliBadInputsGiveOneLineAndStatusTwo) {
   };
   for (const auto& c : cases) {
     std::string command = flowarrest_command({"report", "critical"});
-    for (const auto& a : c.args) command += " " + testing::shell_quote(a);
+    for (const auto& a : c.args) {
+      command += ' ';
+      command += testing::shell_quote(a);
+    }
     const auto r = run_shell(command, dir_);
     EXPECT_EQ(r.status, 2) << command;
     EXPECT_EQ(lines_of(r.err).size(), 1u) << r.err;

@@ -1,0 +1,83 @@
+#include "campaign/report_command.h"
+
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <iostream>
+#include <stdexcept>
+#include <system_error>
+#include <unistd.h>
+
+#include "campaign/campaign_command.h"
+#include "db/store.h"
+#include "reports/critical_table.h"
+
+namespace flowarrest {
+
+namespace {
+
+// Writes through a temporary file next to the target and renames it, so a reader never sees a
+// partial file.
+void write_atomically(const std::string& path, const std::string& text) {
+  const std::string temp = fmt::format("{}.tmp.{}", path, ::getpid());
+  {
+    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.close();
+    if (!out) {
+      std::error_code ignored;
+      std::filesystem::remove(temp, ignored);
+      throw std::invalid_argument(fmt::format("{}: cannot write", path));
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(temp, path, ec);
+  if (ec) {
+    std::error_code ignored;
+    std::filesystem::remove(temp, ignored);
+    throw std::invalid_argument(fmt::format("{}: cannot write ({})", path, ec.message()));
+  }
+}
+
+}  // namespace
+
+int report_critical(const ReportCommandOptions& o) {
+  try {
+    const reports::ReportFormat format = reports::parse_report_format(o.format);
+    if (!std::filesystem::exists(o.db_path)) throw db::StoreError(fmt::format("{}: no such database", o.db_path));
+    const db::Store store = db::Store::open(o.db_path, db::Store::Mode::kReadOnly);
+    const std::int64_t id = resolve_campaign(store, o.db_path, o.campaign);
+    const auto records = store.critical_values(id);
+    if (records.empty()) {
+      std::cerr << "error: no critical values yet: run or resume the campaign\n";
+      return 2;
+    }
+    const std::string text = reports::render(reports::build_critical_table(records), format);
+    if (o.out.empty()) {
+      std::cout << text;
+    } else {
+      write_atomically(o.out, text);
+    }
+    return 0;
+  } catch (const db::StoreError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "error: " << e.what() << "\n";
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::cerr << "error: " << e.what() << "\n";
+  }
+  return 2;
+}
+
+void add_report_commands(CLI::App& app, ReportCommandOptions& o) {
+  CLI::App* report = app.add_subcommand("report", "Tables (and later figures) from the results database");
+  report->require_subcommand(1);
+  CLI::App* critical = report->add_subcommand(
+      "critical", "The critical-value table: one row per (mu_s, p_a, N), values with errors, bounds when unbracketed");
+  critical->add_option("--db", o.db_path, "Results database (SQLite), opened read-only")->required();
+  critical->add_option("--campaign", o.campaign, "Campaign name (needed when the database holds several)");
+  critical->add_option("--format", o.format, "md (Markdown), csv or tex (LaTeX tabular)")->default_str("md");
+  critical->add_option("--out", o.out, "Write the table to this file (atomically) instead of standard output");
+}
+
+}  // namespace flowarrest

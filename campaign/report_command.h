@@ -1,0 +1,21 @@
+#pragma once
+// `flowarrest report critical`: the critical-value table of a campaign (reports/), from the
+// database opened read-only.
+#include <CLI/CLI.hpp>
+#include <string>
+
+namespace flowarrest {
+
+struct ReportCommandOptions {
+  std::string db_path;
+  std::string campaign;  // may be omitted when the database holds one campaign
+  std::string format = "md";
+  std::string out;       // empty: stdout
+};
+
+void add_report_commands(CLI::App& app, ReportCommandOptions& options);
+// Exit status: 0 done, 2 bad input (missing database, unknown campaign, bad format, no
+// critical values yet, unwritable --out).
+int report_critical(const ReportCommandOptions& o);
+
+}  // namespace flowarrest

@@ -1,0 +1,5 @@
+# Tables (and later figures) from the results database. Depends only on the store.
+add_library(flowarrest_reports
+  critical_table.cc
+)
+target_link_libraries(flowarrest_reports PUBLIC flowarrest_db PRIVATE fmt::fmt)
