@@ -12,6 +12,7 @@
 
 #include "campaign/campaign_config.h"
 #include "campaign/campaign_manager.h"
+#include "campaign/input_errors.h"
 #include "campaign/critical_values.h"
 #include "campaign/table_format.h"
 #include "db/store.h"
@@ -90,26 +91,11 @@ int run_and_report(db::Store& store, std::int64_t id, const CampaignConfig& conf
   return 0;
 }
 
-template <class F>
-int guarded(F&& body) {
-  try {
-    return body();
-  } catch (const ConfigError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-  } catch (const db::StoreError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "error: " << e.what() << "\n";
-  } catch (const std::filesystem::filesystem_error& e) {
-    std::cerr << "error: " << e.what() << "\n";
-  }
-  return 2;
-}
 
 }  // namespace
 
 int campaign_launch(const CampaignCommandOptions& o) {
-  return guarded([&] {
+  return exit_status_of([&] {
     const CampaignConfig config = load_campaign_config(o.config_path);
     ManagerLock lock(o.db_path);
     db::Store store = db::Store::open(o.db_path);
@@ -119,7 +105,7 @@ int campaign_launch(const CampaignCommandOptions& o) {
 }
 
 int campaign_resume(const CampaignCommandOptions& o) {
-  return guarded([&] {
+  return exit_status_of([&] {
     if (!std::filesystem::exists(o.db_path)) throw db::StoreError(fmt::format("{}: no such database", o.db_path));
     ManagerLock lock(o.db_path);
     db::Store store = db::Store::open(o.db_path);
@@ -131,7 +117,7 @@ int campaign_resume(const CampaignCommandOptions& o) {
 }
 
 int campaign_status(const CampaignCommandOptions& o) {
-  return guarded([&] {
+  return exit_status_of([&] {
     const db::Store store = db::Store::open(o.db_path, db::Store::Mode::kReadOnly);
     const std::int64_t id = resolve_campaign(store, o.db_path, o.campaign);
     const db::StatusCounts c = store.counts(id);

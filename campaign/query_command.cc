@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "campaign/campaign_command.h"
+#include "campaign/input_errors.h"
 #include "campaign/table_format.h"
 #include "db/store.h"
 
@@ -57,7 +58,7 @@ std::string filtered_sql(const QueryCommandOptions& o, std::vector<std::string>&
 }  // namespace
 
 int query_command(const QueryCommandOptions& o) {
-  try {
+  return exit_status_of([&] {
     const TableFormat format = parse_table_format(o.format);
     const db::Store store = db::Store::open(o.db_path, db::Store::Mode::kReadOnly);
     if (!o.outcome.empty() && o.outcome != "arrest" && o.outcome != "flow" && o.outcome != "undecided" &&
@@ -74,12 +75,7 @@ int query_command(const QueryCommandOptions& o) {
     const db::Store::Table t = store.query(sql, params);
     print_table(std::cout, TextTable{t.columns, t.rows}, format);
     return 0;
-  } catch (const db::StoreError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "error: " << e.what() << "\n";
-  }
-  return 2;
+  });
 }
 
 void add_campaign_commands(CLI::App& app, CampaignCommandOptions& o, QueryCommandOptions& q) {

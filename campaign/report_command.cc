@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "campaign/campaign_command.h"
+#include "campaign/input_errors.h"
 #include "db/store.h"
 #include "reports/critical_table.h"
 
@@ -42,7 +43,7 @@ void write_atomically(const std::string& path, const std::string& text) {
 }  // namespace
 
 int report_critical(const ReportCommandOptions& o) {
-  try {
+  return exit_status_of([&] {
     const reports::ReportFormat format = reports::parse_report_format(o.format);
     if (!std::filesystem::exists(o.db_path)) throw db::StoreError(fmt::format("{}: no such database", o.db_path));
     const db::Store store = db::Store::open(o.db_path, db::Store::Mode::kReadOnly);
@@ -59,14 +60,7 @@ int report_critical(const ReportCommandOptions& o) {
       write_atomically(o.out, text);
     }
     return 0;
-  } catch (const db::StoreError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "error: " << e.what() << "\n";
-  } catch (const std::filesystem::filesystem_error& e) {
-    std::cerr << "error: " << e.what() << "\n";
-  }
-  return 2;
+  });
 }
 
 void add_report_commands(CLI::App& app, ReportCommandOptions& o) {
