@@ -12,6 +12,8 @@
 #include "campaign/input_errors.h"
 #include "db/store.h"
 #include "reports/critical_table.h"
+#include "reports/figures.h"
+#include "reports/gnuplot.h"
 
 namespace flowarrest {
 
@@ -63,8 +65,30 @@ int report_critical(const ReportCommandOptions& o) {
   });
 }
 
+int report_figures(const ReportCommandOptions& o) {
+  return exit_status_of([&] {
+    if (!std::filesystem::exists(o.db_path)) throw db::StoreError(fmt::format("{}: no such database", o.db_path));
+    const db::Store store = db::Store::open(o.db_path, db::Store::Mode::kReadOnly);
+    const std::int64_t id = resolve_campaign(store, o.db_path, o.campaign);
+    reports::FiguresSummary summary;
+    try {
+      summary = reports::write_figures(store, id, o.figures_out);
+    } catch (const reports::ReportDataError& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      return 2;
+    } catch (const reports::GnuplotError& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      return 1;
+    }
+    for (const auto& path : summary.written) std::cout << path.string() << "\n";
+    for (const auto& s : summary.skipped) std::cout << "skipped " << s.name << ": " << s.reason << "\n";
+    for (const auto& note : summary.notes) std::cout << "note: " << note << "\n";
+    return 0;
+  });
+}
+
 void add_report_commands(CLI::App& app, ReportCommandOptions& o) {
-  CLI::App* report = app.add_subcommand("report", "Tables (and later figures) from the results database");
+  CLI::App* report = app.add_subcommand("report", "Tables and figures from the results database");
   report->require_subcommand(1);
   CLI::App* critical = report->add_subcommand(
       "critical", "The critical-value table: one row per (mu_s, p_a, N), values with errors, bounds when unbracketed");
@@ -72,6 +96,11 @@ void add_report_commands(CLI::App& app, ReportCommandOptions& o) {
   critical->add_option("--campaign", o.campaign, "Campaign name (needed when the database holds several)");
   critical->add_option("--format", o.format, "md (Markdown), csv or tex (LaTeX tabular)")->default_str("md");
   critical->add_option("--out", o.out, "Write the table to this file (atomically) instead of standard output");
+  CLI::App* figures = report->add_subcommand(
+      "figures", "The figures (gnuplot, PNG and SVG): phase_diagram, timeseries, arrest_time");
+  figures->add_option("--db", o.db_path, "Results database (SQLite), opened read-only")->required();
+  figures->add_option("--campaign", o.campaign, "Campaign name (needed when the database holds several)");
+  figures->add_option("--out", o.figures_out, "Directory for the figures (created when missing)")->required();
 }
 
 }  // namespace flowarrest

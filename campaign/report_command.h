@@ -1,6 +1,6 @@
 #pragma once
-// `flowarrest report critical`: the critical-value table of a campaign (reports/), from the
-// database opened read-only.
+// `flowarrest report critical` and `report figures`: the critical-value table and the figures of
+// a campaign (reports/), from the database opened read-only.
 #include <CLI/CLI.hpp>
 #include <string>
 
@@ -11,11 +11,16 @@ struct ReportCommandOptions {
   std::string campaign;  // may be omitted when the database holds one campaign
   std::string format = "md";
   std::string out;       // empty: stdout
+  std::string figures_out;  // report figures: the directory
 };
 
 void add_report_commands(CLI::App& app, ReportCommandOptions& options);
 // Exit status: 0 done, 2 bad input (missing database, unknown campaign, bad format, no
 // critical values yet, unwritable --out).
 int report_critical(const ReportCommandOptions& o);
+// Writes the figures into --out and prints each file written and each figure skipped.
+// Exit status: 0 done, 2 bad input (missing database, unknown campaign, nothing to plot,
+// unwritable --out), 1 when gnuplot is missing or fails.
+int report_figures(const ReportCommandOptions& o);
 
 }  // namespace flowarrest

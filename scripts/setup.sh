@@ -12,6 +12,7 @@ PACKAGES=(
   libeigen3-dev nlohmann-json3-dev libfmt-dev libspdlog-dev libcli11-dev
   libsqlite3-dev libsqlitecpp-dev
   libgtest-dev libgmock-dev
+  gnuplot-nox
 )
 
 install_missing_packages() {

@@ -14,6 +14,7 @@ add_executable(flowarrest_tests
   outcome_test.cc
   random_start_test.cc
   refinement_test.cc
+  report_figures_test.cc
   report_test.cc
   run_config_test.cc
   shear_test.cc

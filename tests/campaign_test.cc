@@ -112,7 +112,8 @@ class CampaignProcess : public ::testing::Test {
   std::string launch() const {
     return testing::flowarrest_command({"campaign", "launch", (dir_ / "c.json").string(), "--db", db(), "--quiet"});
   }
-  // Matches a worker's command line but not this test's shell, whose line also holds the words.
+  // Matches a worker's command line but not this test's shell, whose line also holds the
+  // words; pgrep -P keeps to this manager's workers (ctest runs other campaigns at once).
   static constexpr const char* kWorker = "'^[^ ]*flowarrest run spec[.]json'";
   // Shell snippet: wait until `condition` holds (up to 60 s).
   static std::string wait_for(const std::string& condition) {
@@ -138,7 +139,7 @@ TEST_F(CampaignProcess, AKilledWorkerIsRecordedAndRetried) {
   // Kill -9 the first worker that starts; the manager records why and runs it again.
   const auto r = testing::run_shell(
       launch() + " & manager=$!; " +
-          wait_for(std::string("pid=$(pgrep -f -n ") + kWorker + "); [ -n \"$pid\" ]") +
+          wait_for(std::string("pid=$(pgrep -P $manager -f -n ") + kWorker + "); [ -n \"$pid\" ]") +
           "kill -9 $pid; wait $manager",
       dir_);
   ASSERT_EQ(r.status, 0) << r.err;
@@ -150,7 +151,7 @@ TEST_F(CampaignProcess, AKilledWorkerIsRecordedAndRetried) {
 
 TEST_F(CampaignProcess, AManagerKilledMidCampaignResumesWithoutLossOrDuplicates) {
   const auto r = testing::run_shell(
-      launch() + " & manager=$!; " + wait_for(std::string("pgrep -f ") + kWorker + " >/dev/null") +
+      launch() + " & manager=$!; " + wait_for(std::string("pgrep -P $manager -f ") + kWorker + " >/dev/null") +
           "sleep 0.3; kill -9 $manager; wait $manager; " +
           // Orphaned workers got SIGTERM (death signal) and checkpoint; resume waits for their locks.
           testing::flowarrest_command({"campaign", "resume", "--db", db(), "--quiet"}),
