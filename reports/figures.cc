@@ -195,7 +195,7 @@ std::optional<Plot> timeseries(const db::Store& store, std::int64_t campaign_id,
   };
   plot.script = "set multiplot layout 2,1 title " + gnuplot_quote(title) + "\n";
   plot.script += "set grid\nset key top right box opaque\nset lmargin 12\n";
-  plot.script += "set logscale y\nset format y '%.0e'\nset ylabel 'gdot (1/t_c)'\nset format x ''\n";
+  plot.script += "set logscale y\nset format y '%.0e'\nset ylabel 'gdot (sqrt(k_n/m))'\nset format x ''\n";
   plot.script += gdot_terms.empty() ? "set label 1 'no positive shear rate' at graph 0.5, graph 0.5 center\nplot NaN notitle\n"
                                     : "plot " + join(gdot_terms) + "\n";
   plot.script += "unset label 1\nunset logscale y\nset format y '% h'\nset format x '% h'\nset key bottom right\nset xlabel 't / t_c'\nset ylabel 'phi'\n";
