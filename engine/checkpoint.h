@@ -20,7 +20,7 @@ class CheckpointError : public std::runtime_error {
 
 // 2: the run's payload also holds the last recorded sample (checkpoints at any step) and the
 // outcome detector's bounded history.
-inline constexpr std::uint32_t kCheckpointFormatVersion = 2;
+inline constexpr std::uint32_t kCheckpointFormatVersion = 3;
 
 // Throws CheckpointError naming the file when it cannot be written; the temporary file is then
 // removed and a previous checkpoint at `path` stays as it was.

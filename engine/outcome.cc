@@ -26,7 +26,7 @@ OutcomeDetector::OutcomeDetector(const OutcomeCriteria& criteria, double collisi
     : c_(criteria),
       smoothing_(criteria.smoothing_tc * collision_time),
       confirmation_(criteria.confirmation_tc * collision_time),
-      max_history_(std::max<std::size_t>(2, max_history + max_history % 2)) {}
+      history_(max_history) {}
 
 void OutcomeDetector::add(double time, double inertial_number) {
   if (failed_ || confirmed_) return;
@@ -37,13 +37,7 @@ void OutcomeDetector::add(double time, double inertial_number) {
   if (samples_ == 0) first_time_ = time;
   last_time_ = time;
   ++samples_;
-  pending_sum_ += inertial_number;
-  if (++pending_count_ == stride_) {
-    history_.push_back({time, pending_sum_});
-    pending_sum_ = 0;
-    pending_count_ = 0;
-    if (history_.size() >= max_history_) halve_history();
-  }
+  history_.add(time, {inertial_number});
   window_.push_back({time, inertial_number});
   window_sum_ += inertial_number;
   while (window_.front().time < time - smoothing_) {
@@ -61,16 +55,6 @@ void OutcomeDetector::add(double time, double inertial_number) {
   }
 }
 
-void OutcomeDetector::halve_history() {
-  // history_ holds an even number of records here (max_history_ is even), none left over.
-  const std::size_t pairs = history_.size() / 2;
-  for (std::size_t i = 0; i < pairs; ++i) {
-    history_[i] = {history_[2 * i + 1].time, history_[2 * i].value + history_[2 * i + 1].value};
-  }
-  history_.resize(pairs);
-  stride_ *= 2;
-}
-
 void OutcomeDetector::save(internal::BinaryWriter& w) const {
   w.put_vector(std::vector<TimedValue>(window_.begin(), window_.end()));
   w.put(window_sum_);
@@ -78,11 +62,7 @@ void OutcomeDetector::save(internal::BinaryWriter& w) const {
   w.put(arrest_start_);
   w.put(confirmed_);
   w.put(failed_);
-  w.put(max_history_);
-  w.put(stride_);
-  w.put_vector(history_);
-  w.put(pending_sum_);
-  w.put(pending_count_);
+  history_.save(w);
   w.put(samples_);
   w.put(first_time_);
   w.put(last_time_);
@@ -96,11 +76,7 @@ void OutcomeDetector::restore(internal::BinaryReader& r) {
   arrest_start_ = r.get<double>();
   confirmed_ = r.get<bool>();
   failed_ = r.get<bool>();
-  max_history_ = r.get<std::size_t>();
-  stride_ = r.get<long>();
-  history_ = r.get_vector<TimedValue>();
-  pending_sum_ = r.get<double>();
-  pending_count_ = r.get<long>();
+  history_.restore(r);
   samples_ = r.get<long>();
   first_time_ = r.get<double>();
   last_time_ = r.get<double>();
@@ -125,8 +101,8 @@ Outcome OutcomeDetector::classify() const {
       n4 += samples;
     }
   };
-  for (const auto& [t, sum] : history_) count(t, sum, stride_);
-  if (pending_count_ > 0) count(last_time_, pending_sum_, pending_count_);
+  history_.for_each([&](double t, const auto& sums, long samples) { count(t, sums[0], samples); },
+                    /*include_partial=*/true);
   if (n3 == 0 || n4 == 0) return Outcome::kUndecided;
   third /= static_cast<double>(n3);
   fourth /= static_cast<double>(n4);

@@ -17,7 +17,7 @@
 #include <deque>
 #include <string>
 #include <vector>
-#include "engine/internal/binary_io_fwd.h"
+#include "engine/internal/decimating_series.h"
 
 namespace flowarrest {
 
@@ -65,15 +65,8 @@ class OutcomeDetector {
   double arrest_start_ = -1;  // when the smoothed I last went below the threshold
   bool confirmed_ = false;
   bool failed_ = false;
-  // The steadiness history: records of stride_ consecutive samples each, as (time of the
-  // record's last sample, sum of their I), and the partial record being filled.
-  void halve_history();
-  std::size_t max_history_;
-  long stride_ = 1;
-  std::vector<TimedValue> history_;
-  double pending_sum_ = 0;
-  long pending_count_ = 0;
-  long samples_ = 0;  // samples added to the history
+  internal::DecimatingSeries<1> history_;  // I, for the steadiness test
+  long samples_ = 0;                       // samples added to the history
   double first_time_ = 0, last_time_ = 0;
 };
 

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "engine/observables.h"
-#include "engine/internal/binary_io_fwd.h"
+#include "engine/internal/decimating_series.h"
 
 namespace flowarrest {
 
@@ -39,24 +39,16 @@ class SteadyStateRecorder {
   // later samples are grouped in twice as many a record. Every record then holds the same
   // number of consecutive samples, so means over windows aligned to records are unchanged;
   // only the resolution halves.
-  explicit SteadyStateRecorder(std::size_t max_records = 1 << 17) : max_records_(max_records) {}
+  explicit SteadyStateRecorder(std::size_t max_records = 1 << 17) : series_(max_records) {}
   void add(const Sample& s);
   SteadyState average(double t_from, double t_to, int blocks = 10) const;
-  std::size_t size() const { return times_.size(); }
+  std::size_t size() const { return series_.size(); }
 
   void save(internal::BinaryWriter& w) const;
   void restore(internal::BinaryReader& r);
 
  private:
-  using Record = std::array<double, kSteadyObservables.size()>;
-  void halve();
-
-  std::size_t max_records_;
-  long stride_ = 1;  // samples per record
-  std::vector<double> times_;  // time of each record's last sample
-  std::vector<Record> records_;
-  Record pending_{};  // sum of the samples of the record being filled
-  long pending_count_ = 0;
+  internal::DecimatingSeries<kSteadyObservables.size()> series_;
 };
 
 }  // namespace flowarrest
