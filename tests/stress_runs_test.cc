@@ -99,46 +99,35 @@ TEST(StressRuns, LargeStressRatioFlowsThroughFlips) {
 namespace flowarrest {
 namespace {
 
-// Twelve spheres compress into a cell thinner than twice the interaction range: the run stops
-// and records why, and its directory says "failed".
-TEST(StressRuns, ACellTooThinFailsWithTheReason) {
-  const auto dir = testing::scratch_dir("stress_thin");
-  const RunConfig config = parse_run_config(R"({"N": 12, "start": {"kind": "random", "phi": 0.1},
-      "protocol": {"kind": "stress", "pressure": 1e-4}, "duration_tc": 2000, "sample_every": 100})",
-                                            "thin.json");
+// A run whose dynamics fail stops early, names the reason, and its directory says "failed".
+void expect_recorded_failure(const RunConfig& config, const std::string& name, const std::string& reason) {
+  const auto dir = testing::scratch_dir(name);
   const RunResult r = run_to_directory(config, dir / "run");
   EXPECT_EQ(r.outcome, Outcome::kFailed);
-  EXPECT_NE(r.failure.find("cell too small"), std::string::npos) << r.failure;
+  EXPECT_NE(r.failure.find(reason), std::string::npos) << r.failure;
   EXPECT_LT(r.steps, config.steps);
   const std::string summary = testing::read_text(dir / "run" / "summary.json");
   EXPECT_NE(summary.find("\"status\": \"failed\""), std::string::npos);
   EXPECT_NE(summary.find("\"outcome\": \"failed\""), std::string::npos);
-  EXPECT_NE(summary.find("cell too small"), std::string::npos);
+  EXPECT_NE(summary.find(reason), std::string::npos);
   std::filesystem::remove_all(dir);
 }
 
-}  // namespace
-}  // namespace flowarrest
-
-namespace flowarrest {
-namespace {
+// Twelve spheres compress into a cell thinner than twice the interaction range.
+TEST(StressRuns, ACellTooThinFailsWithTheReason) {
+  const RunConfig config = parse_run_config(R"({"N": 12, "start": {"kind": "random", "phi": 0.1},
+      "protocol": {"kind": "stress", "pressure": 1e-4}, "duration_tc": 2000, "sample_every": 100})",
+                                            "thin.json");
+  expect_recorded_failure(config, "stress_thin", "cell too small");
+}
 
 // A cell far too light for its time step (below what configs accept) diverges within a few
-// steps: the run is recorded as failed with the reason instead of aborting.
+// steps: the run is recorded as failed instead of aborting.
 TEST(StressRuns, ADivergingCellFailsWithTheReason) {
-  const auto dir = testing::scratch_dir("stress_diverged");
   RunConfig config = parse_run_config(
       R"({"N": 200, "steps": 20000, "protocol": {"kind": "stress"}})", "diverged.json");
   std::get<StressControlled>(config.protocol).cell_mass = 1e-6;
-  const RunResult r = run_to_directory(config, dir / "run");
-  EXPECT_EQ(r.outcome, Outcome::kFailed);
-  EXPECT_NE(r.failure.find("diverged"), std::string::npos) << r.failure;
-  EXPECT_LT(r.steps, config.steps);
-  const std::string summary = testing::read_text(dir / "run" / "summary.json");
-  EXPECT_NE(summary.find("\"status\": \"failed\""), std::string::npos);
-  EXPECT_NE(summary.find("\"outcome\": \"failed\""), std::string::npos);
-  EXPECT_NE(summary.find("diverged"), std::string::npos);
-  std::filesystem::remove_all(dir);
+  expect_recorded_failure(config, "stress_diverged", "diverged");
 }
 
 }  // namespace
