@@ -9,7 +9,7 @@ add_library(flowarrest_campaign_core
   refinement.cc
   state_point_groups.cc
 )
-target_link_libraries(flowarrest_campaign_core PUBLIC flowarrest_db flowarrest_engine)
+target_link_libraries(flowarrest_campaign_core PUBLIC flowarrest_db flowarrest_engine PRIVATE flowarrest_reports)
 
 # Campaigns: configs, run identity, the local process pool, the manager and the commands.
 add_library(flowarrest_campaign

@@ -10,9 +10,13 @@
 #include <utility>
 
 #include "campaign/state_point_groups.h"
+#include "reports/line_fit.h"
 
 namespace flowarrest::campaign {
 namespace {
+
+using reports::fit_line;
+using reports::LineFit;
 
 std::string number(double x) { return fmt::format("{:.6g}", x); }
 
@@ -205,6 +209,7 @@ void add_divergence_fit(const Boundary& boundary, Records& out) {
   if (!result.fit) {
     out.push_back(without_value(boundary.at, "mu_c_fit", "not fitted", result.why_not));
     out.push_back(without_value(boundary.at, "t_arrest_exponent", "not fitted", result.why_not));
+    out.push_back(without_value(boundary.at, "t_arrest_amplitude", "not fitted", result.why_not));
     return;
   }
   const auto& fit = *result.fit;
@@ -214,37 +219,10 @@ void add_divergence_fit(const Boundary& boundary, Records& out) {
        fit.degrees_of_freedom == 0 ? "no degrees of freedom left: error not estimated" : ""});
   out.push_back(with_value(boundary.at, "mu_c_fit", fit.mu_c, fit.mu_c_error, note));
   out.push_back(with_value(boundary.at, "t_arrest_exponent", fit.beta, fit.beta_error, note));
+  out.push_back(with_value(boundary.at, "t_arrest_amplitude", fit.amplitude, 0, note));
 }
 
 // ---- the arrest-time divergence fit ----
-
-struct LineFit {
-  double intercept = 0, slope = 0;
-  double residual = 0;         // sum of squared residuals
-  double x_sum_of_squares = 0; // sum (x - mean x)^2, for the slope's standard error
-};
-
-LineFit fit_line(const std::vector<double>& xs, const std::vector<double>& ys) {
-  const double n = static_cast<double>(xs.size());
-  double x_mean = 0, y_mean = 0;
-  for (std::size_t i = 0; i < xs.size(); ++i) {
-    x_mean += xs[i] / n;
-    y_mean += ys[i] / n;
-  }
-  LineFit line;
-  double xy = 0;
-  for (std::size_t i = 0; i < xs.size(); ++i) {
-    line.x_sum_of_squares += (xs[i] - x_mean) * (xs[i] - x_mean);
-    xy += (xs[i] - x_mean) * (ys[i] - y_mean);
-  }
-  line.slope = xy / line.x_sum_of_squares;
-  line.intercept = y_mean - line.slope * x_mean;
-  for (std::size_t i = 0; i < xs.size(); ++i) {
-    const double r = ys[i] - line.intercept - line.slope * xs[i];
-    line.residual += r * r;
-  }
-  return line;
-}
 
 // The best line log t = log A + slope log(mu_c - r) as a function of the search coordinate k,
 // mu_c = max(r) + span 10^k: the fit's residual profile in mu_c.
@@ -376,6 +354,7 @@ ArrestTimeDivergenceFit fit_arrest_time_divergence(const std::vector<double>& st
     fit.mu_c_error = (profile.mu_c(k_high) - profile.mu_c(k_low)) / 2;
     // beta moves with mu_c along the interval; add its standard error at fixed mu_c.
     const double beta_spread = std::abs(profile.line(k_high).slope - profile.line(k_low).slope) / 2;
+    // mu_c is a third fitted parameter, so dof = points - 3 rather than the line's points - 2.
     const double beta_standard_error = std::sqrt(best.residual / dof / best.x_sum_of_squares);
     fit.beta_error = std::hypot(beta_spread, beta_standard_error);
   }

@@ -22,8 +22,10 @@
 //                  the applied stress ratios of the arrested and the flowing bracketing point,
 //                  each present whenever its side exists
 //   bracket_width  flowing mu - arrested mu (measured), error sqrt(se_a^2 + se_f^2)
-//   mu_c_fit, t_arrest_exponent
+//   mu_c_fit, t_arrest_exponent, t_arrest_amplitude
 //                  fit_arrest_time_divergence over the boundary's arrested state points
+//                  (<t_arrest> = amplitude (mu_c_fit - tau_a/p_a)^-exponent; the amplitude's
+//                  error is not estimated)
 // An absent value always comes with a non-empty bound saying why.
 #include <optional>
 #include <string>

@@ -11,6 +11,7 @@
 #include "campaign/campaign_command.h"
 #include "campaign/input_errors.h"
 #include "db/store.h"
+#include "reports/bundle.h"
 #include "reports/critical_table.h"
 #include "reports/figures.h"
 #include "reports/gnuplot.h"
@@ -87,6 +88,32 @@ int report_figures(const ReportCommandOptions& o) {
   });
 }
 
+int report_all(const ReportCommandOptions& o) {
+  return exit_status_of([&] {
+    if (!std::filesystem::exists(o.db_path)) throw db::StoreError(fmt::format("{}: no such database", o.db_path));
+    const db::Store store = db::Store::open(o.db_path, db::Store::Mode::kReadOnly);
+    const std::int64_t id = resolve_campaign(store, o.db_path, o.campaign);
+    reports::BundleSummary summary;
+    try {
+      summary = reports::write_bundle(store, id, o.db_path, o.figures_out);
+    } catch (const reports::ReportDataError& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      return 2;
+    } catch (const reports::GnuplotError& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      return 1;
+    } catch (const std::filesystem::filesystem_error& e) {
+      std::cerr << fmt::format("error: {}: cannot write the report ({})\n", o.figures_out, e.code().message());
+      return 2;
+    }
+    std::cout << fmt::format("{}: {} files; open {}\n", o.figures_out, summary.files.size(),
+                             (std::filesystem::path(o.figures_out) / "README.md").string());
+    for (const auto& s : summary.figures.skipped) std::cout << "skipped " << s.name << ": " << s.reason << "\n";
+    for (const auto& note : summary.figures.notes) std::cout << "note: " << note << "\n";
+    return 0;
+  });
+}
+
 void add_report_commands(CLI::App& app, ReportCommandOptions& o) {
   CLI::App* report = app.add_subcommand("report", "Tables and figures from the results database");
   report->require_subcommand(1);
@@ -97,10 +124,18 @@ void add_report_commands(CLI::App& app, ReportCommandOptions& o) {
   critical->add_option("--format", o.format, "md (Markdown), csv or tex (LaTeX tabular)")->default_str("md");
   critical->add_option("--out", o.out, "Write the table to this file (atomically) instead of standard output");
   CLI::App* figures = report->add_subcommand(
-      "figures", "The figures (gnuplot, PNG and SVG): phase_diagram, timeseries, arrest_time");
+      "figures",
+      "The figures (gnuplot, PNG and SVG): phase_diagram, phase_collapse, flow_rheology, contact_structure, "
+      "critical_values, timeseries, arrest_time");
   figures->add_option("--db", o.db_path, "Results database (SQLite), opened read-only")->required();
   figures->add_option("--campaign", o.campaign, "Campaign name (needed when the database holds several)");
   figures->add_option("--out", o.figures_out, "Directory for the figures (created when missing)")->required();
+  CLI::App* all = report->add_subcommand(
+      "all", "The whole report in one directory: README.md with the parameters, tables and figures; "
+             "critical.md|csv|tex, flow_scaling.md|csv, figures/");
+  all->add_option("--db", o.db_path, "Results database (SQLite), opened read-only")->required();
+  all->add_option("--campaign", o.campaign, "Campaign name (needed when the database holds several)");
+  all->add_option("--out", o.figures_out, "Directory of the report, e.g. reports/NAME (replaced as a whole)")->required();
 }
 
 }  // namespace flowarrest

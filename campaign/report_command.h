@@ -1,6 +1,6 @@
 #pragma once
-// `flowarrest report critical` and `report figures`: the critical-value table and the figures of
-// a campaign (reports/), from the database opened read-only.
+// `flowarrest report critical|figures|all`: the critical-value table, the figures, and the whole
+// report bundle of a campaign (reports/), from the database opened read-only.
 #include <CLI/CLI.hpp>
 #include <string>
 
@@ -11,7 +11,7 @@ struct ReportCommandOptions {
   std::string campaign;  // may be omitted when the database holds one campaign
   std::string format = "md";
   std::string out;       // empty: stdout
-  std::string figures_out;  // report figures: the directory
+  std::string figures_out;  // report figures and report all: the directory
 };
 
 void add_report_commands(CLI::App& app, ReportCommandOptions& options);
@@ -22,5 +22,8 @@ int report_critical(const ReportCommandOptions& o);
 // Exit status: 0 done, 2 bad input (missing database, unknown campaign, nothing to plot,
 // unwritable --out), 1 when gnuplot is missing or fails.
 int report_figures(const ReportCommandOptions& o);
+// Writes the bundle (reports/bundle.h) into --out and prints where it is and what was skipped.
+// Exit status as report_figures.
+int report_all(const ReportCommandOptions& o);
 
 }  // namespace flowarrest

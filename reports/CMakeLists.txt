@@ -1,7 +1,20 @@
 # Tables and figures (gnuplot, run as a program) from the results database. Depends only on the store.
 add_library(flowarrest_reports
+  bundle.cc
   critical_table.cc
   figures.cc
+  flow_scaling.cc
   gnuplot.cc
+  line_fit.cc
+  internal/arrest_time_figure.cc
+  internal/contact_figures.cc
+  internal/critical_values_figure.cc
+  internal/figure_support.cc
+  internal/measured.cc
+  internal/phase_figures.cc
+  internal/rheology_figure.cc
+  internal/scaling_panel.cc
+  internal/table_text.cc
+  internal/timeseries_figure.cc
 )
-target_link_libraries(flowarrest_reports PUBLIC flowarrest_db PRIVATE fmt::fmt)
+target_link_libraries(flowarrest_reports PUBLIC flowarrest_db PRIVATE fmt::fmt nlohmann_json::nlohmann_json)

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "reports/internal/table_text.h"
+
 namespace flowarrest::reports {
 
 const std::vector<CriticalQuantity> kCriticalQuantities = {
@@ -19,7 +21,12 @@ const std::vector<CriticalQuantity> kCriticalQuantities = {
     {"bracket_width", "bracket width", "bracket width"},
 };
 
+using internal::csv_field;
+using internal::markdown_escape;
+
 namespace {
+
+std::string full(double v) { return internal::full_precision(v); }
 
 bool is_inequality(const std::string& bound) { return bound.starts_with(">") || bound.starts_with("<"); }
 
@@ -31,21 +38,6 @@ std::string bracket(const CriticalRow& row) {
 }
 
 std::string count(const std::optional<std::int64_t>& v) { return v ? std::to_string(*v) : std::string("-"); }
-
-std::string full(double v) { return fmt::format("{:.17g}", v); }
-
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
-
-std::string markdown_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) out += c == '|' ? std::string("\\|") : std::string(1, c);
-  return out;
-}
 
 std::string latex_escape(const std::string& s) {
   std::string out;
@@ -116,14 +108,32 @@ CriticalTable build_critical_table(const std::vector<db::CriticalValueRecord>& r
   return table;
 }
 
+const CriticalRow* find_row(const CriticalTable& table, double mu_s, double pressure, std::int64_t n) {
+  for (const auto& row : table.rows) {
+    if (row.mu_s == mu_s && row.pressure == pressure && row.n == n) return &row;
+  }
+  return nullptr;
+}
+
+const CriticalCell& cell(const CriticalRow& row, const std::string& record) {
+  for (std::size_t k = 0; k < kCriticalQuantities.size() && k < row.cells.size(); ++k) {
+    if (record == kCriticalQuantities[k].record) return row.cells[k];
+  }
+  throw std::invalid_argument("no critical quantity named " + record);
+}
+
+std::string with_error(double value, double error) {
+  const auto [v, e] = rounded(value, error);
+  return v + " ± " + e;
+}
+
 std::string display(const CriticalCell& cell) {
   if (!cell.present) return "-";
   if (!cell.value) {
     if (is_inequality(cell.bound) || cell.bound == "not fitted") return cell.bound;
     return "unbracketed";
   }
-  const auto [value, error] = rounded(*cell.value, cell.error);
-  return value + " ± " + error;
+  return with_error(*cell.value, cell.error);
 }
 
 DisplayTable display_table(const CriticalTable& table) {

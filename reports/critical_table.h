@@ -43,6 +43,14 @@ struct CriticalTable {
 
 CriticalTable build_critical_table(const std::vector<db::CriticalValueRecord>& records);
 
+// The row of boundary (mu_s, p_a, N), or nullptr.
+const CriticalRow* find_row(const CriticalTable& table, double mu_s, double pressure, std::int64_t n);
+// The row's cell of a kCriticalQuantities record name; throws std::invalid_argument for another name.
+const CriticalCell& cell(const CriticalRow& row, const std::string& record);
+
+// "0.340 ± 0.012": the value rounded to the error's second significant digit.
+std::string with_error(double value, double error);
+
 // "0.340 ± 0.012" (the value rounded to the error's second significant digit); for an absent
 // value its bound when that is an inequality ("> 0.45") or "not fitted", else "unbracketed";
 // "-" when there is no record.

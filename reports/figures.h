@@ -1,11 +1,9 @@
 #pragma once
 // The paper's figures of a campaign, drawn with gnuplot (reports/gnuplot.h) from the database,
-// each as NAME.png and NAME.svg:
-//   phase_diagram  phi vs mu = tau/p for every state point with a done run, one colour per
-//                  mu_s; open symbols arrest, filled flow, asterisks mixed (Fig. 2a)
-//   timeseries     gdot(t) (log) and phi(t) of one arrested and one flowing run at the first
-//                  mu_s, the ones nearest the flow-arrest bracket (Fig. 1b)
-//   arrest_time    mean arrest time vs tau_a/p_a per mu_s (log)
+// each as NAME.png and NAME.svg (kFigures lists them with their captions). A figure the data
+// cannot draw (no flowing states, unbracketed critical values, a single mu_s for Fig. 5) is
+// skipped with the reason; one drawn with part of its data missing says so in its title and
+// in a note.
 #include <cstdint>
 #include <filesystem>
 #include <stdexcept>
@@ -21,6 +19,14 @@ class ReportDataError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+struct FigureInfo {
+  const char* name;     // file stem
+  const char* caption;  // one sentence, for the bundle's README
+};
+// phase_diagram, phase_collapse, flow_rheology, contact_structure, critical_values,
+// timeseries, arrest_time, in drawing order.
+extern const std::vector<FigureInfo> kFigures;
 
 struct SkippedFigure {
   std::string name;
@@ -38,5 +44,8 @@ struct FiguresSummary {
 // nothing to plot, GnuplotError when gnuplot is missing or fails.
 FiguresSummary write_figures(const db::Store& store, std::int64_t campaign_id,
                              const std::filesystem::path& out_dir);
+
+// The campaign's name, for titles (its id when it has none).
+std::string campaign_name(const db::Store& store, std::int64_t campaign_id);
 
 }  // namespace flowarrest::reports

@@ -130,16 +130,18 @@ std::vector<fs::path> render(const Plot& plot, const fs::path& out_dir, const st
   TempDir temp;
   for (std::size_t k = 0; k < plot.data.size(); ++k) write_file(temp.path() / fmt::format("d{}.dat", k), plot.data[k]);
   std::string script;
-  script +=
-      "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
-      "  set terminal pngcairo size 900,650 noenhanced font ',11'\n"
-      "} else {\n"
-      "  set terminal png size 900,650 noenhanced\n"
-      "}\n"
-      "set output 'out.png'\n";
+  const std::string size = fmt::format("{},{}", plot.width, plot.height);
+  script += fmt::format(
+      "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {{\n"
+      "  set terminal pngcairo size {0} noenhanced font ',11'\n"
+      "}} else {{\n"
+      "  set terminal png size {0} noenhanced\n"
+      "}}\n"
+      "set output 'out.png'\n",
+      size);
   script += plot.script;
   script += "\nunset multiplot\nunset output\nreset\n";
-  script += "set terminal svg size 900,650 noenhanced font 'sans,11' background rgb 'white'\nset output 'out.svg'\n";
+  script += fmt::format("set terminal svg size {} noenhanced font 'sans,11' background rgb 'white'\nset output 'out.svg'\n", size);
   script += plot.script;
   script += "\nunset multiplot\nunset output\n";
   write_file(temp.path() / "script.gp", script);

@@ -29,6 +29,7 @@ struct Plot {
   // The commands that draw the figure (labels, ranges, plot or multiplot); the terminal and
   // output are set by render(), which runs the script once per format. Text is not enhanced.
   std::string script;
+  int width = 900, height = 650;  // pixels (PNG) and SVG units
 };
 
 // Writes out_dir/NAME.png (pngcairo, or png when gnuplot lacks cairo) and out_dir/NAME.svg,

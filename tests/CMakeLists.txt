@@ -6,8 +6,10 @@ add_executable(flowarrest_tests
   collision_test.cc
   conservation_test.cc
   critical_values_test.cc
+  line_fit_test.cc
   determinism_test.cc
   fabric_test.cc
+  flow_scaling_test.cc
   lammps_io_test.cc
   lammps_parity_test.cc
   neighbor_list_test.cc

@@ -235,6 +235,9 @@ TEST(CriticalValues, ArrestTimeDivergenceRecoversMuCAndExponent) {
   const auto& beta = record(records, "t_arrest_exponent");
   ASSERT_TRUE(beta.value);
   EXPECT_NEAR(*beta.value, 1.5, 1e-3);
+  const auto& amplitude = record(records, "t_arrest_amplitude");
+  ASSERT_TRUE(amplitude.value);
+  EXPECT_NEAR(*amplitude.value, 50, 50 * 1e-2);
 }
 
 TEST(CriticalValues, ArrestTimeDivergenceErrorCoversTheTruthWithNoise) {
@@ -258,6 +261,7 @@ TEST(CriticalValues, ArrestTimeDivergenceNeedsThreePoints) {
   EXPECT_EQ(mu_c.bound, "not fitted");
   EXPECT_NE(mu_c.note.find("needs at least 3 arrested points with arrest times"), std::string::npos) << mu_c.note;
   EXPECT_FALSE(record(records, "t_arrest_exponent").value);
+  EXPECT_FALSE(record(records, "t_arrest_amplitude").value);
 
   // The tau_a = 0 point has no distance to a divergence worth fitting.
   EXPECT_FALSE(fit_arrest_time_divergence({0.0, 0.2, 0.3}, {10, 20, 30}).fit);

@@ -1,15 +1,20 @@
-// The figures (reports/figures.h) and `flowarrest report figures`: each figure is a valid,
-// non-empty PNG and SVG drawn from a hand-made database, degenerate campaigns give a clear
-// error or a skipped figure, and the command writes the files.
+// The figures (reports/figures.h), the report bundle (reports/bundle.h) and `flowarrest report
+// figures|all`: each figure is a valid, non-empty PNG and SVG drawn from a hand-made database,
+// degenerate campaigns give a clear error or a skipped figure, the bundle's tables are the
+// database's numbers, and the commands write the files or fail with one line.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
+#include "campaign/critical_values.h"
 #include "db/store.h"
+#include "reports/bundle.h"
+#include "reports/critical_table.h"
 #include "reports/figures.h"
 #include "reports/gnuplot.h"
 #include "tests/cli_support.h"
@@ -24,7 +29,11 @@ using testing::flowarrest_command;
 using testing::read_text;
 using testing::run_shell;
 
-const char* const kFigures[] = {"phase_diagram", "timeseries", "arrest_time"};
+std::vector<std::string> figure_names() {
+  std::vector<std::string> names;
+  for (const auto& f : reports::kFigures) names.push_back(f.name);
+  return names;
+}
 
 std::string fmt_hash(double mu_s, double ratio, std::int64_t seed) {
   return "run-" + std::to_string(mu_s) + "-" + std::to_string(ratio) + "-" + std::to_string(seed);
@@ -50,7 +59,9 @@ void add_done_run(Store& store, std::int64_t campaign, double mu_s, double ratio
   set("phi", 0.60 - 0.05 * ratio - 0.02 * mu_s);
   set("mu", ratio * (arrests ? 0.9 : 1.0));
   set("gdot", arrests ? 1e-7 : 0.01);
-  set("I", arrests ? 1e-6 : 0.03);
+  set("I", arrests ? 1e-6 : 0.1 * (ratio - 0.35) * (ratio - 0.35));
+  set("Z", arrests ? 4.2 - mu_s : 3.5 - 2 * ratio);
+  set("ac", arrests ? 0.4 * ratio : 0.6 * ratio * ratio);
   result.strain = 1;
   result.steps = 1000;
   std::vector<db::TimeseriesPoint> series;
@@ -71,12 +82,16 @@ class ReportFigures : public ::testing::Test {
     Store store = Store::open(db_);
     const auto sweep = store.create_or_get_campaign("sweep", "{}");
     for (double mu_s : {0.1, 0.5}) {
-      add_done_run(store, sweep, mu_s, 0.2, 1, true);
-      add_done_run(store, sweep, mu_s, 0.3, 1, true);
+      for (double ratio : {0.0, 0.1, 0.2, 0.3}) add_done_run(store, sweep, mu_s, ratio, 1, true);
       add_done_run(store, sweep, mu_s, 0.4, 1, false);
       add_done_run(store, sweep, mu_s, 0.4, 2, true);  // mixed
-      add_done_run(store, sweep, mu_s, 0.5, 1, false);
+      for (double ratio : {0.5, 0.6, 0.7}) add_done_run(store, sweep, mu_s, ratio, 1, false);
     }
+    store.replace_critical_values(sweep, campaign::estimate_critical_values(store.state_points(sweep)));
+    const auto single = store.create_or_get_campaign("single", "{}");
+    for (double ratio : {0.2, 0.3}) add_done_run(store, single, 0.3, ratio, 3, true);
+    for (double ratio : {0.5, 0.6}) add_done_run(store, single, 0.3, ratio, 3, false);
+    store.replace_critical_values(single, campaign::estimate_critical_values(store.state_points(single)));
     const auto flowing = store.create_or_get_campaign("flowing", "{}");
     add_done_run(store, flowing, 0.3, 0.6, 1, false);
     add_done_run(store, flowing, 0.3, 0.7, 1, false);
@@ -107,16 +122,24 @@ TEST_F(ReportFigures, WritesEveryFigureAsPngAndSvg) {
   const Store store = Store::open(db_, Store::Mode::kReadOnly);
   const fs::path out = dir_ / "figures";
   const auto summary = reports::write_figures(store, id_of(store, "sweep"), out);
-  EXPECT_TRUE(summary.skipped.empty());
-  EXPECT_TRUE(summary.notes.empty());
-  ASSERT_EQ(summary.written.size(), 6u);
-  for (const char* name : kFigures) {
+  for (const auto& k : summary.skipped) ADD_FAILURE() << k.name << ": " << k.reason;
+  for (const auto& n : summary.notes) ADD_FAILURE() << n;
+  ASSERT_EQ(summary.written.size(), 2 * reports::kFigures.size());
+  for (const auto& name : figure_names()) {
     expect_valid_figure(out, name);
-    EXPECT_EQ(std::count(summary.written.begin(), summary.written.end(), out / (std::string(name) + ".png")), 1);
+    EXPECT_EQ(std::count(summary.written.begin(), summary.written.end(), out / (name + ".png")), 1);
   }
-  const std::string phase = read_text(out / "phase_diagram.svg");
-  for (const char* text : {"mu = tau/p", "phi", "mu_s = 0.1", "mu_s = 0.5", "arrest", "flow", "mixed"}) {
-    EXPECT_NE(phase.find(text), std::string::npos) << text;
+  const std::vector<std::pair<std::string, std::vector<std::string>>> texts = {
+      {"phase_diagram", {"mu = tau/p", "phi", "mu_s = 0.1", "mu_s = 0.5", "arrest", "flow", "mixed"}},
+      {"phase_collapse", {"(mu - mu_c) / mu_c", "(phi - phi_c) / phi_c", "mu_s = 0.5"}},
+      {"flow_rheology", {"mu - mu_c", "phi_c - phi", "mu_s = 0.1: alpha = ", "mu_s = 0.5: beta = "}},
+      {"contact_structure", {"a^c / Z", "(Z - Z_c) / Z_c", "mu_s = 0.1: xi = ", "slope 1"}},
+      {"critical_values", {"mu_c (bracket)", "mu_c (arrest-time fit)", "phi_J", "Z_J", "a^c_c", "mu_s"}},
+      {"arrest_time", {"tau_a/p_a", "fit: mu_c = ", "mean arrest time (t_c)"}},
+  };
+  for (const auto& [name, fragments] : texts) {
+    const std::string svg = read_text(out / (name + ".svg"));
+    for (const auto& text : fragments) EXPECT_NE(svg.find(text), std::string::npos) << name << ": " << text;
   }
   const std::string series = read_text(out / "timeseries.svg");
   EXPECT_NE(series.find("arrested, tau_a/p_a = 0.4"), std::string::npos);  // the mixed point's arrested seed
@@ -126,18 +149,49 @@ TEST_F(ReportFigures, WritesEveryFigureAsPngAndSvg) {
   }
 }
 
+std::string fmt_figure_link(const std::string& name) { return "![" + name + "](figures/" + name + ".png)"; }
+
+std::map<std::string, std::string> skipped_of(const reports::FiguresSummary& summary) {
+  std::map<std::string, std::string> m;
+  for (const auto& k : summary.skipped) m[k.name] = k.reason;
+  return m;
+}
+
+bool has_note(const reports::FiguresSummary& summary, const std::string& fragment) {
+  return std::any_of(summary.notes.begin(), summary.notes.end(),
+                     [&](const std::string& n) { return n.find(fragment) != std::string::npos; });
+}
+
 TEST_F(ReportFigures, MissingKindSkipsOrNotesTheFigure) {
   const Store store = Store::open(db_, Store::Mode::kReadOnly);
   const fs::path out = dir_ / "flowing";
   const auto summary = reports::write_figures(store, id_of(store, "flowing"), out);
-  ASSERT_EQ(summary.skipped.size(), 1u);
-  EXPECT_EQ(summary.skipped[0].name, "arrest_time");
-  EXPECT_EQ(summary.skipped[0].reason, "no arrested runs");
-  EXPECT_FALSE(fs::exists(out / "arrest_time.png"));
-  expect_valid_figure(out, "phase_diagram");
-  expect_valid_figure(out, "timeseries");
+  const std::map<std::string, std::string> expected = {
+      {"arrest_time", "no arrested runs"},
+      {"phase_collapse", "no boundary has bracketed mu_c and phi_c"},
+      {"flow_rheology", "no flowing state point above a bracketed mu_c or below a bracketed phi_c"},
+      {"critical_values", "no critical values yet"},
+  };
+  EXPECT_EQ(skipped_of(summary), expected);
+  for (const auto& [name, reason] : expected) EXPECT_FALSE(fs::exists(out / (name + ".png"))) << name;
+  for (const char* name : {"phase_diagram", "timeseries", "contact_structure"}) expect_valid_figure(out, name);
   EXPECT_NE(read_text(out / "timeseries.svg").find("no arrested run at mu_s = 0.3"), std::string::npos);
-  EXPECT_EQ(summary.notes.size(), 2u);  // phase diagram and time series: no arrested state
+  EXPECT_NE(read_text(out / "phase_diagram.svg").find("(no arrested state points)"), std::string::npos);
+  EXPECT_TRUE(has_note(summary, "phase_diagram: no arrested state points"));
+  EXPECT_TRUE(has_note(summary, "contact_structure: no boundary with bracketed mu_c and Z_c"));
+}
+
+TEST_F(ReportFigures, SingleFrictionSkipsOnlyTheFrictionFigure) {
+  const Store store = Store::open(db_, Store::Mode::kReadOnly);
+  const fs::path out = dir_ / "single";
+  const auto summary = reports::write_figures(store, id_of(store, "single"), out);
+  const std::map<std::string, std::string> expected = {
+      {"critical_values", "one mu_s only (0.3): critical values against mu_s need two or more"}};
+  EXPECT_EQ(skipped_of(summary), expected);
+  EXPECT_TRUE(has_note(summary, "arrest_time: no divergence fit at mu_s = 0.3"));  // two arrested points
+  for (const char* name : {"phase_diagram", "phase_collapse", "flow_rheology", "contact_structure"}) {
+    expect_valid_figure(out, name);
+  }
 }
 
 TEST_F(ReportFigures, NothingToPlotIsAClearError) {
@@ -165,9 +219,9 @@ TEST_F(ReportFigures, CliWritesTheFilesAndPrintsThem) {
       flowarrest_command({"report", "figures", "--db", db_, "--campaign", "sweep", "--out", out.string()}), dir_);
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.err, "");
-  for (const char* name : kFigures) {
+  for (const auto& name : figure_names()) {
     expect_valid_figure(out, name);
-    EXPECT_NE(r.out.find((out / (std::string(name) + ".svg")).string()), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find((out / (name + ".svg")).string()), std::string::npos) << r.out;
   }
 }
 
@@ -192,6 +246,88 @@ TEST_F(ReportFigures, CliBadInputsGiveOneLineAndStatusTwo) {
     EXPECT_NE(r.err.find(c.fragment), std::string::npos) << r.err;
     EXPECT_EQ(r.out, "") << command;
   }
+}
+
+TEST_F(ReportFigures, BundleHoldsTablesFiguresAndAReadmeShowingThem) {
+  const Store store = Store::open(db_, Store::Mode::kReadOnly);
+  const fs::path out = dir_ / "reports" / "sweep";
+  const auto summary = reports::write_bundle(store, id_of(store, "sweep"), "results.sqlite", out);
+  EXPECT_EQ(summary.files.size(), 6 + 2 * reports::kFigures.size());
+  for (const auto& f : summary.files) EXPECT_GT(fs::file_size(out / f), 0u) << f;
+  for (const auto& name : figure_names()) expect_valid_figure(out / "figures", name);
+
+  // The tables are the database's records, at full precision.
+  const reports::CriticalTable table = reports::build_critical_table(store.critical_values(id_of(store, "sweep")));
+  EXPECT_EQ(read_text(out / "critical.csv"), reports::render_csv(table));
+  EXPECT_EQ(read_text(out / "critical.tex"), reports::render_latex(table));
+  const std::string readme = read_text(out / "README.md");
+  EXPECT_NE(readme.find(reports::render_markdown(table)), std::string::npos);
+  const auto& mu_c = reports::cell(*reports::find_row(table, 0.1, 1e-4, 1000), "mu_c");
+  ASSERT_TRUE(mu_c.value);
+  EXPECT_NE(readme.find(reports::display(mu_c)), std::string::npos);
+  EXPECT_NE(read_text(out / "flow_scaling.md").find("alpha: mu - mu_c ~ I^alpha"), std::string::npos);
+  for (const auto& f : reports::kFigures) {
+    EXPECT_NE(readme.find(fmt_figure_link(f.name)), std::string::npos) << f.name;
+    EXPECT_NE(readme.find(f.caption), std::string::npos) << f.name;
+  }
+  EXPECT_NE(readme.find("# Campaign sweep"), std::string::npos);
+  EXPECT_NE(readme.find("No parameters were recorded."), std::string::npos);  // the fixture's config is {}
+  EXPECT_NE(readme.find("18 runs: 18 done"), std::string::npos) << readme;
+}
+
+TEST_F(ReportFigures, BundleIsReplacedWholeAndSaysWhatWasNotDrawn) {
+  const Store store = Store::open(db_, Store::Mode::kReadOnly);
+  const fs::path out = dir_ / "single";
+  reports::write_bundle(store, id_of(store, "sweep"), "results.sqlite", out);
+  ASSERT_TRUE(fs::exists(out / "figures" / "critical_values.png"));
+  reports::write_bundle(store, id_of(store, "single"), "results.sqlite", out);
+  EXPECT_FALSE(fs::exists(out / "figures" / "critical_values.png"));  // the old bundle is gone, not mixed in
+  const std::string readme = read_text(out / "README.md");
+  EXPECT_NE(readme.find("# Campaign single"), std::string::npos);
+  EXPECT_NE(readme.find("Not drawn: one mu_s only (0.3): critical values against mu_s need two or more."),
+            std::string::npos) << readme;
+  EXPECT_EQ(readme.find(fmt_figure_link("critical_values")), std::string::npos);
+  for (const auto& entry : fs::directory_iterator(dir_)) {
+    EXPECT_EQ(entry.path().filename().string().find(".partial"), std::string::npos) << entry.path();
+    EXPECT_EQ(entry.path().filename().string().find(".old"), std::string::npos) << entry.path();
+  }
+}
+
+TEST_F(ReportFigures, CliReportAllWritesTheBundle) {
+  const fs::path out = dir_ / "reports" / "sweep";
+  const auto r = run_shell(
+      flowarrest_command({"report", "all", "--db", db_, "--campaign", "sweep", "--out", out.string()}), dir_);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_NE(r.out.find((out / "README.md").string()), std::string::npos) << r.out;
+  EXPECT_NE(read_text(out / "README.md").find("From `" + db_ + "`"), std::string::npos);
+  expect_valid_figure(out / "figures", "phase_diagram");
+}
+
+TEST_F(ReportFigures, CliReportAllBadInputsGiveOneLineAndStatusTwo) {
+  const fs::path blocker = dir_ / "a_file";
+  testing::write_text(blocker, "not a directory\n");
+  struct Case {
+    std::vector<std::string> args;
+    std::string fragment;
+  };
+  const std::vector<Case> cases = {
+      {{"--db", db_, "--campaign", "nope", "--out", (dir_ / "r").string()}, "no campaign named 'nope'"},
+      {{"--db", db_, "--campaign", "empty", "--out", (dir_ / "r").string()}, "has no state points: nothing to plot"},
+      {{"--db", db_, "--campaign", "sweep", "--out", (blocker / "r").string()}, "cannot write the report"},
+      {{"--db", db_, "--campaign", "sweep"}, "--out"},
+  };
+  for (const auto& c : cases) {
+    std::string command = flowarrest_command({"report", "all"});
+    for (const auto& a : c.args) command += ' ' + testing::shell_quote(a);
+    const auto r = run_shell(command, dir_);
+    EXPECT_EQ(r.status, 2) << command;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find(c.fragment), std::string::npos) << r.err;
+    EXPECT_EQ(r.out, "") << command;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "r"));
+  EXPECT_EQ(read_text(blocker), "not a directory\n");
 }
 
 }  // namespace

@@ -1,0 +1,164 @@
+#include "reports/bundle.h"
+
+#include <chrono>
+#include <fmt/chrono.h>
+#include <fmt/format.h>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <system_error>
+#include <unistd.h>
+
+#include "reports/critical_table.h"
+#include "reports/flow_scaling.h"
+
+namespace flowarrest::reports {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+void write_file(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << text;
+  out.close();
+  if (!out) throw fs::filesystem_error("cannot write", path, std::make_error_code(std::errc::io_error));
+}
+
+std::string list_of(const json& values) {
+  if (!values.is_array()) return values.dump();
+  std::string s;
+  for (const auto& v : values) s += (s.empty() ? "" : ", ") + (v.is_string() ? v.get<std::string>() : v.dump());
+  return s;
+}
+
+// The campaign's parameters from its stored config (campaign_config.h's JSON form).
+std::string parameters_section(const std::string& config_text) {
+  std::string s = "## Parameters\n\n";
+  const json config = json::parse(config_text, nullptr, false);
+  if (config.is_discarded() || !config.is_object() || config.empty()) return s + "No parameters were recorded.\n\n";
+  if (const auto sweep = config.find("sweep"); sweep != config.end() && sweep->is_object()) {
+    const std::pair<const char*, const char*> axes[] = {
+        {"mu_s", "friction mu_s"}, {"stress_ratio", "applied stress ratio tau_a/p_a"},
+        {"pressure", "applied pressure p_a"}, {"N", "particles N"}, {"seeds", "seeds per state point"}};
+    for (const auto& [key, label] : axes) {
+      if (sweep->contains(key)) s += fmt::format("- {}: {}\n", label, list_of((*sweep)[key]));
+    }
+  }
+  if (config.contains("duration_tc")) s += fmt::format("- run length: {} t_c\n", config["duration_tc"].dump());
+  if (const auto r = config.find("refinement"); r != config.end() && r->is_object()) {
+    s += fmt::format("- adaptive refinement: tolerance {}, {} seeds a point, at most {} points a boundary\n",
+                     r->value("tolerance", json()).dump(), r->value("seeds", json()).dump(),
+                     r->value("max_points", json()).dump());
+  }
+  s += "\nThe whole campaign config, as stored in the database:\n\n```json\n" + config.dump(2) + "\n```\n\n";
+  return s;
+}
+
+std::string runs_section(const db::Store& store, std::int64_t id) {
+  const db::StatusCounts c = store.counts(id);
+  int arrest = 0, flow = 0, mixed = 0, other = 0;
+  const auto points = store.state_points(id);
+  for (const auto& sp : points) {
+    (sp.outcome == "arrest" ? arrest : sp.outcome == "flow" ? flow : sp.outcome == "mixed" ? mixed : other) += 1;
+  }
+  return fmt::format(
+      "## Runs\n\n{} runs: {} done, {} failed, {} queued, {} running. {} state points: {} arrested, {} flowing, "
+      "{} mixed, {} pending or undecided.\n\n",
+      c.queued + c.running + c.done + c.failed + c.lost, c.done, c.failed, c.queued, c.running + c.lost, points.size(),
+      arrest, flow, mixed, other);
+}
+
+std::string figures_section(const FiguresSummary& summary) {
+  std::string s = "## Figures\n\n";
+  for (const auto& info : kFigures) {
+    s += fmt::format("### {}\n\n{}\n\n", info.name, info.caption);
+    bool skipped = false;
+    for (const auto& k : summary.skipped) {
+      if (k.name == info.name) {
+        s += fmt::format("Not drawn: {}.\n\n", k.reason);
+        skipped = true;
+      }
+    }
+    if (!skipped) s += fmt::format("![{0}](figures/{0}.png)\n\n[SVG](figures/{0}.svg)\n\n", info.name);
+  }
+  if (!summary.notes.empty()) {
+    s += "Drawn with part of their data missing:\n\n";
+    for (const auto& n : summary.notes) s += "- " + n + "\n";
+    s += "\n";
+  }
+  return s;
+}
+
+// Replaces out_dir by staging: the old bundle moves aside, the new one moves in, the old one
+// goes. A crash in between leaves both directories, never a half-written bundle.
+void swap_into_place(const fs::path& staging, const fs::path& out_dir) {
+  if (!fs::exists(out_dir)) {
+    fs::rename(staging, out_dir);
+    return;
+  }
+  const fs::path old = out_dir.parent_path() / fmt::format(".{}.old.{}", out_dir.filename().string(), ::getpid());
+  fs::rename(out_dir, old);
+  fs::rename(staging, out_dir);
+  fs::remove_all(old);
+}
+
+}  // namespace
+
+BundleSummary write_bundle(const db::Store& store, std::int64_t campaign_id, const std::string& database_label,
+                           const fs::path& out_dir_given) {
+  const fs::path out_dir = out_dir_given.filename().empty() ? out_dir_given.parent_path() : out_dir_given;
+  const std::string campaign = campaign_name(store, campaign_id);
+  if (!out_dir.parent_path().empty()) fs::create_directories(out_dir.parent_path());
+  const fs::path staging = out_dir.parent_path() / fmt::format(".{}.partial.{}", out_dir.filename().string(), ::getpid());
+  fs::remove_all(staging);
+  fs::create_directories(staging);
+  BundleSummary summary;
+  try {
+    summary.figures = write_figures(store, campaign_id, staging / "figures");
+    const auto records = store.critical_values(campaign_id);
+    const CriticalTable critical = build_critical_table(records);
+    std::vector<db::StatePoint> done;
+    for (const auto& sp : store.state_points(campaign_id)) {
+      if (sp.done > 0) done.push_back(sp);
+    }
+    const auto scalings = flow_scalings(done, critical);
+    const std::pair<const char*, std::string> tables[] = {
+        {"critical.md", render_markdown(critical)},
+        {"critical.csv", render_csv(critical)},
+        {"critical.tex", render_latex(critical)},
+        {"flow_scaling.md", render_flow_scaling_markdown(scalings)},
+        {"flow_scaling.csv", render_flow_scaling_csv(scalings)},
+    };
+    for (const auto& [name, text] : tables) {
+      write_file(staging / name, text);
+      summary.files.emplace_back(name);
+    }
+    std::string readme = fmt::format("# Campaign {}\n\nFrom `{}`, written {:%Y-%m-%d %H:%M} UTC by `flowarrest report all`.\n\n",
+                                     campaign, database_label, fmt::gmtime(std::chrono::system_clock::to_time_t(std::chrono::system_clock::now())));
+    readme += parameters_section(store.campaign_config(campaign_id));
+    readme += runs_section(store, campaign_id);
+    readme += "## Critical values\n\nBracketed by the arrested and the flowing state point nearest the transition: "
+              "value = midpoint, error = half the gap combined with the standard errors; an unbracketed value shows "
+              "its bound. Also as [CSV](critical.csv) and [LaTeX](critical.tex).\n\n";
+    readme += records.empty() ? "No critical values yet: run or resume the campaign.\n\n" : render_markdown(critical) + "\n";
+    readme += "## Scaling of the flowing states\n\nLeast-squares power laws on log-log axes over each boundary's "
+              "flowing state points (errors: the slope's standard error). Also as [CSV](flow_scaling.csv).\n\n";
+    readme += scalings.empty() ? "No boundaries with critical values yet.\n\n" : render_flow_scaling_markdown(scalings) + "\n";
+    readme += figures_section(summary.figures);
+    write_file(staging / "README.md", readme);
+    summary.files.emplace_back("README.md");
+    for (auto& path : summary.figures.written) {
+      path = fs::path("figures") / path.filename();
+      summary.files.push_back(path);
+    }
+    swap_into_place(staging, out_dir);
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove_all(staging, ignored);
+    throw;
+  }
+  return summary;
+}
+
+}  // namespace flowarrest::reports

@@ -1,0 +1,123 @@
+#include "reports/flow_scaling.h"
+
+#include <cmath>
+#include <fmt/format.h>
+
+#include "reports/internal/measured.h"
+#include "reports/internal/table_text.h"
+
+namespace flowarrest::reports {
+
+using internal::csv_field;
+using internal::markdown_escape;
+using internal::measured;
+constexpr auto full = internal::full_precision;
+
+const std::vector<ScalingLaw> kScalingLaws = {
+    {"alpha", "mu - mu_c ~ I^alpha", &FlowScaling::alpha},
+    {"beta", "phi_c - phi ~ I^beta", &FlowScaling::beta},
+    {"xi", "a^c/Z ~ mu^xi", &FlowScaling::xi},
+};
+
+namespace {
+
+std::optional<double> bracketed(const CriticalRow& row, const std::string& name) {
+  const CriticalCell& c = cell(row, name);
+  return c.value;
+}
+
+void fit(ScalingSeries& series, const std::string& missing) {
+  if (!missing.empty()) {
+    series.fit = {.fit = std::nullopt, .why_not = missing};
+    return;
+  }
+  series.fit = fit_power_law(series.x, series.y);
+}
+
+FlowScaling scaling_of(const CriticalRow& row, const std::vector<db::StatePoint>& points) {
+  FlowScaling s;
+  s.mu_s = row.mu_s;
+  s.pressure = row.pressure;
+  s.n = row.n;
+  const auto mu_c = bracketed(row, "mu_c"), phi_c = bracketed(row, "phi_c");
+  for (const auto& sp : points) {
+    if (sp.at.mu_s != row.mu_s || sp.at.pressure != row.pressure || sp.at.n != row.n || sp.outcome != "flow") continue;
+    ++s.flowing_points;
+    const auto I = measured(sp.measured, "I"), mu = measured(sp.measured, "mu"), phi = measured(sp.measured, "phi");
+    const auto ac = measured(sp.measured, "ac"), z = measured(sp.measured, "Z");
+    if (I && mu && mu_c) {
+      s.alpha.x.push_back(I->mean);
+      s.alpha.y.push_back(mu->mean - *mu_c);
+      s.alpha.y_error.push_back(mu->error);
+    }
+    if (I && phi && phi_c) {
+      s.beta.x.push_back(I->mean);
+      s.beta.y.push_back(*phi_c - phi->mean);
+      s.beta.y_error.push_back(phi->error);
+    }
+    if (mu && ac && z && z->mean > 0) {
+      s.xi.x.push_back(mu->mean);
+      s.xi.y.push_back(ac->mean / z->mean);
+      s.xi.y_error.push_back(std::hypot(ac->error / z->mean, ac->mean * z->error / (z->mean * z->mean)));
+    }
+  }
+  const std::string none = s.flowing_points == 0 ? "no flowing state points" : "";
+  fit(s.alpha, !none.empty() ? none : mu_c ? "" : "mu_c not bracketed");
+  fit(s.beta, !none.empty() ? none : phi_c ? "" : "phi_c not bracketed");
+  fit(s.xi, none);
+  return s;
+}
+
+}  // namespace
+
+std::vector<FlowScaling> flow_scalings(const std::vector<db::StatePoint>& points, const CriticalTable& critical) {
+  std::vector<FlowScaling> out;
+  for (const auto& row : critical.rows) out.push_back(scaling_of(row, points));
+  return out;
+}
+
+std::string display(const PowerLawFit& fit) {
+  if (!fit.fit) return "not fitted: " + fit.why_not;
+  const auto& f = *fit.fit;
+  const std::string value = f.exponent_error > 0 ? with_error(f.exponent, f.exponent_error)
+                                                 : fmt::format("{:.3g} (no error estimate)", f.exponent);
+  return fmt::format("{} ({} points)", value, f.points);
+}
+
+std::string render_flow_scaling_markdown(const std::vector<FlowScaling>& scalings) {
+  std::string out = "| mu_s | p_a | N | flowing points |";
+  for (const auto& law : kScalingLaws) out += fmt::format(" {}: {} |", law.name, law.law);
+  out += "\n|---:|---:|---:|---:|";
+  for (std::size_t k = 0; k < kScalingLaws.size(); ++k) out += "---|";
+  out += "\n";
+  for (const auto& s : scalings) {
+    out += fmt::format("| {:g} | {:g} | {} | {} |", s.mu_s, s.pressure, s.n, s.flowing_points);
+    for (const auto& law : kScalingLaws) out += fmt::format(" {} |", markdown_escape(display((s.*law.series).fit)));
+    out += "\n";
+  }
+  return out;
+}
+
+std::string render_flow_scaling_csv(const std::vector<FlowScaling>& scalings) {
+  std::string out = "mu_s,p_a,N,flowing_points";
+  for (const auto& law : kScalingLaws) {
+    for (const char* suffix : {"", "_err", "_amplitude", "_points", "_why_not"}) out += fmt::format(",{}{}", law.name, suffix);
+  }
+  out += "\n";
+  for (const auto& s : scalings) {
+    out += fmt::format("{},{},{},{}", full(s.mu_s), full(s.pressure), s.n, s.flowing_points);
+    for (const auto& law : kScalingLaws) {
+      const auto& fit = (s.*law.series).fit;
+      if (fit.fit) {
+        out += fmt::format(",{},{},{},{},", full(fit.fit->exponent), full(fit.fit->exponent_error),
+                           full(fit.fit->amplitude), fit.fit->points);
+      } else {
+        out += ",,,,," + csv_field(fit.why_not);
+      }
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+}  // namespace flowarrest::reports
