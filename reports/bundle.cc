@@ -51,7 +51,8 @@ std::string parameters_section(const std::string& config_text) {
                      r->value("tolerance", json()).dump(), r->value("seeds", json()).dump(),
                      r->value("max_points", json()).dump());
   }
-  s += "\nThe whole campaign config, as stored in the database:\n\n```json\n" + config.dump(2) + "\n```\n\n";
+  s += "\n<details><summary>The whole campaign config, as stored in the database</summary>\n\n```json\n" +
+       config.dump(2) + "\n```\n\n</details>\n\n";
   return s;
 }
 

@@ -75,7 +75,8 @@ Figure arrest_time(const FigureInput& in) {
   }
   if (terms.empty()) return {.plot = std::nullopt, .why_not = "no arrested runs", .notes = {}};
   plot.script = frame("Mean arrest time, campaign " + in.campaign) +
-                "set xlabel 'tau_a/p_a'\nset ylabel 'mean arrest time (t_c)'\nset logscale y\nset format y '%.0e'\n"
+                "set key inside top left\nset xlabel 'tau_a/p_a'\nset ylabel 'mean arrest time (t_c)'\nset logscale y\n"
+                "set format y '%.0e'\n"
                 "set offsets graph 0.05, graph 0.05, 0, 0\n";
   for (const auto& a : arrows) plot.script += a;
   plot.script += plot_command(terms);
