@@ -3,7 +3,10 @@
 // a linear spring-dashpot with tangential history and a Coulomb cap, at parity with LAMMPS
 // `pair gran/hooke/history` with dampflag 1. The arithmetic follows LAMMPS's
 // pair_gran_hooke_history.cpp term by term and in the same order, so the two agree to
-// round-off (method-notes section 2 and 2a).
+// round-off (method-notes section 2 and 2a). Three rewrites save time without changing the
+// law: 1/r^2 is (1/r)^2, the history's magnitude is only ever tested against zero (so its
+// square is), and the Coulomb test compares squares, taking the square root only for a pair
+// that slides.
 #include <cmath>
 #include <string>
 
@@ -49,7 +52,7 @@ class HookeHistoryEvaluator {
   void operator()(const ContactInput& c, double* shear, ContactOutput& out) const {
     const double r = std::sqrt(c.rsq);
     const double rinv = 1.0 / r;
-    const double rsqinv = 1.0 / c.rsq;
+    const double rsqinv = rinv * rinv;
     const double radsum = c.radi + c.radj;
 
     const double vnnr = c.vr1 * c.delx + c.vr2 * c.dely + c.vr3 * c.delz;
@@ -77,8 +80,7 @@ class HookeHistoryEvaluator {
       shear[2] += vtr3 * dt_;
     }
     // LAMMPS measures the history before projecting it: a zero history means "no spring yet".
-    const double shrmag =
-        std::sqrt(shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2]);
+    const bool has_spring = shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2] != 0.0;
     if (update_) {
       const double rsht = (shear[0] * c.delx + shear[1] * c.dely + shear[2] * c.delz) * rsqinv;
       shear[0] -= rsht * c.delx;
@@ -91,11 +93,11 @@ class HookeHistoryEvaluator {
     double fs3 = -(kt_ * shear[2] + c.meff * gammat_ * vtr3);
 
     // The cap uses the total normal force, damping included.
-    const double fs = std::sqrt(fs1 * fs1 + fs2 * fs2 + fs3 * fs3);
+    const double fs_squared = fs1 * fs1 + fs2 * fs2 + fs3 * fs3;
     const double fn = xmu_ * std::fabs(ccel * r);
-    if (fs > fn) {
-      if (shrmag != 0.0) {
-        const double ratio = fn / fs;
+    if (fs_squared > fn * fn) {
+      if (has_spring) {
+        const double ratio = fn / std::sqrt(fs_squared);
         const double mg = c.meff * gammat_;
         shear[0] = ratio * (shear[0] + mg * vtr1 / kt_) - mg * vtr1 / kt_;
         shear[1] = ratio * (shear[1] + mg * vtr2 / kt_) - mg * vtr2 / kt_;
