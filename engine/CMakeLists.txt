@@ -13,10 +13,15 @@ add_library(flowarrest_engine
   observables.cc
   particles.cc
   random_start.cc
+  reference_contact_forces.cc
   run.cc
   run_config.cc
   simulation.cc
   steady_state.cc
 )
+# The batched contact loop vectorises only when sqrt need not set errno and a division may be
+# computed where its result is then discarded. Neither changes any result: nothing reads errno
+# or enables floating-point traps.
+target_compile_options(flowarrest_engine PRIVATE -fno-math-errno -fno-trapping-math)
 target_include_directories(flowarrest_engine PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(flowarrest_engine PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json spdlog::spdlog)

@@ -2,12 +2,150 @@
 
 #include <cmath>
 
+#include "engine/internal/contact_tally.h"
+
 namespace flowarrest {
+
+namespace internal {
+
+void ContactBatch::reserve(std::size_t pairs) {
+  // One slot more than the pairs: the select pass writes a slot before knowing whether it keeps it.
+  const std::size_t n = pairs + 1;
+  if (entry.size() >= n) return;
+  for (auto* v : {&entry, &i, &j}) v->resize(n);
+  for (auto* v : {&delx, &dely, &delz, &rsq, &radi, &radj, &meff, &vr1, &vr2, &vr3, &wi1, &wi2, &wi3, &wj1, &wj2,
+                  &wj3, &s1, &s2, &s3, &fx, &fy, &fz, &tor1, &tor2, &tor3, &ccel}) {
+    v->resize(n);
+  }
+}
+
+}  // namespace internal
 
 namespace {
 
-// Sums of one force call kept in registers while the loop runs (the compiler cannot keep
-// them in *tally, which might alias the force arrays).
+using internal::ContactBatch;
+
+// Pass 1: every listed pair's separation; the touching ones go to the batch. Returns how many
+// touch.
+std::size_t select_touching(const Particles& p, const TriclinicBox& box, NeighborList& list, ContactBatch& b) {
+  const auto shifts = NeighborList::image_shifts(box);
+  const double* __restrict x = p.x.data();
+  const double* __restrict y = p.y.data();
+  const double* __restrict z = p.z.data();
+  const double* __restrict rad = p.radius.data();
+  std::size_t m = 0;
+  const std::size_t n = p.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double xi = x[i], yi = y[i], zi = z[i], radi = rad[i];
+    const int end = list.end(i);
+    for (int k = list.begin(i); k < end; ++k) {
+      const int j = list.neighbor(k);
+      const Vec3& shift = shifts[list.image(k)];
+      const double delx = xi - x[j] - shift[0];
+      const double dely = yi - y[j] - shift[1];
+      const double delz = zi - z[j] - shift[2];
+      const double rsq = delx * delx + dely * dely + delz * delz;
+      const double radsum = radi + rad[j];
+      b.entry[m] = k;
+      b.i[m] = static_cast<int>(i);
+      b.j[m] = j;
+      b.delx[m] = delx;
+      b.dely[m] = dely;
+      b.delz[m] = delz;
+      b.rsq[m] = rsq;
+      m += rsq < radsum * radsum;
+    }
+  }
+  return m;
+}
+
+// Pass 2: the touching pairs' particle data and history into the batch, the relative velocity
+// with the affine part in "full" mode. Then every history in the list is cleared: a pair that
+// no longer touches loses its spring, and the touching ones get theirs back in pass 4.
+template <bool kAffine>
+void gather(const Particles& p, NeighborList& list, const ForceCall& call, ContactBatch& b,
+                                      std::size_t count) {
+  const Mat3& L = call.velocity_gradient;
+  const double l00 = L(0, 0), l01 = L(0, 1), l02 = L(0, 2), l11 = L(1, 1), l12 = L(1, 2), l22 = L(2, 2);
+  for (std::size_t m = 0; m < count; ++m) {
+    const int i = b.i[m], j = b.j[m];
+    b.radi[m] = p.radius[i];
+    b.radj[m] = p.radius[j];
+    b.meff[m] = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+    double vr1 = p.vx[i] - p.vx[j], vr2 = p.vy[i] - p.vy[j], vr3 = p.vz[i] - p.vz[j];
+    if constexpr (kAffine) {
+      vr1 += l00 * b.delx[m] + l01 * b.dely[m] + l02 * b.delz[m];
+      vr2 += l11 * b.dely[m] + l12 * b.delz[m];
+      vr3 += l22 * b.delz[m];
+    }
+    b.vr1[m] = vr1;
+    b.vr2[m] = vr2;
+    b.vr3[m] = vr3;
+    b.wi1[m] = p.wx[i];
+    b.wi2[m] = p.wy[i];
+    b.wi3[m] = p.wz[i];
+    b.wj1[m] = p.wx[j];
+    b.wj2[m] = p.wy[j];
+    b.wj3[m] = p.wz[j];
+    const double* shear = list.shear(b.entry[m]);
+    b.s1[m] = shear[0];
+    b.s2[m] = shear[1];
+    b.s3[m] = shear[2];
+  }
+  list.clear_history();
+}
+
+// Pass 3: the contact law on each touching pair, results into the batch. Contiguous arrays in
+// and out and a branch-free law: the loop vectorises.
+void evaluate(const ForceCall& call, ContactBatch& b, std::size_t count) {
+  const HookeHistoryEvaluator contact(*call.params, call.dt, call.update_history);
+  const double* __restrict delx = b.delx.data();
+  const double* __restrict dely = b.dely.data();
+  const double* __restrict delz = b.delz.data();
+  const double* __restrict rsq = b.rsq.data();
+  const double* __restrict radi = b.radi.data();
+  const double* __restrict radj = b.radj.data();
+  const double* __restrict meff = b.meff.data();
+  const double* __restrict vr1 = b.vr1.data();
+  const double* __restrict vr2 = b.vr2.data();
+  const double* __restrict vr3 = b.vr3.data();
+  const double* __restrict wi1 = b.wi1.data();
+  const double* __restrict wi2 = b.wi2.data();
+  const double* __restrict wi3 = b.wi3.data();
+  const double* __restrict wj1 = b.wj1.data();
+  const double* __restrict wj2 = b.wj2.data();
+  const double* __restrict wj3 = b.wj3.data();
+  double* __restrict s1 = b.s1.data();
+  double* __restrict s2 = b.s2.data();
+  double* __restrict s3 = b.s3.data();
+  double* __restrict fx = b.fx.data();
+  double* __restrict fy = b.fy.data();
+  double* __restrict fz = b.fz.data();
+  double* __restrict tor1 = b.tor1.data();
+  double* __restrict tor2 = b.tor2.data();
+  double* __restrict tor3 = b.tor3.data();
+  double* __restrict ccel = b.ccel.data();
+  // The batch's arrays are distinct vectors; GCC does not take __restrict on locals as proof.
+#pragma GCC ivdep
+  for (std::size_t m = 0; m < count; ++m) {
+    const ContactInput c{delx[m], dely[m], delz[m], rsq[m], radi[m], radj[m], meff[m], vr1[m], vr2[m], vr3[m],
+                         wi1[m],  wi2[m],  wi3[m],  wj1[m], wj2[m],  wj3[m]};
+    double shear[3] = {s1[m], s2[m], s3[m]};
+    ContactOutput out;
+    contact(c, shear, out);
+    s1[m] = shear[0];
+    s2[m] = shear[1];
+    s3[m] = shear[2];
+    fx[m] = out.fx;
+    fy[m] = out.fy;
+    fz[m] = out.fz;
+    tor1[m] = out.tor1;
+    tor2[m] = out.tor2;
+    tor3[m] = out.tor3;
+    ccel[m] = out.ccel;
+  }
+}
+
 struct VirialSums {
   double xx = 0, xy = 0, xz = 0, yx = 0, yy = 0, yz = 0, zx = 0, zy = 0, zz = 0;
   void add(double fx, double fy, double fz, double dx, double dy, double dz) {
@@ -22,139 +160,80 @@ struct VirialSums {
   }
 };
 
-// Everything but forces and the virial, for the observables (TallyLevel::kFull).
-void tally_observables(const ContactInput& c, const ContactOutput& out, const double* shear,
-                       const ContactParams& params, ContactTally& tally) {
-  ++tally.overlaps;
-  const double r = std::sqrt(c.rsq);
-  const double delta = c.radi + c.radj - r;
-  tally.potential_energy += 0.5 * params.k_n * delta * delta +
-                            0.5 * params.k_t * (shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2]);
-  if (out.ccel == 0.0) return;
-  ++tally.contacts;
-  const Vec3 d(c.delx, c.dely, c.delz);
-  const Vec3 f(out.fx, out.fy, out.fz);
-  const Vec3 nrm = d / r;
-  tally.normals += nrm * nrm.transpose();
-  const double fn = std::fabs(out.ccel * r);
-  const Vec3 ft = f - out.ccel * d;
-  if (params.mu_s > 0 && ft.norm() >= params.mu_s * fn * (1 - 1e-12)) ++tally.sliding;
-}
-
-template <TallyLevel kLevel, bool kAffine>
-void pair_loop(Particles& p, const TriclinicBox& box, NeighborList& list, const ForceCall& call,
-               ContactTally* tally) {
-  const HookeHistoryEvaluator contact(*call.params, call.dt, call.update_history);
-  const auto shifts = NeighborList::image_shifts(box);
-  const Mat3& L = call.velocity_gradient;
-  const double l00 = L(0, 0), l01 = L(0, 1), l02 = L(0, 2), l11 = L(1, 1), l12 = L(1, 2), l22 = L(2, 2);
-  const double* __restrict x = p.x.data();
-  const double* __restrict y = p.y.data();
-  const double* __restrict z = p.z.data();
-  const double* __restrict vx = p.vx.data();
-  const double* __restrict vy = p.vy.data();
-  const double* __restrict vz = p.vz.data();
-  const double* __restrict wx = p.wx.data();
-  const double* __restrict wy = p.wy.data();
-  const double* __restrict wz = p.wz.data();
-  const double* __restrict rad = p.radius.data();
-  const double* __restrict mass = p.mass.data();
+// Pass 4: forces and torques onto the particles and the history back into the list, in list
+// order; the tally to its level.
+template <TallyLevel kLevel>
+void apply(Particles& p, NeighborList& list, const ForceCall& call, const ContactBatch& b, std::size_t count,
+           ContactTally* tally) {
   double* __restrict fx = p.fx.data();
   double* __restrict fy = p.fy.data();
   double* __restrict fz = p.fz.data();
   double* __restrict tx = p.tx.data();
   double* __restrict ty = p.ty.data();
   double* __restrict tz = p.tz.data();
-  const std::size_t n = p.size();
+  const double* __restrict rad = p.radius.data();
   VirialSums virial;
-  ContactInput c;
-  ContactOutput out;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double xi = x[i], yi = y[i], zi = z[i], radi = rad[i], mi = mass[i];
-    const double vxi = vx[i], vyi = vy[i], vzi = vz[i];
-    // Forces and torques on i, summed here and added once.
-    double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
-    const int end = list.end(i);
-    for (int k = list.begin(i); k < end; ++k) {
-      const int j = list.neighbor(k);
-      const Vec3& shift = shifts[list.image(k)];
-      c.delx = xi - x[j] - shift[0];
-      c.dely = yi - y[j] - shift[1];
-      c.delz = zi - z[j] - shift[2];
-      c.rsq = c.delx * c.delx + c.dely * c.dely + c.delz * c.delz;
-      const double radsum = radi + rad[j];
-      double* shear = list.shear(k);
-      if (c.rsq >= radsum * radsum) {
-        shear[0] = shear[1] = shear[2] = 0.0;
-        continue;
-      }
+  for (std::size_t m = 0; m < count; ++m) {
+    const int i = b.i[m], j = b.j[m];
+    const double radi = rad[i], radj = rad[j];
+    fx[i] += b.fx[m];
+    fy[i] += b.fy[m];
+    fz[i] += b.fz[m];
+    tx[i] -= radi * b.tor1[m];
+    ty[i] -= radi * b.tor2[m];
+    tz[i] -= radi * b.tor3[m];
+    fx[j] -= b.fx[m];
+    fy[j] -= b.fy[m];
+    fz[j] -= b.fz[m];
+    tx[j] -= radj * b.tor1[m];
+    ty[j] -= radj * b.tor2[m];
+    tz[j] -= radj * b.tor3[m];
+    double* shear = list.shear(b.entry[m]);
+    shear[0] = b.s1[m];
+    shear[1] = b.s2[m];
+    shear[2] = b.s3[m];
+    if constexpr (kLevel != TallyLevel::kNone) virial.add(b.fx[m], b.fy[m], b.fz[m], b.delx[m], b.dely[m], b.delz[m]);
+    if constexpr (kLevel == TallyLevel::kFull) {
+      ContactInput c{};
+      c.delx = b.delx[m];
+      c.dely = b.dely[m];
+      c.delz = b.delz[m];
+      c.rsq = b.rsq[m];
       c.radi = radi;
-      c.radj = rad[j];
-      c.meff = mi * mass[j] / (mi + mass[j]);
-      c.vr1 = vxi - vx[j];
-      c.vr2 = vyi - vy[j];
-      c.vr3 = vzi - vz[j];
-      if constexpr (kAffine) {
-        c.vr1 += l00 * c.delx + l01 * c.dely + l02 * c.delz;
-        c.vr2 += l11 * c.dely + l12 * c.delz;
-        c.vr3 += l22 * c.delz;
-      }
-      c.wi1 = wx[i];
-      c.wi2 = wy[i];
-      c.wi3 = wz[i];
-      c.wj1 = wx[j];
-      c.wj2 = wy[j];
-      c.wj3 = wz[j];
-      contact(c, shear, out);
-      fxi += out.fx;
-      fyi += out.fy;
-      fzi += out.fz;
-      txi -= radi * out.tor1;
-      tyi -= radi * out.tor2;
-      tzi -= radi * out.tor3;
-      fx[j] -= out.fx;
-      fy[j] -= out.fy;
-      fz[j] -= out.fz;
-      tx[j] -= c.radj * out.tor1;
-      ty[j] -= c.radj * out.tor2;
-      tz[j] -= c.radj * out.tor3;
-      if constexpr (kLevel != TallyLevel::kNone) virial.add(out.fx, out.fy, out.fz, c.delx, c.dely, c.delz);
-      if constexpr (kLevel == TallyLevel::kFull) tally_observables(c, out, shear, *call.params, *tally);
+      c.radj = radj;
+      const ContactOutput out{b.fx[m], b.fy[m], b.fz[m], b.tor1[m], b.tor2[m], b.tor3[m], b.ccel[m]};
+      internal::tally_observables(c, out, shear, *call.params, *tally);
     }
-    fx[i] += fxi;
-    fy[i] += fyi;
-    fz[i] += fzi;
-    tx[i] += txi;
-    ty[i] += tyi;
-    tz[i] += tzi;
   }
   if constexpr (kLevel != TallyLevel::kNone) tally->virial = virial.matrix();
 }
 
-template <TallyLevel kLevel>
-void dispatch(Particles& p, const TriclinicBox& box, NeighborList& list, const ForceCall& call,
-              ContactTally* tally, bool affine) {
-  affine ? pair_loop<kLevel, true>(p, box, list, call, tally)
-         : pair_loop<kLevel, false>(p, box, list, call, tally);
-}
-
 }  // namespace
 
-void compute_contact_forces(Particles& p, const TriclinicBox& box, NeighborList& list,
-                            const ForceCall& call, ContactTally* tally, TallyLevel level) {
+void ContactForces::compute(Particles& p, const TriclinicBox& box, NeighborList& list, const ForceCall& call,
+                            ContactTally* tally, TallyLevel level) {
   p.zero_forces();
-  const bool affine = call.params->contact_velocity == ContactVelocity::kFull &&
-                      call.velocity_gradient != Mat3::Zero();
   if (!tally) level = TallyLevel::kNone;
   if (tally) *tally = ContactTally{};
+  batch_.reserve(list.num_pairs());
+  const std::size_t count = select_touching(p, box, list, batch_);
+  const bool affine = call.params->contact_velocity == ContactVelocity::kFull && call.velocity_gradient != Mat3::Zero();
+  affine ? gather<true>(p, list, call, batch_, count) : gather<false>(p, list, call, batch_, count);
+  evaluate(call, batch_, count);
   switch (level) {
     case TallyLevel::kNone:
-      return dispatch<TallyLevel::kNone>(p, box, list, call, tally, affine);
+      return apply<TallyLevel::kNone>(p, list, call, batch_, count, tally);
     case TallyLevel::kVirial:
-      return dispatch<TallyLevel::kVirial>(p, box, list, call, tally, affine);
+      return apply<TallyLevel::kVirial>(p, list, call, batch_, count, tally);
     case TallyLevel::kFull:
-      return dispatch<TallyLevel::kFull>(p, box, list, call, tally, affine);
+      return apply<TallyLevel::kFull>(p, list, call, batch_, count, tally);
   }
+}
+
+void compute_contact_forces(Particles& p, const TriclinicBox& box, NeighborList& list, const ForceCall& call,
+                            ContactTally* tally, TallyLevel level) {
+  ContactForces forces;
+  forces.compute(p, box, list, call, tally, level);
 }
 
 }  // namespace flowarrest

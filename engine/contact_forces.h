@@ -1,5 +1,12 @@
 #pragma once
-// The neighbour-list loop that applies the contact law to every listed pair.
+// The neighbour-list loop that applies the contact law to every listed pair, in passes over a
+// batch of touching pairs: select the pairs that touch (branch-free), gather their particles'
+// data, evaluate the contact law on them in a loop with no branches, gathers or stores into
+// the particles, so that it vectorises, then add the forces to the particles in list order. The sums come out in the
+// same order as LAMMPS's single loop (reference_contact_forces.h), so the two agree bit for bit
+// in a build without fused multiply-adds.
+#include <vector>
+
 #include "engine/box.h"
 #include "engine/contact_law.h"
 #include "engine/neighbor_list.h"
@@ -31,7 +38,31 @@ struct ForceCall {
   Mat3 velocity_gradient = Mat3::Zero();
 };
 
-// Zeroes and recomputes forces and torques, and resets and fills *tally to the given level.
+namespace internal {
+// The touching pairs of one force call, structure of arrays; kept between calls so that the
+// step loop does not allocate.
+struct ContactBatch {
+  std::vector<int> entry, i, j;  // list entry and its pair
+  std::vector<double> delx, dely, delz, rsq;
+  // The pair's particles, gathered so that the contact loop reads only contiguous arrays.
+  std::vector<double> radi, radj, meff, vr1, vr2, vr3, wi1, wi2, wi3, wj1, wj2, wj3;
+  std::vector<double> s1, s2, s3;  // contact history: in, then updated
+  std::vector<double> fx, fy, fz, tor1, tor2, tor3, ccel;
+  void reserve(std::size_t pairs);
+};
+}  // namespace internal
+
+class ContactForces {
+ public:
+  // Zeroes and recomputes forces and torques, and resets and fills *tally to the given level.
+  void compute(Particles& p, const TriclinicBox& box, NeighborList& list, const ForceCall& call,
+               ContactTally* tally, TallyLevel level = TallyLevel::kFull);
+
+ private:
+  internal::ContactBatch batch_;
+};
+
+// One call of a fresh ContactForces (allocates its batch).
 void compute_contact_forces(Particles& p, const TriclinicBox& box, NeighborList& list,
                             const ForceCall& call, ContactTally* tally,
                             TallyLevel level = TallyLevel::kFull);

@@ -46,8 +46,8 @@ class HookeHistoryEvaluator {
  public:
   // update_history is false only in the set-up force call before step 1, as in LAMMPS.
   HookeHistoryEvaluator(const ContactParams& p, double dt, bool update_history)
-      : kn_(p.k_n), kt_(p.k_t), gamman_(p.nu_n), gammat_(p.nu_t), xmu_(p.mu_s), dt_(dt),
-        update_(update_history) {}
+      : kn_(p.k_n), kt_(p.k_t), gamman_(p.nu_n), gammat_(p.nu_t), xmu_(p.mu_s),
+        history_dt_(update_history ? dt : 0.0), projection_(update_history ? 1.0 : 0.0) {}
 
   void operator()(const ContactInput& c, double* shear, ContactOutput& out) const {
     const double r = std::sqrt(c.rsq);
@@ -74,41 +74,39 @@ class HookeHistoryEvaluator {
     const double vtr2 = vt2 - (c.delx * wr3 - c.delz * wr1);
     const double vtr3 = vt3 - (c.dely * wr1 - c.delx * wr2);
 
-    if (update_) {
-      shear[0] += vtr1 * dt_;
-      shear[1] += vtr2 * dt_;
-      shear[2] += vtr3 * dt_;
-    }
+    // In the set-up call (no update) the increment and the projection are multiplied by zero,
+    // which leaves the history's value unchanged (at most the sign of a zero component
+    // differs); otherwise by one, which is exact.
+    double s1 = shear[0] + vtr1 * history_dt_;
+    double s2 = shear[1] + vtr2 * history_dt_;
+    double s3 = shear[2] + vtr3 * history_dt_;
     // LAMMPS measures the history before projecting it: a zero history means "no spring yet".
-    const bool has_spring = shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2] != 0.0;
-    if (update_) {
-      const double rsht = (shear[0] * c.delx + shear[1] * c.dely + shear[2] * c.delz) * rsqinv;
-      shear[0] -= rsht * c.delx;
-      shear[1] -= rsht * c.dely;
-      shear[2] -= rsht * c.delz;
-    }
+    const bool has_spring = s1 * s1 + s2 * s2 + s3 * s3 != 0.0;
+    const double rsht = projection_ * ((s1 * c.delx + s2 * c.dely + s3 * c.delz) * rsqinv);
+    s1 -= rsht * c.delx;
+    s2 -= rsht * c.dely;
+    s3 -= rsht * c.delz;
 
-    double fs1 = -(kt_ * shear[0] + c.meff * gammat_ * vtr1);
-    double fs2 = -(kt_ * shear[1] + c.meff * gammat_ * vtr2);
-    double fs3 = -(kt_ * shear[2] + c.meff * gammat_ * vtr3);
+    const double mg = c.meff * gammat_;
+    double fs1 = -(kt_ * s1 + mg * vtr1);
+    double fs2 = -(kt_ * s2 + mg * vtr2);
+    double fs3 = -(kt_ * s3 + mg * vtr3);
 
-    // The cap uses the total normal force, damping included.
+    // The cap uses the total normal force, damping included. Written as selects rather than
+    // branches, so that a batch of contacts vectorises.
     const double fs_squared = fs1 * fs1 + fs2 * fs2 + fs3 * fs3;
     const double fn = xmu_ * std::fabs(ccel * r);
-    if (fs_squared > fn * fn) {
-      if (has_spring) {
-        const double ratio = fn / std::sqrt(fs_squared);
-        const double mg = c.meff * gammat_;
-        shear[0] = ratio * (shear[0] + mg * vtr1 / kt_) - mg * vtr1 / kt_;
-        shear[1] = ratio * (shear[1] + mg * vtr2 / kt_) - mg * vtr2 / kt_;
-        shear[2] = ratio * (shear[2] + mg * vtr3 / kt_) - mg * vtr3 / kt_;
-        fs1 *= ratio;
-        fs2 *= ratio;
-        fs3 *= ratio;
-      } else {
-        fs1 = fs2 = fs3 = 0.0;
-      }
-    }
+    const bool slides = fs_squared > fn * fn;
+    // Computed for every pair (inf or NaN where unused) so that no division sits in a branch.
+    const double cap_ratio = fn / std::sqrt(fs_squared);
+    const double ratio = has_spring ? cap_ratio : 0.0;
+    const bool rescale = slides & has_spring;
+    shear[0] = rescale ? ratio * (s1 + mg * vtr1 / kt_) - mg * vtr1 / kt_ : s1;
+    shear[1] = rescale ? ratio * (s2 + mg * vtr2 / kt_) - mg * vtr2 / kt_ : s2;
+    shear[2] = rescale ? ratio * (s3 + mg * vtr3 / kt_) - mg * vtr3 / kt_ : s3;
+    fs1 = slides ? fs1 * ratio : fs1;
+    fs2 = slides ? fs2 * ratio : fs2;
+    fs3 = slides ? fs3 * ratio : fs3;
 
     out.fx = c.delx * ccel + fs1;
     out.fy = c.dely * ccel + fs2;
@@ -120,8 +118,9 @@ class HookeHistoryEvaluator {
   }
 
  private:
-  double kn_, kt_, gamman_, gammat_, xmu_, dt_;
-  bool update_;
+  double kn_, kt_, gamman_, gammat_, xmu_;
+  double history_dt_;  // dt, or 0 in the set-up call
+  double projection_;  // 1, or 0 in the set-up call
 };
 
 // Binary collision time of two particles of mass m (m_eff = m/2):

@@ -85,7 +85,7 @@ void Simulation::compute_forces(bool update_history, bool tally) {
   const bool stress = std::holds_alternative<StressControlled>(params_.protocol);
   const TallyLevel level =
       tally ? TallyLevel::kFull : (stress ? TallyLevel::kVirial : TallyLevel::kNone);
-  compute_contact_forces(p_, box_, list_, call, &tally_, level);
+  forces_.compute(p_, box_, list_, call, &tally_, level);
 }
 
 // Half a step of dP_g/dt = V (sigma_drive - sigma_a) + (2K/3N) 1 on the free components.

@@ -94,6 +94,7 @@ class Simulation {
   TriclinicBox box_;
   SimulationParams params_;
   NeighborList list_;
+  ContactForces forces_;  // its batch is reused step to step
   ContactTally tally_;
   Mat3 cell_rate_ = Mat3::Zero();  // L = P_g / W_g under stress control
   double applied_work_ = 0;
