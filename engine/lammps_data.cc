@@ -460,12 +460,13 @@ void write_lammps_data(std::ostream& out, const Particles& p, const TriclinicBox
   // Written even when zero so that LAMMPS makes the box triclinic and lets fix deform tilt it.
   fmt::format_to(to, "{:.17g} {:.17g} {:.17g} xy xz yz\n", box.xy(), box.xz(), box.yz());
   fmt::format_to(to, "\nAtoms # sphere\n\n");
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  const std::vector<std::size_t> rows = p.indices_by_id();
+  for (std::size_t i : rows) {
     fmt::format_to(to, "{} {} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", p.id[i], p.type[i],
                    2 * p.radius[i], p.mass[i] / sphere_volume(p.radius[i]), p.x[i], p.y[i], p.z[i]);
   }
   fmt::format_to(to, "\nVelocities\n\n");
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  for (std::size_t i : rows) {
     fmt::format_to(to, "{} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", p.id[i], p.vx[i],
                    p.vy[i], p.vz[i], p.wx[i], p.wy[i], p.wz[i]);
   }

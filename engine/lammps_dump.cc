@@ -279,7 +279,9 @@ void write_lammps_dump(std::ostream& out, long timestep, const Particles& p,
                  lo[1] + box.ly() + std::max(0.0, yz), xz);
   fmt::format_to(to, "{:.17g} {:.17g} {:.17g}\n", lo[2], lo[2] + box.lz(), yz);
   fmt::format_to(to, "ITEM: ATOMS {}\n", kAtomColumns);
-  for (std::size_t i = 0; i < p.size(); ++i) append_row(&buf, p, i);
+  // Rows by label (as dump_modify sort id): the engine reorders particles at every neighbour
+  // build, and readers expect a particle on the same row in every snapshot.
+  for (std::size_t i : p.indices_by_id()) append_row(&buf, p, i);
   out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
 }
 

@@ -63,6 +63,7 @@ void NeighborList::build(Particles& p, const TriclinicBox& box) {
     }
   }
   bin_particles(p, box);
+  sort_by_cell(p);
   old_offsets_.swap(offsets_);
   old_neighbors_.swap(neighbors_);
   old_shear_.swap(shear_);
@@ -111,6 +112,24 @@ void NeighborList::bin_particles(const Particles& p, const TriclinicBox& box) {
   for (std::size_t i = 0; i < n; ++i) cell_particles_[fill[cell_of_[i]]++] = static_cast<int>(i);
 }
 
+// The cell list's order, cell after cell, becomes the particles' order: neighbours then sit
+// close in memory, so the cost per particle stays flat as N grows instead of degrading as the
+// particles' order drifts from their positions.
+void NeighborList::sort_by_cell(Particles& p) {
+  order_ = cell_particles_;
+  p.permute(order_);
+  const std::size_t n = order_.size();
+  scratch_.resize(n);
+  for (auto* reduced : {&sx_, &sy_, &sz_}) {
+    for (std::size_t i = 0; i < n; ++i) scratch_[i] = (*reduced)[static_cast<std::size_t>(order_[i])];
+    reduced->swap(scratch_);
+  }
+  for (std::size_t i = 0; i < n; ++i) cell_particles_[i] = static_cast<int>(i);
+  std::vector<int> cells(n);
+  for (std::size_t i = 0; i < n; ++i) cells[i] = cell_of_[static_cast<std::size_t>(order_[i])];
+  cell_of_.swap(cells);
+}
+
 void NeighborList::find_pairs(const Particles& p, const TriclinicBox& box) {
   const std::size_t n = p.size();
   const Mat3& h = box.h();
@@ -154,18 +173,25 @@ void NeighborList::find_pairs(const Particles& p, const TriclinicBox& box) {
   }
 }
 
+// The previous list is in the previous order: the pair (i, j) was (order_[i], order_[j]),
+// listed under the smaller of the two. Listed the other way round, its separation and so its
+// history change sign.
 void NeighborList::carry_history() {
   shear_.assign(3 * neighbors_.size(), 0.0);
   if (old_offsets_.size() != offsets_.size()) return;  // first build or a new particle set
   const std::size_t n = offsets_.size() - 1;
   for (std::size_t i = 0; i < n; ++i) {
+    const int old_i = order_[i];
     for (int k = offsets_[i]; k < offsets_[i + 1]; ++k) {
-      for (int q = old_offsets_[i]; q < old_offsets_[i + 1]; ++q) {
-        if (old_neighbors_[q] == neighbors_[k]) {
-          std::copy_n(&old_shear_[3 * static_cast<std::size_t>(q)], 3,
-                      &shear_[3 * static_cast<std::size_t>(k)]);
-          break;
+      const int old_j = order_[static_cast<std::size_t>(neighbors_[k])];
+      const int owner = std::min(old_i, old_j), other = std::max(old_i, old_j);
+      const double sign = old_i < old_j ? 1.0 : -1.0;
+      for (int q = old_offsets_[owner]; q < old_offsets_[owner + 1]; ++q) {
+        if (old_neighbors_[q] != other) continue;
+        for (int c = 0; c < 3; ++c) {
+          shear_[3 * static_cast<std::size_t>(k) + c] = sign * old_shear_[3 * static_cast<std::size_t>(q) + c];
         }
+        break;
       }
     }
   }

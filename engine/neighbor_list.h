@@ -13,9 +13,12 @@
 // F = H H_build^-1, and r_list = d_max + skin is the list range. So the criterion counts the
 // cell's deformation as well as the particles' motion.
 //
+// Each build also sorts the particles into cell order (Particles::permute), so that neighbours
+// are close in memory: particle indices change at every build; labels (Particles::id) do not.
+//
 // Contact history (the tangential spring) is kept per entry and carried across rebuilds by
-// matching (i, j); flips change only the basis of the lattice, so the history, being a
-// Cartesian vector of the pair, passes through unchanged.
+// matching the pair through the permutation; flips change only the basis of the lattice, so
+// the history, being a Cartesian vector of the pair, passes through unchanged.
 #include <algorithm>
 #include <array>
 #include <cstdint>
@@ -37,8 +40,9 @@ class NeighborList {
  public:
   explicit NeighborList(double skin = 0.2) : skin_(skin) {}
 
-  // Wraps every particle into the primary cell (points already inside are untouched), then
-  // lists all pairs closer than r_i + r_j + skin and carries their history over.
+  // Wraps every particle into the primary cell (points already inside are untouched), sorts
+  // the particles into cell order, then lists all pairs closer than r_i + r_j + skin and
+  // carries their history over.
   // Throws CellTooSmallError when the cell is thinner than twice the list range.
   void build(Particles& p, const TriclinicBox& box);
   bool needs_rebuild(const Particles& p, const TriclinicBox& box) const;
@@ -66,6 +70,7 @@ class NeighborList {
 
  private:
   void bin_particles(const Particles& p, const TriclinicBox& box);
+  void sort_by_cell(Particles& p);
   void find_pairs(const Particles& p, const TriclinicBox& box);
   void carry_history();
 
@@ -84,6 +89,8 @@ class NeighborList {
   std::array<int, 3> ncell_{1, 1, 1};
   std::vector<int> cell_of_, cell_start_, cell_particles_;
   std::vector<double> sx_, sy_, sz_;
+  std::vector<int> order_;        // this build's sort: new index -> index before it
+  std::vector<double> scratch_;
 
   // State at the last build, for the rebuild criterion.
   std::vector<double> x0_, y0_, z0_;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <numeric>
 
 namespace flowarrest {
 
@@ -56,6 +57,35 @@ double Particles::rotational_kinetic_energy() const {
     e += inertia * (wx[i] * wx[i] + wy[i] * wy[i] + wz[i] * wz[i]);
   }
   return 0.5 * e;
+}
+
+namespace {
+
+template <class T>
+void permute_column(std::vector<T>& column, const std::vector<int>& new_to_old, std::vector<T>& scratch) {
+  scratch.resize(column.size());
+  for (std::size_t i = 0; i < column.size(); ++i) scratch[i] = column[static_cast<std::size_t>(new_to_old[i])];
+  column.swap(scratch);
+}
+
+}  // namespace
+
+std::vector<std::size_t> Particles::indices_by_id() const {
+  std::vector<std::size_t> rows(size());
+  std::iota(rows.begin(), rows.end(), std::size_t{0});
+  std::sort(rows.begin(), rows.end(), [&](std::size_t a, std::size_t b) { return id[a] < id[b]; });
+  return rows;
+}
+
+void Particles::permute(const std::vector<int>& new_to_old) {
+  std::vector<std::int64_t> labels;
+  permute_column(id, new_to_old, labels);
+  std::vector<int> kinds;
+  permute_column(type, new_to_old, kinds);
+  std::vector<double> scratch;
+  for (auto* column : {&radius, &mass, &x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz}) {
+    permute_column(*column, new_to_old, scratch);
+  }
 }
 
 }  // namespace flowarrest

@@ -31,6 +31,11 @@ struct Particles {
   void add(std::int64_t label, int kind, double r, double density, double px, double py,
            double pz);
   void zero_forces();
+  // Reorders every column: the particle now at i is the one that was at new_to_old[i].
+  void permute(const std::vector<int>& new_to_old);
+  // Indices in increasing label order, for output that lists a particle on the same row
+  // whatever the engine's current order.
+  std::vector<std::size_t> indices_by_id() const;
 
   double solid_volume() const;  // sum of pi d_i^3 / 6
   double translational_kinetic_energy() const;

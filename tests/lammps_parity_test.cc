@@ -36,15 +36,16 @@ struct Comparison {
   double rms = 0;
 };
 
-Comparison compare(const DumpSnapshot& ref, const Particles& p, const std::string (&cols)[3],
-                   const std::vector<double>* const (&ours)[3]) {
+// Reference row a is the particle at index row_to_index[a] (matched by label).
+Comparison compare(const DumpSnapshot& ref, const Particles& p, const std::vector<std::size_t>& row_to_index,
+                   const std::string (&cols)[3], const std::vector<double>* const (&ours)[3]) {
   Comparison c;
   double sum = 0;
   for (std::size_t a = 0; a < p.size(); ++a)
     for (int k = 0; k < 3; ++k) {
       const double r = ref.value(a, cols[k]);
       sum += r * r;
-      c.worst = std::max(c.worst, std::fabs((*ours[k])[a] - r));
+      c.worst = std::max(c.worst, std::fabs((*ours[k])[row_to_index[a]] - r));
     }
   c.rms = std::sqrt(sum / (3.0 * p.size()));
   return c;
@@ -53,9 +54,10 @@ Comparison compare(const DumpSnapshot& ref, const Particles& p, const std::strin
 void expect_parity(const DumpSnapshot& ref, const Simulation& sim, double tolerance) {
   const Particles& p = sim.particles();
   ASSERT_EQ(ref.rows.size(), p.size());
+  std::vector<std::size_t> row_to_index(p.size());
   for (std::size_t a = 0; a < p.size(); ++a) {
-    ASSERT_EQ(static_cast<long>(ref.value(a, "id")), p.id[a]);
-    ASSERT_EQ(ref.value(a, "radius"), p.radius[a]);
+    row_to_index[a] = testing::index_of(p, static_cast<std::int64_t>(ref.value(a, "id")));
+    ASSERT_EQ(ref.value(a, "radius"), p.radius[row_to_index[a]]);
   }
   struct Field {
     const char* name;
@@ -69,7 +71,7 @@ void expect_parity(const DumpSnapshot& ref, const Simulation& sim, double tolera
       {"torque", {"tqx", "tqy", "tqz"}, {&p.tx, &p.ty, &p.tz}},
   };
   for (const Field& f : fields) {
-    const Comparison c = compare(ref, p, f.cols, f.ours);
+    const Comparison c = compare(ref, p, row_to_index, f.cols, f.ours);
     ASSERT_GT(c.rms, 0) << f.name;
     EXPECT_LE(c.worst, tolerance * c.rms) << f.name << ": worst " << c.worst << ", rms " << c.rms;
   }
@@ -77,7 +79,7 @@ void expect_parity(const DumpSnapshot& ref, const Simulation& sim, double tolera
   double worst = 0;
   for (std::size_t a = 0; a < p.size(); ++a) {
     const Vec3 r(ref.value(a, "x"), ref.value(a, "y"), ref.value(a, "z"));
-    worst = std::max(worst, sim.box().minimum_image(testing::position(p, a) - r).norm());
+    worst = std::max(worst, sim.box().minimum_image(testing::position(p, row_to_index[a]) - r).norm());
   }
   EXPECT_LE(worst, tolerance * sim.box().lx()) << "positions";
 }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <set>
 #include <utility>
@@ -118,14 +119,58 @@ TEST(NeighborList, HugeCellHasBoundedBins) {
   EXPECT_EQ(listed_pairs(list, p, box), brute_force_pairs(p, box, 0.2));
 }
 
-std::map<std::pair<int, int>, Vec3> history_of(const NeighborList& list) {
-  std::map<std::pair<int, int>, Vec3> h;
+// Each listed pair's history by its particles' labels (lower label first; the history is the
+// pair's, so listed the other way round it changes sign).
+std::map<std::pair<std::int64_t, std::int64_t>, Vec3> history_of(const NeighborList& list, const Particles& p) {
+  std::map<std::pair<std::int64_t, std::int64_t>, Vec3> h;
   for (std::size_t i = 0; i < list.num_particles(); ++i)
     for (int k = list.begin(i); k < list.end(i); ++k) {
       const double* s = list.shear(k);
-      h[{int(i), list.neighbor(k)}] = Vec3(s[0], s[1], s[2]);
+      const std::int64_t a = p.id[i], b = p.id[static_cast<std::size_t>(list.neighbor(k))];
+      const Vec3 v(s[0], s[1], s[2]);
+      if (a < b) {
+        h[{a, b}] = v;
+      } else {
+        h[{b, a}] = -v;
+      }
     }
   return h;
+}
+
+// A build sorts the particles into cell order (z, then y, then x bins of width >= the list
+// range), moving every column of a particle together.
+TEST(NeighborList, BuildSortsParticlesIntoCellOrderKeepingEachParticleWhole) {
+  const TriclinicBox box(Vec3::Zero(), 9, 10, 11, 2.0, -1.0, 0.5);
+  Particles p = random_cloud(600, box, 7);
+  testing::randomize_motion(p, 0.1, 0.2, 3);
+  NeighborList list(0.2);
+  list.build(p, box);  // wraps the points first
+  const Particles before = p;
+  std::reverse(p.id.begin(), p.id.end());  // scramble: a fresh order the sort must undo
+  for (auto* column : {&p.radius, &p.mass, &p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz}) {
+    std::reverse(column->begin(), column->end());
+  }
+  list.build(p, box);
+
+  const Vec3 widths = box.perpendicular_widths();
+  int cells[3];
+  for (int k = 0; k < 3; ++k) cells[k] = static_cast<int>(std::floor(widths[k] / list.list_range()));
+  long previous = -1;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec3 s = box.to_reduced(testing::position(p, i));
+    long cell = 0;
+    for (int k = 2; k >= 0; --k) cell = cell * cells[k] + std::clamp(static_cast<int>(s[k] * cells[k]), 0, cells[k] - 1);
+    EXPECT_GE(cell, previous) << "particle " << i << " out of cell order";
+    previous = cell;
+  }
+  for (std::size_t a = 0; a < before.size(); ++a) {
+    const std::size_t i = testing::index_of(p, before.id[a]);
+    EXPECT_EQ(testing::position(p, i), testing::position(before, a));
+    EXPECT_EQ(testing::velocity(p, i), testing::velocity(before, a));
+    EXPECT_EQ(testing::spin(p, i), testing::spin(before, a));
+    EXPECT_EQ(p.radius[i], before.radius[a]);
+    EXPECT_EQ(p.mass[i], before.mass[a]);
+  }
 }
 
 // Forces before and after a flip and a rebuild are the same, and so is the contact history.
@@ -148,19 +193,20 @@ TEST(NeighborList, FlipAndRebuildPreserveForcesAndHistory) {
   ContactTally tally_a, tally_b;
   compute_contact_forces(p, box, list, call, &tally_a);
   const Particles forces_a = p;
-  const auto history_a = history_of(list);
+  const auto history_a = history_of(list, p);
 
   // The same lattice in another basis: b' = b - a, as a flip of xy makes it.
   const TriclinicBox other(box.lo(), box.lx(), box.ly(), box.lz(), box.xy() - box.lx(), box.xz(), box.yz());
   list.build(p, other);
-  const auto history_b = history_of(list);  // before a force call can rescale anything
+  const auto history_b = history_of(list, p);  // before a force call can rescale anything
   compute_contact_forces(p, other, list, call, &tally_b);
   ASSERT_GT(tally_a.contacts, 100);
   EXPECT_EQ(tally_a.contacts, tally_b.contacts);
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const double scale = testing::force(forces_a, i).norm() + 1e-12;
-    EXPECT_NEAR((testing::force(p, i) - testing::force(forces_a, i)).norm(), 0, 1e-12 * scale);
-    EXPECT_NEAR((testing::torque(p, i) - testing::torque(forces_a, i)).norm(), 0, 1e-12 * scale);
+  for (std::size_t a = 0; a < forces_a.size(); ++a) {
+    const std::size_t i = testing::index_of(p, forces_a.id[a]);  // the rebuild reorders
+    const double scale = testing::force(forces_a, a).norm() + 1e-12;
+    EXPECT_NEAR((testing::force(p, i) - testing::force(forces_a, a)).norm(), 0, 1e-12 * scale);
+    EXPECT_NEAR((testing::torque(p, i) - testing::torque(forces_a, a)).norm(), 0, 1e-12 * scale);
   }
   long loaded = 0;
   for (const auto& [pair, s] : history_a) {

@@ -50,7 +50,8 @@ TEST(RateControlledShear, FreeFlightIsStraightInTheLaboratory) {
   const long steps = 400;
   sim.run(steps);
   const Vec3 expected = Vec3(10, 10, 10) + lab_velocity * (steps * params.dt);
-  EXPECT_NEAR((testing::position(sim.particles(), 0) - expected).norm(), 0, 1e-11);
+  const std::size_t first = testing::index_of(sim.particles(), 1);
+  EXPECT_NEAR((testing::position(sim.particles(), first) - expected).norm(), 0, 1e-11);
 }
 
 TEST(RateControlledShear, ContactsResistTheShear) {

@@ -80,13 +80,15 @@ TEST(StressControl, StepIsTimeReversible) {
   const Particles start = sim.particles();
   const TriclinicBox box0 = sim.box();
   sim.run(300);
-  ASSERT_GT((testing::position(sim.particles(), 0) - testing::position(start, 0)).norm(), 1e-3);
+  const std::size_t first = testing::index_of(sim.particles(), start.id[0]);
+  ASSERT_GT((testing::position(sim.particles(), first) - testing::position(start, 0)).norm(), 1e-3);
   ASSERT_EQ(sim.flips(), 0);
   sim.reverse_motion();
   sim.run(300);
   double worst = 0;
   for (std::size_t i = 0; i < start.size(); ++i) {
-    const Vec3 d = sim.box().minimum_image(testing::position(sim.particles(), i) - testing::position(start, i));
+    const std::size_t now = testing::index_of(sim.particles(), start.id[i]);
+    const Vec3 d = sim.box().minimum_image(testing::position(sim.particles(), now) - testing::position(start, i));
     worst = std::max(worst, d.norm());
   }
   // Rounding grows through the chaotic dynamics, but stays far below a step's displacement.

@@ -2,6 +2,7 @@
 // Shared helpers for the engine tests.
 #include <cmath>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <unistd.h>
 
@@ -12,6 +13,15 @@
 #include "engine/vec3.h"
 
 namespace flowarrest::testing {
+
+// The index of the particle labelled id (the engine reorders particles at every neighbour
+// build; labels stay). Throws when absent.
+inline std::size_t index_of(const Particles& p, std::int64_t id) {
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.id[i] == id) return i;
+  }
+  throw std::out_of_range("no particle labelled " + std::to_string(id));
+}
 
 inline Vec3 position(const Particles& p, std::size_t i) { return {p.x[i], p.y[i], p.z[i]}; }
 inline Vec3 velocity(const Particles& p, std::size_t i) { return {p.vx[i], p.vy[i], p.vz[i]}; }
