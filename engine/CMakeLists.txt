@@ -21,7 +21,9 @@ add_library(flowarrest_engine
 )
 # The batched contact loop vectorises only when sqrt need not set errno and a division may be
 # computed where its result is then discarded. Neither changes any result: nothing reads errno
-# or enables floating-point traps.
-target_compile_options(flowarrest_engine PRIVATE -fno-math-errno -fno-trapping-math)
+# or enables floating-point traps. No contraction into fused multiply-adds either, even with
+# -march=native: the same sum then rounds the same wherever it is inlined, which checkpoint
+# resume and the batched loop's reference test rely on.
+target_compile_options(flowarrest_engine PRIVATE -fno-math-errno -fno-trapping-math -ffp-contract=off)
 target_include_directories(flowarrest_engine PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(flowarrest_engine PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json spdlog::spdlog)

@@ -25,20 +25,29 @@ namespace {
 
 using internal::ContactBatch;
 
-// Pass 1: every listed pair's separation; the touching ones go to the batch. Returns how many
-// touch.
-std::size_t select_touching(const Particles& p, const TriclinicBox& box, NeighborList& list, ContactBatch& b) {
-  const auto shifts = NeighborList::image_shifts(box);
+// The batch holds about this many touching pairs at a time, so that it stays in cache between
+// the passes (29 doubles a pair).
+constexpr std::size_t kChunk = 512;
+
+// Pass 1: the separations of the listed pairs of particles first, first + 1, ... until the
+// batch holds kChunk touching pairs or the particles run out; the touching ones go to the
+// batch with their history, and the history of every pair passed is cleared in the list (the
+// touching ones get theirs back in pass 4). Returns the next particle; count is set to the
+// number of touching pairs.
+std::size_t select_touching(const Particles& p, const std::array<Vec3, 27>& shifts, NeighborList& list,
+                            ContactBatch& b, std::size_t first, std::size_t& count) {
   const double* __restrict x = p.x.data();
   const double* __restrict y = p.y.data();
   const double* __restrict z = p.z.data();
   const double* __restrict rad = p.radius.data();
   std::size_t m = 0;
   const std::size_t n = p.size();
-  for (std::size_t i = 0; i < n; ++i) {
+  std::size_t i = first;
+  for (; i < n && m < kChunk; ++i) {
     const double xi = x[i], yi = y[i], zi = z[i], radi = rad[i];
-    const int end = list.end(i);
-    for (int k = list.begin(i); k < end; ++k) {
+    const int begin = list.begin(i), end = list.end(i);
+    b.reserve(m + static_cast<std::size_t>(end - begin));
+    for (int k = begin; k < end; ++k) {
       const int j = list.neighbor(k);
       const Vec3& shift = shifts[list.image(k)];
       const double delx = xi - x[j] - shift[0];
@@ -46,6 +55,7 @@ std::size_t select_touching(const Particles& p, const TriclinicBox& box, Neighbo
       const double delz = zi - z[j] - shift[2];
       const double rsq = delx * delx + dely * dely + delz * delz;
       const double radsum = radi + rad[j];
+      double* shear = list.shear(k);
       b.entry[m] = k;
       b.i[m] = static_cast<int>(i);
       b.j[m] = j;
@@ -53,18 +63,21 @@ std::size_t select_touching(const Particles& p, const TriclinicBox& box, Neighbo
       b.dely[m] = dely;
       b.delz[m] = delz;
       b.rsq[m] = rsq;
+      b.s1[m] = shear[0];
+      b.s2[m] = shear[1];
+      b.s3[m] = shear[2];
+      shear[0] = shear[1] = shear[2] = 0.0;
       m += rsq < radsum * radsum;
     }
   }
-  return m;
+  count = m;
+  return i;
 }
 
-// Pass 2: the touching pairs' particle data and history into the batch, the relative velocity
-// with the affine part in "full" mode. Then every history in the list is cleared: a pair that
-// no longer touches loses its spring, and the touching ones get theirs back in pass 4.
+// Pass 2: the touching pairs' particle data into the batch, the relative velocity with the
+// affine part in "full" mode.
 template <bool kAffine>
-void gather(const Particles& p, NeighborList& list, const ForceCall& call, ContactBatch& b,
-                                      std::size_t count) {
+void gather(const Particles& p, const ForceCall& call, ContactBatch& b, std::size_t count) {
   const Mat3& L = call.velocity_gradient;
   const double l00 = L(0, 0), l01 = L(0, 1), l02 = L(0, 2), l11 = L(1, 1), l12 = L(1, 2), l22 = L(2, 2);
   for (std::size_t m = 0; m < count; ++m) {
@@ -87,12 +100,7 @@ void gather(const Particles& p, NeighborList& list, const ForceCall& call, Conta
     b.wj1[m] = p.wx[j];
     b.wj2[m] = p.wy[j];
     b.wj3[m] = p.wz[j];
-    const double* shear = list.shear(b.entry[m]);
-    b.s1[m] = shear[0];
-    b.s2[m] = shear[1];
-    b.s3[m] = shear[2];
   }
-  list.clear_history();
 }
 
 // Pass 3: the contact law on each touching pair, results into the batch. Contiguous arrays in
@@ -164,7 +172,7 @@ struct VirialSums {
 // order; the tally to its level.
 template <TallyLevel kLevel>
 void apply(Particles& p, NeighborList& list, const ForceCall& call, const ContactBatch& b, std::size_t count,
-           ContactTally* tally) {
+           VirialSums& virial, ContactTally* tally) {
   double* __restrict fx = p.fx.data();
   double* __restrict fy = p.fy.data();
   double* __restrict fz = p.fz.data();
@@ -172,7 +180,6 @@ void apply(Particles& p, NeighborList& list, const ForceCall& call, const Contac
   double* __restrict ty = p.ty.data();
   double* __restrict tz = p.tz.data();
   const double* __restrict rad = p.radius.data();
-  VirialSums virial;
   for (std::size_t m = 0; m < count; ++m) {
     const int i = b.i[m], j = b.j[m];
     const double radi = rad[i], radj = rad[j];
@@ -205,6 +212,22 @@ void apply(Particles& p, NeighborList& list, const ForceCall& call, const Contac
       internal::tally_observables(c, out, shear, *call.params, *tally);
     }
   }
+}
+
+
+template <TallyLevel kLevel>
+void compute_in_chunks(Particles& p, const TriclinicBox& box, NeighborList& list, const ForceCall& call,
+                       ContactBatch& batch, ContactTally* tally) {
+  const auto shifts = NeighborList::image_shifts(box);
+  const bool affine = call.params->contact_velocity == ContactVelocity::kFull && call.velocity_gradient != Mat3::Zero();
+  VirialSums virial;
+  for (std::size_t next = 0; next < p.size();) {
+    std::size_t count = 0;
+    next = select_touching(p, shifts, list, batch, next, count);
+    affine ? gather<true>(p, call, batch, count) : gather<false>(p, call, batch, count);
+    evaluate(call, batch, count);
+    apply<kLevel>(p, list, call, batch, count, virial, tally);
+  }
   if constexpr (kLevel != TallyLevel::kNone) tally->virial = virial.matrix();
 }
 
@@ -215,18 +238,13 @@ void ContactForces::compute(Particles& p, const TriclinicBox& box, NeighborList&
   p.zero_forces();
   if (!tally) level = TallyLevel::kNone;
   if (tally) *tally = ContactTally{};
-  batch_.reserve(list.num_pairs());
-  const std::size_t count = select_touching(p, box, list, batch_);
-  const bool affine = call.params->contact_velocity == ContactVelocity::kFull && call.velocity_gradient != Mat3::Zero();
-  affine ? gather<true>(p, list, call, batch_, count) : gather<false>(p, list, call, batch_, count);
-  evaluate(call, batch_, count);
   switch (level) {
     case TallyLevel::kNone:
-      return apply<TallyLevel::kNone>(p, list, call, batch_, count, tally);
+      return compute_in_chunks<TallyLevel::kNone>(p, box, list, call, batch_, tally);
     case TallyLevel::kVirial:
-      return apply<TallyLevel::kVirial>(p, list, call, batch_, count, tally);
+      return compute_in_chunks<TallyLevel::kVirial>(p, box, list, call, batch_, tally);
     case TallyLevel::kFull:
-      return apply<TallyLevel::kFull>(p, list, call, batch_, count, tally);
+      return compute_in_chunks<TallyLevel::kFull>(p, box, list, call, batch_, tally);
   }
 }
 

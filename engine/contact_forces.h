@@ -39,8 +39,8 @@ struct ForceCall {
 };
 
 namespace internal {
-// The touching pairs of one force call, structure of arrays; kept between calls so that the
-// step loop does not allocate.
+// A chunk of the touching pairs of one force call, structure of arrays; kept between calls so
+// that the step loop does not allocate, and small, so that it stays in cache.
 struct ContactBatch {
   std::vector<int> entry, i, j;  // list entry and its pair
   std::vector<double> delx, dely, delz, rsq;
@@ -48,7 +48,7 @@ struct ContactBatch {
   std::vector<double> radi, radj, meff, vr1, vr2, vr3, wi1, wi2, wi3, wj1, wj2, wj3;
   std::vector<double> s1, s2, s3;  // contact history: in, then updated
   std::vector<double> fx, fy, fz, tor1, tor2, tor3, ccel;
-  void reserve(std::size_t pairs);
+  void reserve(std::size_t pairs);  // grows only
 };
 }  // namespace internal
 

@@ -55,7 +55,6 @@ class NeighborList {
   int image(int k) const { return images_[k]; }
   double* shear(int k) { return &shear_[3 * static_cast<std::size_t>(k)]; }
   const double* shear(int k) const { return &shear_[3 * static_cast<std::size_t>(k)]; }
-  void clear_history() { std::fill(shear_.begin(), shear_.end(), 0.0); }
   // Lattice shift H n for each image code, to subtract from x_i - x_j.
   static std::array<Vec3, 27> image_shifts(const TriclinicBox& box);
   static int image_code(int nx, int ny, int nz) { return (nx + 1) + 3 * (ny + 1) + 9 * (nz + 1); }

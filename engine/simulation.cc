@@ -17,25 +17,21 @@ struct Overloaded : Ts... {
 template <class... Ts>
 Overloaded(Ts...) -> Overloaded<Ts...>;
 
-void apply_to_velocities(Particles& p, const Mat3& m) {
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const Vec3 v = m * Vec3(p.vx[i], p.vy[i], p.vz[i]);
-    p.vx[i] = v[0];
-    p.vy[i] = v[1];
-    p.vz[i] = v[2];
-  }
+// v <- E v for an upper-triangular E (the exponential of an upper-triangular rate).
+inline void scale_upper(const Mat3& e, double& vx, double& vy, double& vz) {
+  const double x = e(0, 0) * vx + e(0, 1) * vy + e(0, 2) * vz;
+  const double y = e(1, 1) * vy + e(1, 2) * vz;
+  vz = e(2, 2) * vz;
+  vx = x;
+  vy = y;
 }
 
-// Moves every particle with the cell: x -> lo + F (x - lo), F = H_new H_old^-1.
-void follow_cell(Particles& p, const TriclinicBox& from, const TriclinicBox& to) {
-  const Mat3 f = to.h() * from.h_inverse();
-  const Vec3 lo = from.lo();
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const Vec3 r = lo + f * (Vec3(p.x[i], p.y[i], p.z[i]) - lo);
-    p.x[i] = r[0];
-    p.y[i] = r[1];
-    p.z[i] = r[2];
-  }
+// x <- lo + F (x - lo) for an upper-triangular F.
+inline void follow_upper(const Mat3& f, const Vec3& lo, double& x, double& y, double& z) {
+  const double rx = x - lo[0], ry = y - lo[1], rz = z - lo[2];
+  x = lo[0] + (f(0, 0) * rx + f(0, 1) * ry + f(0, 2) * rz);
+  y = lo[1] + (f(1, 1) * ry + f(1, 2) * rz);
+  z = lo[2] + f(2, 2) * rz;
 }
 
 }  // namespace
@@ -96,7 +92,8 @@ void Simulation::kick_cell() {
   Mat3 force = (tally_.virial + tally_.virial.transpose()) / 2 - box_.volume() * applied_stress(*s);
   // The MTK term (2K/3N) 1 belongs to the equations of motion in both modes; only the kinetic
   // stress sum_i m v v is left out of a contact-only drive.
-  const Mat3 kinetic = kinetic_stress_volume(p_);
+  if (!kinetic_) kinetic_ = kinetic_stress_volume(p_);
+  const Mat3& kinetic = *kinetic_;
   const Mat3 mtk = kinetic.trace() / (3 * n) * Mat3::Identity();
   if (s->drive_stress == DriveStress::kContactAndKinetic) {
     force += kinetic + mtk;
@@ -111,71 +108,101 @@ void Simulation::kick_cell() {
   }
 }
 
-// Half a step of the streaming terms dv/dt = -A v: A = L (SLLOD) under rate control, and
-// A = L + tr(L)/(3N) 1 (MTK) under stress control.
-void Simulation::scale_velocities() {
-  if (std::holds_alternative<FixedCell>(params_.protocol)) return;
+// The streaming terms dv/dt = -A v: A = L (SLLOD) under rate control, and
+// A = L + tr(L)/(3N) 1 (MTK) under stress control; their half-step flow is exp(-A dt/2).
+std::optional<Mat3> Simulation::velocity_scaling() const {
+  if (std::holds_alternative<FixedCell>(params_.protocol)) return std::nullopt;
   Mat3 a = velocity_gradient();
   if (std::holds_alternative<StressControlled>(params_.protocol)) {
     a += a.trace() / (3.0 * static_cast<double>(p_.size())) * Mat3::Identity();
   }
-  if (a == Mat3::Zero()) return;
-  apply_to_velocities(p_, upper_triangular_exp(-0.5 * params_.dt * a));
+  if (a == Mat3::Zero()) return std::nullopt;
+  return upper_triangular_exp(-0.5 * params_.dt * a);
 }
 
-void Simulation::kick_particles() {
-  // Same expressions as LAMMPS fix nve/sphere, so that rounding matches.
+void Simulation::kick_particles(HalfKick order) {
+  // The kick's expressions are LAMMPS fix nve/sphere's, so that rounding matches.
   const double dtf = 0.5 * params_.dt;
   const double dtfrotate = dtf / kInertiaFactor;
+  const std::optional<Mat3> scaling = velocity_scaling();
+  const bool scale_first = scaling && order == HalfKick::kScaleThenKick;
+  const bool scale_last = scaling && order == HalfKick::kKickThenScale;
+  // The cell kick after the outgoing half needs sum m v v of these velocities.
+  const bool sum_kinetic = order == HalfKick::kKickThenScale && std::holds_alternative<StressControlled>(params_.protocol);
+  KineticStressSum kinetic;
   const std::size_t n = p_.size();
   for (std::size_t i = 0; i < n; ++i) {
+    double vx = p_.vx[i], vy = p_.vy[i], vz = p_.vz[i];
+    if (scale_first) scale_upper(*scaling, vx, vy, vz);
     const double dtfm = dtf / p_.mass[i];
-    p_.vx[i] += dtfm * p_.fx[i];
-    p_.vy[i] += dtfm * p_.fy[i];
-    p_.vz[i] += dtfm * p_.fz[i];
+    vx += dtfm * p_.fx[i];
+    vy += dtfm * p_.fy[i];
+    vz += dtfm * p_.fz[i];
+    if (scale_last) scale_upper(*scaling, vx, vy, vz);
+    if (sum_kinetic) kinetic.add(p_.mass[i], vx, vy, vz);
+    p_.vx[i] = vx;
+    p_.vy[i] = vy;
+    p_.vz[i] = vz;
     const double dtirotate = dtfrotate / (p_.radius[i] * p_.radius[i] * p_.mass[i]);
     p_.wx[i] += dtirotate * p_.tx[i];
     p_.wy[i] += dtirotate * p_.ty[i];
     p_.wz[i] += dtirotate * p_.tz[i];
   }
-}
-
-void Simulation::drift() {
-  const double dtv = params_.dt;
-  const std::size_t n = p_.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    p_.x[i] += dtv * p_.vx[i];
-    p_.y[i] += dtv * p_.vy[i];
-    p_.z[i] += dtv * p_.vz[i];
+  if (sum_kinetic) {
+    kinetic_ = kinetic.matrix();
+  } else {
+    kinetic_.reset();
   }
 }
 
-void Simulation::move_cell(double duration) {
-  TriclinicBox next;
+TriclinicBox Simulation::moved_cell(double duration) {
   if (const auto* r = std::get_if<RateControlledShear>(&params_.protocol)) {
     Mat3 h = box_.h();
     h(0, 1) += r->shear_rate * box_.ly() * duration;  // exact tilt growth, no rounding drift
-    next = box_.with_matrix(h);
-  } else if (const auto* s = std::get_if<StressControlled>(&params_.protocol)) {
-    if (cell_rate_ == Mat3::Zero()) return;
-    // The exact work of tau_a over the move: L is constant and V(t) = V0 e^{tr(L) t}, so
-    // int tau_a L_xy V dt = tau_a L_xy V0 (e^{tr(L) duration} - 1) / tr(L).
-    const double trace = cell_rate_.trace();
-    const double volume_time = trace != 0 ? box_.volume() * std::expm1(trace * duration) / trace
-                                          : box_.volume() * duration;
-    applied_work_ += s->shear_stress() * cell_rate_(0, 1) * volume_time;
-    const Mat3 h = upper_triangular_exp(duration * cell_rate_) * box_.h();
-    if (!h.allFinite() || !(h.diagonal().minCoeff() > 0)) {
-      throw DivergedError(
-          "the dynamics diverged: the cell became non-finite or degenerate (is cell_mass too "
-          "small or the time step too long?)");
-    }
-    next = box_.with_matrix(h);
-  } else {
-    return;
+    return box_.with_matrix(h);
   }
-  follow_cell(p_, box_, next);
-  box_ = next;
+  const auto* s = std::get_if<StressControlled>(&params_.protocol);
+  if (!s || cell_rate_ == Mat3::Zero()) return box_;
+  // The exact work of tau_a over the move: L is constant and V(t) = V0 e^{tr(L) t}, so
+  // int tau_a L_xy V dt = tau_a L_xy V0 (e^{tr(L) duration} - 1) / tr(L).
+  const double trace = cell_rate_.trace();
+  const double volume_time = trace != 0 ? box_.volume() * std::expm1(trace * duration) / trace
+                                        : box_.volume() * duration;
+  applied_work_ += s->shear_stress() * cell_rate_(0, 1) * volume_time;
+  const Mat3 h = upper_triangular_exp(duration * cell_rate_) * box_.h();
+  if (!h.allFinite() || !(h.diagonal().minCoeff() > 0)) {
+    throw DivergedError(
+        "the dynamics diverged: the cell became non-finite or degenerate (is cell_mass too "
+        "small or the time step too long?)");
+  }
+  return box_.with_matrix(h);
+}
+
+// Moving the cell by half a step on either side of the drift integrates dr/dt = v + L r
+// exactly for constant v and L^2 = 0. Each particle follows the first half move
+// (x -> lo + F (x - lo), F = H_new H_old^-1), drifts, and follows the second.
+void Simulation::move_cell_and_drift() {
+  const TriclinicBox start = box_;
+  const TriclinicBox middle = moved_cell(0.5 * params_.dt);
+  box_ = middle;
+  const TriclinicBox end = moved_cell(0.5 * params_.dt);
+  box_ = end;
+  const bool moves = !(middle == start) || !(end == middle);
+  const Mat3 f1 = middle.h() * start.h_inverse(), f2 = end.h() * middle.h_inverse();
+  const Vec3 lo1 = start.lo(), lo2 = middle.lo();
+  const double dtv = params_.dt;
+  const std::size_t n = p_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    double x = p_.x[i], y = p_.y[i], z = p_.z[i];
+    if (moves) follow_upper(f1, lo1, x, y, z);
+    x += dtv * p_.vx[i];
+    y += dtv * p_.vy[i];
+    z += dtv * p_.vz[i];
+    if (moves) follow_upper(f2, lo2, x, y, z);
+    p_.x[i] = x;
+    p_.y[i] = y;
+    p_.z[i] = z;
+  }
 }
 
 void Simulation::update_neighbors() {
@@ -193,18 +220,12 @@ void Simulation::update_neighbors() {
 void Simulation::step(bool tally) {
   // A palindrome of exact sub-flows, so the step is time-reversible (LAMMPS fix nh's order:
   // cell kick, velocity scaling, force kick, half cell move, drift, half cell move, and back).
-  // Moving the cell on either side of the drift integrates dr/dt = v + L r exactly for
-  // constant v and L^2 = 0.
   kick_cell();
-  scale_velocities();
-  kick_particles();
-  move_cell(0.5 * params_.dt);
-  drift();
-  move_cell(0.5 * params_.dt);
+  kick_particles(HalfKick::kScaleThenKick);
+  move_cell_and_drift();
   update_neighbors();
   compute_forces(/*update_history=*/true, tally);
-  kick_particles();
-  scale_velocities();
+  kick_particles(HalfKick::kKickThenScale);
   kick_cell();
   if (!std::holds_alternative<FixedCell>(params_.protocol)) {
     strain_ += strain_rate_magnitude(velocity_gradient()) * params_.dt;
@@ -217,6 +238,7 @@ void Simulation::run(long steps) {
 }
 
 void Simulation::reverse_motion() {
+  kinetic_.reset();
   for (auto* v : {&p_.vx, &p_.vy, &p_.vz, &p_.wx, &p_.wy, &p_.wz}) {
     for (double& c : *v) c = -c;
   }
@@ -247,6 +269,7 @@ void Simulation::save(internal::BinaryWriter& w) const {
 }
 
 void Simulation::restore(internal::BinaryReader& r) {
+  kinetic_.reset();
   const std::size_t n = p_.size();
   p_.id = r.get_vector<std::int64_t>();
   p_.type = r.get_vector<int>();

@@ -9,6 +9,7 @@
 #include "engine/protocol.h"
 #include "engine/internal/binary_io_fwd.h"
 
+#include <optional>
 #include <stdexcept>
 
 namespace flowarrest {
@@ -53,7 +54,11 @@ class Simulation {
   void run(long steps);
 
   const Particles& particles() const { return p_; }
-  Particles& mutable_particles() { return p_; }  // for tests and set-up; call refresh() after
+  // For tests and set-up; call refresh() after.
+  Particles& mutable_particles() {
+    kinetic_.reset();
+    return p_;
+  }
   const TriclinicBox& box() const { return box_; }
   const SimulationParams& params() const { return params_; }
   const NeighborList& neighbor_list() const { return list_; }
@@ -82,10 +87,15 @@ class Simulation {
 
  private:
   void kick_cell();
-  void scale_velocities();
-  void kick_particles();
-  void move_cell(double duration);
-  void drift();
+  // Half a step of the particles' velocity equations at fixed forces: the streaming term
+  // dv/dt = -A v (an exact scaling) and the force kick, scaling first on the way into the
+  // step and last on the way out, in one pass over the particles.
+  enum class HalfKick { kScaleThenKick, kKickThenScale };
+  void kick_particles(HalfKick order);
+  std::optional<Mat3> velocity_scaling() const;  // exp(-A dt/2), or none when A = 0
+  // The cell's two half moves around the particles' drift, in one pass over the particles.
+  void move_cell_and_drift();
+  TriclinicBox moved_cell(double duration);  // accumulates the applied work
   void update_neighbors();
   void compute_forces(bool update_history, bool tally);
   double cell_mass() const;
@@ -97,6 +107,9 @@ class Simulation {
   ContactForces forces_;  // its batch is reused step to step
   ContactTally tally_;
   Mat3 cell_rate_ = Mat3::Zero();  // L = P_g / W_g under stress control
+  // sum_i m_i v_i v_i, summed by the pass that last changed the velocities (stress control);
+  // empty when the velocities changed otherwise.
+  std::optional<Mat3> kinetic_;
   double applied_work_ = 0;
   double strain_ = 0;
   long step_ = 0;
