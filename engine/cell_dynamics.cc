@@ -43,9 +43,21 @@ Mat3 upper_triangular_exp(const Mat3& a) {
 }
 
 Mat3 kinetic_stress_volume(const Particles& p) {
-  KineticStressSum sum;
-  for (std::size_t i = 0; i < p.size(); ++i) sum.add(p.mass[i], p.vx[i], p.vy[i], p.vz[i]);
-  return sum.matrix();
+  // Six scalar sums: the tensor is symmetric, and a 3x3 temporary a particle costs more than
+  // the sums themselves.
+  double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double m = p.mass[i], vx = p.vx[i], vy = p.vy[i], vz = p.vz[i];
+    xx += m * vx * vx;
+    xy += m * vx * vy;
+    xz += m * vx * vz;
+    yy += m * vy * vy;
+    yz += m * vy * vz;
+    zz += m * vz * vz;
+  }
+  Mat3 k;
+  k << xx, xy, xz, xy, yy, yz, xz, yz, zz;
+  return k;
 }
 
 double strain_rate_magnitude(const Mat3& l) {

@@ -23,24 +23,6 @@ Mat3 upper_triangular_exp(const Mat3& a);
 // sum_i m_i v_i v_i: the kinetic stress times the volume.
 Mat3 kinetic_stress_volume(const Particles& p);
 
-// The running sum behind kinetic_stress_volume, for loops that visit the velocities anyway:
-// the same sums in the same order, so both give the same bits.
-struct KineticStressSum {
-  double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
-  void add(double m, double vx, double vy, double vz) {
-    xx += m * vx * vx;
-    xy += m * vx * vy;
-    xz += m * vx * vz;
-    yy += m * vy * vy;
-    yz += m * vy * vz;
-    zz += m * vz * vz;
-  }
-  Mat3 matrix() const {
-    Mat3 k;
-    k << xx, xy, xz, xy, yy, yz, xz, yz, zz;
-    return k;
-  }
-};
 
 // sqrt(D : D / 2) with D the symmetric part of L: the paper's strain rate (half the
 // engineering rate in simple shear).

@@ -1,5 +1,6 @@
 #include "engine/contact_forces.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/internal/contact_tally.h"
@@ -31,10 +32,9 @@ constexpr std::size_t kChunk = 512;
 
 // Pass 1: the separations of the listed pairs of particles first, first + 1, ... until the
 // batch holds kChunk touching pairs or the particles run out; the touching ones go to the
-// batch with their history, and the history of every pair passed is cleared in the list (the
-// touching ones get theirs back in pass 4). Returns the next particle; count is set to the
-// number of touching pairs.
-std::size_t select_touching(const Particles& p, const std::array<Vec3, 27>& shifts, NeighborList& list,
+// batch. Returns the next particle; count is set to the number of touching pairs. The batch
+// must hold kChunk + NeighborList::max_entries() pairs.
+std::size_t select_touching(const Particles& p, const std::array<Vec3, 27>& shifts, const NeighborList& list,
                             ContactBatch& b, std::size_t first, std::size_t& count) {
   const double* __restrict x = p.x.data();
   const double* __restrict y = p.y.data();
@@ -45,9 +45,8 @@ std::size_t select_touching(const Particles& p, const std::array<Vec3, 27>& shif
   std::size_t i = first;
   for (; i < n && m < kChunk; ++i) {
     const double xi = x[i], yi = y[i], zi = z[i], radi = rad[i];
-    const int begin = list.begin(i), end = list.end(i);
-    b.reserve(m + static_cast<std::size_t>(end - begin));
-    for (int k = begin; k < end; ++k) {
+    const int end = list.end(i);
+    for (int k = list.begin(i); k < end; ++k) {
       const int j = list.neighbor(k);
       const Vec3& shift = shifts[list.image(k)];
       const double delx = xi - x[j] - shift[0];
@@ -55,7 +54,6 @@ std::size_t select_touching(const Particles& p, const std::array<Vec3, 27>& shif
       const double delz = zi - z[j] - shift[2];
       const double rsq = delx * delx + dely * dely + delz * delz;
       const double radsum = radi + rad[j];
-      double* shear = list.shear(k);
       b.entry[m] = k;
       b.i[m] = static_cast<int>(i);
       b.j[m] = j;
@@ -63,10 +61,6 @@ std::size_t select_touching(const Particles& p, const std::array<Vec3, 27>& shif
       b.dely[m] = dely;
       b.delz[m] = delz;
       b.rsq[m] = rsq;
-      b.s1[m] = shear[0];
-      b.s2[m] = shear[1];
-      b.s3[m] = shear[2];
-      shear[0] = shear[1] = shear[2] = 0.0;
       m += rsq < radsum * radsum;
     }
   }
@@ -74,10 +68,10 @@ std::size_t select_touching(const Particles& p, const std::array<Vec3, 27>& shif
   return i;
 }
 
-// Pass 2: the touching pairs' particle data into the batch, the relative velocity with the
-// affine part in "full" mode.
+// Pass 2: the touching pairs' particle data and history into the batch, the relative
+// velocity with the affine part in "full" mode.
 template <bool kAffine>
-void gather(const Particles& p, const ForceCall& call, ContactBatch& b, std::size_t count) {
+void gather(const Particles& p, const NeighborList& list, const ForceCall& call, ContactBatch& b, std::size_t count) {
   const Mat3& L = call.velocity_gradient;
   const double l00 = L(0, 0), l01 = L(0, 1), l02 = L(0, 2), l11 = L(1, 1), l12 = L(1, 2), l22 = L(2, 2);
   for (std::size_t m = 0; m < count; ++m) {
@@ -100,6 +94,10 @@ void gather(const Particles& p, const ForceCall& call, ContactBatch& b, std::siz
     b.wj1[m] = p.wx[j];
     b.wj2[m] = p.wy[j];
     b.wj3[m] = p.wz[j];
+    const double* shear = list.shear(b.entry[m]);
+    b.s1[m] = shear[0];
+    b.s2[m] = shear[1];
+    b.s3[m] = shear[2];
   }
 }
 
@@ -169,10 +167,16 @@ struct VirialSums {
 };
 
 // Pass 4: forces and torques onto the particles and the history back into the list, in list
-// order; the tally to its level.
+// order, where every pair of the chunk's entries [first_entry, end_entry) that does not touch
+// loses its history; the tally to its level. Particle i's share of its pairs is summed before it is added,
+// so the sums associate differently from LAMMPS's loop (rounding only).
 template <TallyLevel kLevel>
 void apply(Particles& p, NeighborList& list, const ForceCall& call, const ContactBatch& b, std::size_t count,
-           VirialSums& virial, ContactTally* tally) {
+           int first_entry, int end_entry, VirialSums& virial, ContactTally* tally) {
+  int cleared_to = first_entry;
+  auto clear_until = [&](int k) {
+    if (k > cleared_to) std::fill_n(list.shear(cleared_to), 3 * static_cast<std::size_t>(k - cleared_to), 0.0);
+  };
   double* __restrict fx = p.fx.data();
   double* __restrict fy = p.fy.data();
   double* __restrict fz = p.fz.data();
@@ -180,21 +184,35 @@ void apply(Particles& p, NeighborList& list, const ForceCall& call, const Contac
   double* __restrict ty = p.ty.data();
   double* __restrict tz = p.tz.data();
   const double* __restrict rad = p.radius.data();
+  // The batch runs through i in order: i's sums stay in registers until i changes.
+  int owner = count > 0 ? b.i[0] : 0;
+  double ofx = 0, ofy = 0, ofz = 0, otx = 0, oty = 0, otz = 0;
+  auto flush = [&] {
+    fx[owner] += ofx, fy[owner] += ofy, fz[owner] += ofz;
+    tx[owner] += otx, ty[owner] += oty, tz[owner] += otz;
+    ofx = ofy = ofz = otx = oty = otz = 0;
+  };
   for (std::size_t m = 0; m < count; ++m) {
     const int i = b.i[m], j = b.j[m];
     const double radi = rad[i], radj = rad[j];
-    fx[i] += b.fx[m];
-    fy[i] += b.fy[m];
-    fz[i] += b.fz[m];
-    tx[i] -= radi * b.tor1[m];
-    ty[i] -= radi * b.tor2[m];
-    tz[i] -= radi * b.tor3[m];
+    if (i != owner) {
+      flush();
+      owner = i;
+    }
+    ofx += b.fx[m];
+    ofy += b.fy[m];
+    ofz += b.fz[m];
+    otx -= radi * b.tor1[m];
+    oty -= radi * b.tor2[m];
+    otz -= radi * b.tor3[m];
     fx[j] -= b.fx[m];
     fy[j] -= b.fy[m];
     fz[j] -= b.fz[m];
     tx[j] -= radj * b.tor1[m];
     ty[j] -= radj * b.tor2[m];
     tz[j] -= radj * b.tor3[m];
+    clear_until(b.entry[m]);
+    cleared_to = b.entry[m] + 1;
     double* shear = list.shear(b.entry[m]);
     shear[0] = b.s1[m];
     shear[1] = b.s2[m];
@@ -212,6 +230,8 @@ void apply(Particles& p, NeighborList& list, const ForceCall& call, const Contac
       internal::tally_observables(c, out, shear, *call.params, *tally);
     }
   }
+  if (count > 0) flush();
+  clear_until(end_entry);
 }
 
 
@@ -220,13 +240,15 @@ void compute_in_chunks(Particles& p, const TriclinicBox& box, NeighborList& list
                        ContactBatch& batch, ContactTally* tally) {
   const auto shifts = NeighborList::image_shifts(box);
   const bool affine = call.params->contact_velocity == ContactVelocity::kFull && call.velocity_gradient != Mat3::Zero();
+  batch.reserve(kChunk + static_cast<std::size_t>(list.max_entries()));
   VirialSums virial;
   for (std::size_t next = 0; next < p.size();) {
     std::size_t count = 0;
-    next = select_touching(p, shifts, list, batch, next, count);
-    affine ? gather<true>(p, call, batch, count) : gather<false>(p, call, batch, count);
+    const std::size_t first = next;
+    next = select_touching(p, shifts, list, batch, first, count);
+    affine ? gather<true>(p, list, call, batch, count) : gather<false>(p, list, call, batch, count);
     evaluate(call, batch, count);
-    apply<kLevel>(p, list, call, batch, count, virial, tally);
+    apply<kLevel>(p, list, call, batch, count, list.begin(first), list.end(next - 1), virial, tally);
   }
   if constexpr (kLevel != TallyLevel::kNone) tally->virial = virial.matrix();
 }

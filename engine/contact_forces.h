@@ -2,9 +2,7 @@
 // The neighbour-list loop that applies the contact law to every listed pair, in passes over a
 // batch of touching pairs: select the pairs that touch (branch-free), gather their particles'
 // data, evaluate the contact law on them in a loop with no branches, gathers or stores into
-// the particles, so that it vectorises, then add the forces to the particles in list order. The sums come out in the
-// same order as LAMMPS's single loop (reference_contact_forces.h), so the two agree bit for bit
-// in a build without fused multiply-adds.
+// the particles, so that it vectorises, then add the forces to the particles in list order.
 #include <vector>
 
 #include "engine/box.h"

@@ -135,6 +135,7 @@ void NeighborList::find_pairs(const Particles& p, const TriclinicBox& box) {
   const Mat3& h = box.h();
   offsets_.assign(1, 0);
   offsets_.reserve(n + 1);
+  max_entries_ = 0;
   neighbors_.clear();
   images_.clear();
   for (std::size_t i = 0; i < n; ++i) {
@@ -170,6 +171,7 @@ void NeighborList::find_pairs(const Particles& p, const TriclinicBox& box) {
           }
         }
     offsets_.push_back(static_cast<int>(neighbors_.size()));
+    max_entries_ = std::max(max_entries_, offsets_.back() - offsets_[offsets_.size() - 2]);
   }
 }
 
@@ -216,6 +218,8 @@ void NeighborList::restore(internal::BinaryReader& r) {
   range_ = r.get<double>();
   builds_ = r.get<long>();
   offsets_ = r.get_vector<int>();
+  max_entries_ = 0;
+  for (std::size_t i = 0; i + 1 < offsets_.size(); ++i) max_entries_ = std::max(max_entries_, offsets_[i + 1] - offsets_[i]);
   neighbors_ = r.get_vector<int>();
   images_ = r.get_vector<std::uint8_t>();
   shear_ = r.get_vector<double>();
@@ -227,17 +231,25 @@ void NeighborList::restore(internal::BinaryReader& r) {
 
 bool NeighborList::needs_rebuild(const Particles& p, const TriclinicBox& box) const {
   if (x0_.size() != p.size()) return true;
+  // Displacement net of the cell's affine map: d = x - lo - F (x0 - lo0), F upper triangular.
   const Mat3 f = box.h() * box0_.h_inverse();
   const double strain = (f - Mat3::Identity()).norm();  // Frobenius >= spectral norm
   const Vec3 lo = box.lo(), lo0 = box0_.lo();
-  const bool affine = strain != 0 || lo != lo0;
+  const double f00 = f(0, 0), f01 = f(0, 1), f02 = f(0, 2), f11 = f(1, 1), f12 = f(1, 2), f22 = f(2, 2);
+  const double* __restrict x = p.x.data();
+  const double* __restrict y = p.y.data();
+  const double* __restrict z = p.z.data();
+  const double* __restrict x0 = x0_.data();
+  const double* __restrict y0 = y0_.data();
+  const double* __restrict z0 = z0_.data();
   double max_sq = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    Vec3 d(p.x[i] - x0_[i], p.y[i] - y0_[i], p.z[i] - z0_[i]);
-    if (affine) {
-      d = Vec3(p.x[i], p.y[i], p.z[i]) - lo - f * (Vec3(x0_[i], y0_[i], z0_[i]) - lo0);
-    }
-    max_sq = std::max(max_sq, d.squaredNorm());
+    const double rx = x0[i] - lo0[0], ry = y0[i] - lo0[1], rz = z0[i] - lo0[2];
+    const double dx = x[i] - lo[0] - (f00 * rx + f01 * ry + f02 * rz);
+    const double dy = y[i] - lo[1] - (f11 * ry + f12 * rz);
+    const double dz = z[i] - lo[2] - f22 * rz;
+    const double d_sq = dx * dx + dy * dy + dz * dz;
+    max_sq = d_sq > max_sq ? d_sq : max_sq;
   }
   return 2 * std::sqrt(max_sq) + strain * range_ > skin_;
 }

@@ -52,6 +52,7 @@ class NeighborList {
   int begin(std::size_t i) const { return offsets_[i]; }
   int end(std::size_t i) const { return offsets_[i + 1]; }
   int neighbor(int k) const { return neighbors_[k]; }
+  int max_entries() const { return max_entries_; }  // the most entries any particle has
   int image(int k) const { return images_[k]; }
   double* shear(int k) { return &shear_[3 * static_cast<std::size_t>(k)]; }
   const double* shear(int k) const { return &shear_[3 * static_cast<std::size_t>(k)]; }
@@ -78,6 +79,7 @@ class NeighborList {
   long builds_ = 0;
 
   std::vector<int> offsets_, neighbors_;
+  int max_entries_ = 0;
   std::vector<std::uint8_t> images_;
   std::vector<double> shear_;
   // The previous build, kept to carry the history over.

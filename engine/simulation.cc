@@ -121,35 +121,49 @@ std::optional<Mat3> Simulation::velocity_scaling() const {
 }
 
 void Simulation::kick_particles(HalfKick order) {
-  // The kick's expressions are LAMMPS fix nve/sphere's, so that rounding matches.
+  // The kick's expressions are LAMMPS fix nve/sphere's, so that rounding matches. A missing
+  // scaling is the identity, which is exact, so the loop has no branches and vectorises.
   const double dtf = 0.5 * params_.dt;
   const double dtfrotate = dtf / kInertiaFactor;
-  const std::optional<Mat3> scaling = velocity_scaling();
-  const bool scale_first = scaling && order == HalfKick::kScaleThenKick;
-  const bool scale_last = scaling && order == HalfKick::kKickThenScale;
-  // The cell kick after the outgoing half needs sum m v v of these velocities.
-  const bool sum_kinetic = order == HalfKick::kKickThenScale && std::holds_alternative<StressControlled>(params_.protocol);
-  KineticStressSum kinetic;
+  const Mat3 scaling = velocity_scaling().value_or(Mat3::Identity());
+  const Mat3 first = order == HalfKick::kScaleThenKick ? scaling : Mat3::Identity();
+  const Mat3 last = order == HalfKick::kKickThenScale ? scaling : Mat3::Identity();
   const std::size_t n = p_.size();
+  double* __restrict vx = p_.vx.data();
+  double* __restrict vy = p_.vy.data();
+  double* __restrict vz = p_.vz.data();
+  double* __restrict wx = p_.wx.data();
+  double* __restrict wy = p_.wy.data();
+  double* __restrict wz = p_.wz.data();
+  const double* __restrict fx = p_.fx.data();
+  const double* __restrict fy = p_.fy.data();
+  const double* __restrict fz = p_.fz.data();
+  const double* __restrict tx = p_.tx.data();
+  const double* __restrict ty = p_.ty.data();
+  const double* __restrict tz = p_.tz.data();
+  const double* __restrict mass = p_.mass.data();
+  const double* __restrict radius = p_.radius.data();
+#pragma GCC ivdep
   for (std::size_t i = 0; i < n; ++i) {
-    double vx = p_.vx[i], vy = p_.vy[i], vz = p_.vz[i];
-    if (scale_first) scale_upper(*scaling, vx, vy, vz);
-    const double dtfm = dtf / p_.mass[i];
-    vx += dtfm * p_.fx[i];
-    vy += dtfm * p_.fy[i];
-    vz += dtfm * p_.fz[i];
-    if (scale_last) scale_upper(*scaling, vx, vy, vz);
-    if (sum_kinetic) kinetic.add(p_.mass[i], vx, vy, vz);
-    p_.vx[i] = vx;
-    p_.vy[i] = vy;
-    p_.vz[i] = vz;
-    const double dtirotate = dtfrotate / (p_.radius[i] * p_.radius[i] * p_.mass[i]);
-    p_.wx[i] += dtirotate * p_.tx[i];
-    p_.wy[i] += dtirotate * p_.ty[i];
-    p_.wz[i] += dtirotate * p_.tz[i];
+    double x = vx[i], y = vy[i], z = vz[i];
+    scale_upper(first, x, y, z);
+    const double dtfm = dtf / mass[i];
+    x += dtfm * fx[i];
+    y += dtfm * fy[i];
+    z += dtfm * fz[i];
+    scale_upper(last, x, y, z);
+    vx[i] = x;
+    vy[i] = y;
+    vz[i] = z;
+    const double dtirotate = dtfrotate / (radius[i] * radius[i] * mass[i]);
+    wx[i] += dtirotate * tx[i];
+    wy[i] += dtirotate * ty[i];
+    wz[i] += dtirotate * tz[i];
   }
-  if (sum_kinetic) {
-    kinetic_ = kinetic.matrix();
+  // The cell kick after the outgoing half needs sum m v v of these velocities; summed here in
+  // order (a sum that vectorised would round differently from kinetic_stress_volume).
+  if (order == HalfKick::kKickThenScale && std::holds_alternative<StressControlled>(params_.protocol)) {
+    kinetic_ = kinetic_stress_volume(p_);
   } else {
     kinetic_.reset();
   }
@@ -192,16 +206,32 @@ void Simulation::move_cell_and_drift() {
   const Vec3 lo1 = start.lo(), lo2 = middle.lo();
   const double dtv = params_.dt;
   const std::size_t n = p_.size();
+  double* __restrict px = p_.x.data();
+  double* __restrict py = p_.y.data();
+  double* __restrict pz = p_.z.data();
+  const double* __restrict vx = p_.vx.data();
+  const double* __restrict vy = p_.vy.data();
+  const double* __restrict vz = p_.vz.data();
+  if (!moves) {
+#pragma GCC ivdep
+    for (std::size_t i = 0; i < n; ++i) {
+      px[i] += dtv * vx[i];
+      py[i] += dtv * vy[i];
+      pz[i] += dtv * vz[i];
+    }
+    return;
+  }
+#pragma GCC ivdep
   for (std::size_t i = 0; i < n; ++i) {
-    double x = p_.x[i], y = p_.y[i], z = p_.z[i];
-    if (moves) follow_upper(f1, lo1, x, y, z);
-    x += dtv * p_.vx[i];
-    y += dtv * p_.vy[i];
-    z += dtv * p_.vz[i];
-    if (moves) follow_upper(f2, lo2, x, y, z);
-    p_.x[i] = x;
-    p_.y[i] = y;
-    p_.z[i] = z;
+    double x = px[i], y = py[i], z = pz[i];
+    follow_upper(f1, lo1, x, y, z);
+    x += dtv * vx[i];
+    y += dtv * vy[i];
+    z += dtv * vz[i];
+    follow_upper(f2, lo2, x, y, z);
+    px[i] = x;
+    py[i] = y;
+    pz[i] = z;
   }
 }
 

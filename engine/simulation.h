@@ -107,8 +107,8 @@ class Simulation {
   ContactForces forces_;  // its batch is reused step to step
   ContactTally tally_;
   Mat3 cell_rate_ = Mat3::Zero();  // L = P_g / W_g under stress control
-  // sum_i m_i v_i v_i, summed by the pass that last changed the velocities (stress control);
-  // empty when the velocities changed otherwise.
+  // sum_i m_i v_i v_i, summed after the outgoing half kick (stress control) for the cell kicks
+  // on either side of the step boundary; empty when the velocities changed otherwise.
   std::optional<Mat3> kinetic_;
   double applied_work_ = 0;
   double strain_ = 0;

@@ -1,8 +1,9 @@
 // The batched contact loop (contact_forces.h) against the plain reference loop
 // (reference_contact_forces.h) on a dense, sheared, frictional packing with live contact
-// history: forces, torques, the updated history and every tally agree. Both sum in the same
-// order; only a build with fused multiply-adds (-march=native) may round differently, so the
-// tolerance is a few ulps of the RMS force, far below any algorithmic difference.
+// history: forces, torques, the updated history and every tally agree. The batched loop sums
+// each particle's own pairs before adding them, so the two associate a force's terms
+// differently: the tolerance is a few ulps of the RMS force, far below any algorithmic
+// difference (a wrong sign or a lost pair changes forces at the 1e-2 level).
 #include <gtest/gtest.h>
 
 #include <cmath>
