@@ -85,8 +85,18 @@ int run_and_report(db::Store& store, std::int64_t id, const CampaignConfig& conf
                              config.name, o.db_path);
     return 3;
   }
-  std::cout << fmt::format("campaign '{}': {} runs done, {} failed\n\n", config.name, outcome.runs_done,
+  std::cout << fmt::format("campaign '{}': {} runs done, {} failed\n", config.name, outcome.runs_done,
                            outcome.runs_failed);
+  if (outcome.wall_seconds > 0 && outcome.workers > 0 && outcome.worker_cpu_seconds > 0) {
+    const double busy = outcome.worker_cpu_seconds / (outcome.workers * outcome.wall_seconds);
+    const double overhead = outcome.worker_cpu_seconds > 0 ? outcome.manager_cpu_seconds / outcome.worker_cpu_seconds : 0;
+    std::cout << fmt::format(
+        "pool: {} workers busy {:.1f}% of {:.0f} s wall (runs' CPU {:.0f} s); manager CPU {:.2f} s, {:.2f}% of the "
+        "runs' CPU\n",
+        outcome.workers, 100 * busy, outcome.wall_seconds, outcome.worker_cpu_seconds, outcome.manager_cpu_seconds,
+        100 * overhead);
+  }
+  std::cout << "\n";
   print_table(std::cout, critical_value_table(store.critical_values(id)), TableFormat::kTable);
   return 0;
 }

@@ -1,5 +1,7 @@
 #include "campaign/campaign_manager.h"
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -25,6 +27,14 @@ std::string host_name() {
   char name[256] = {};
   gethostname(name, sizeof(name) - 1);
   return name;
+}
+
+// User plus system CPU time of this process (RUSAGE_SELF) or of its waited-for children.
+double cpu_seconds(int who) {
+  rusage usage{};
+  ::getrusage(who, &usage);
+  auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  return seconds(usage.ru_utime) + seconds(usage.ru_stime);
 }
 
 int default_workers(const CampaignConfig& config, const CampaignOptions& options) {
@@ -217,9 +227,15 @@ std::int64_t plan_campaign(db::Store& store, const CampaignConfig& config) {
 CampaignOutcome run_campaign(db::Store& store, std::int64_t campaign_id, const CampaignConfig& config,
                              const fs::path& work_dir, const CampaignOptions& options) {
   fs::create_directories(work_dir);
+  const auto start = std::chrono::steady_clock::now();
+  const double self_before = cpu_seconds(RUSAGE_SELF), children_before = cpu_seconds(RUSAGE_CHILDREN);
   Manager manager(store, campaign_id, config, work_dir, options);
   CampaignOutcome outcome = manager.run();
   update_critical_values(store, campaign_id);
+  outcome.workers = default_workers(config, options);
+  outcome.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  outcome.worker_cpu_seconds = cpu_seconds(RUSAGE_CHILDREN) - children_before;
+  outcome.manager_cpu_seconds = cpu_seconds(RUSAGE_SELF) - self_before;
   return outcome;
 }
 

@@ -21,6 +21,11 @@ struct CampaignOptions {
 struct CampaignOutcome {
   bool interrupted = false;  // stopped on request; resume picks up from here
   long runs_done = 0, runs_failed = 0;
+  // How busy the pool kept the machine: the workers' CPU time against workers x wall time,
+  // and the manager's own CPU time (database writes, spawning, polling), which is the
+  // campaign's overhead.
+  int workers = 0;
+  double wall_seconds = 0, worker_cpu_seconds = 0, manager_cpu_seconds = 0;
 };
 
 // Where a database's run directories live: next to it, on the manager's disk.

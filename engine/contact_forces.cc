@@ -20,6 +20,16 @@ void ContactBatch::reserve(std::size_t pairs) {
   }
 }
 
+std::size_t ContactBatch::memory_bytes() const {
+  std::size_t bytes = 0;
+  for (const auto* v : {&entry, &i, &j}) bytes += v->capacity() * sizeof(int);
+  for (const auto* v : {&delx, &dely, &delz, &rsq, &radi, &radj, &meff, &vr1, &vr2, &vr3, &wi1, &wi2, &wi3, &wj1, &wj2,
+                        &wj3, &s1, &s2, &s3, &fx, &fy, &fz, &tor1, &tor2, &tor3, &ccel}) {
+    bytes += v->capacity() * sizeof(double);
+  }
+  return bytes;
+}
+
 }  // namespace internal
 
 namespace {

@@ -47,6 +47,7 @@ struct ContactBatch {
   std::vector<double> s1, s2, s3;  // contact history: in, then updated
   std::vector<double> fx, fy, fz, tor1, tor2, tor3, ccel;
   void reserve(std::size_t pairs);  // grows only
+  std::size_t memory_bytes() const;
 };
 }  // namespace internal
 
@@ -55,6 +56,7 @@ class ContactForces {
   // Zeroes and recomputes forces and torques, and resets and fills *tally to the given level.
   void compute(Particles& p, const TriclinicBox& box, NeighborList& list, const ForceCall& call,
                ContactTally* tally, TallyLevel level = TallyLevel::kFull);
+  std::size_t memory_bytes() const { return batch_.memory_bytes(); }
 
  private:
   internal::ContactBatch batch_;

@@ -199,6 +199,18 @@ void NeighborList::carry_history() {
   }
 }
 
+namespace {
+template <class... Vectors>
+std::size_t capacity_bytes(const Vectors&... v) {
+  return ((v.capacity() * sizeof(typename Vectors::value_type)) + ...);
+}
+}  // namespace
+
+std::size_t NeighborList::memory_bytes() const {
+  return capacity_bytes(offsets_, neighbors_, images_, shear_, old_offsets_, old_neighbors_, old_shear_, cell_of_,
+                        cell_start_, cell_particles_, sx_, sy_, sz_, order_, scratch_, x0_, y0_, z0_);
+}
+
 void NeighborList::save(internal::BinaryWriter& w) const {
   w.put(skin_);
   w.put(range_);

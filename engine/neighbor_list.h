@@ -61,6 +61,7 @@ class NeighborList {
   static int image_code(int nx, int ny, int nz) { return (nx + 1) + 3 * (ny + 1) + 9 * (nz + 1); }
 
   double skin() const { return skin_; }
+  std::size_t memory_bytes() const;  // allocated capacity of the list, its history and the cell list
   double list_range() const { return range_; }
   long builds() const { return builds_; }
 

@@ -70,6 +70,14 @@ void permute_column(std::vector<T>& column, const std::vector<int>& new_to_old, 
 
 }  // namespace
 
+std::size_t Particles::memory_bytes() const {
+  std::size_t bytes = id.capacity() * sizeof(std::int64_t) + type.capacity() * sizeof(int);
+  for (const auto* column : {&radius, &mass, &x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz}) {
+    bytes += column->capacity() * sizeof(double);
+  }
+  return bytes;
+}
+
 std::vector<std::size_t> Particles::indices_by_id() const {
   std::vector<std::size_t> rows(size());
   std::iota(rows.begin(), rows.end(), std::size_t{0});

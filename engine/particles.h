@@ -36,6 +36,7 @@ struct Particles {
   // Indices in increasing label order, for output that lists a particle on the same row
   // whatever the engine's current order.
   std::vector<std::size_t> indices_by_id() const;
+  std::size_t memory_bytes() const;  // the columns' allocated capacity
 
   double solid_volume() const;  // sum of pi d_i^3 / 6
   double translational_kinetic_energy() const;

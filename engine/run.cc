@@ -345,7 +345,9 @@ json summary_json(const RunConfig& config, const Simulation& sim, const RunResul
             {"total_strain", sim.accumulated_strain()},
             {"final", sample_json(r.final)},
             {"wall_seconds", r.wall_seconds},
-            {"particle_steps_per_second", r.particle_steps_per_second}};
+            {"particle_steps_per_second", r.particle_steps_per_second},
+            {"memory_bytes_per_particle",
+             static_cast<double>(sim.memory_bytes()) / static_cast<double>(sim.particles().size())}};
   if (!r.failure.empty()) j["failure"] = r.failure;
   if (r.has_outcome) {
     j["outcome"] = to_string(r.outcome);

@@ -73,6 +73,8 @@ class Simulation {
   // Integral of the strain rate gdot = sqrt(D : D / 2) over the run.
   double accumulated_strain() const { return strain_; }
   const ContactTally& last_tally() const { return tally_; }
+  // Memory the simulation holds for its particles, neighbour list and contact batch.
+  std::size_t memory_bytes() const { return p_.memory_bytes() + list_.memory_bytes() + forces_.memory_bytes(); }
   // Velocity gradient of the cell, L = Hdot H^-1.
   Mat3 velocity_gradient() const;
   // Needs a full tally (after step(true) or refresh()) for the potential energy.

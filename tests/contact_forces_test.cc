@@ -122,5 +122,27 @@ TEST(ContactForces, VirialAloneMatchesTheFullTally) {
   EXPECT_EQ(a.fx, b.fx);
 }
 
+// The engine's memory is set by the particles and the pairs, not by the steps: over a long
+// sheared run with flips and rebuilds it settles and then stays put. The run is deterministic,
+// so a pass is not luck.
+TEST(EngineMemory, DoesNotGrowOverALongRun) {
+  const SystemState state = read_lammps_data(testing::source_path("tests/lammps/data.parity"));
+  SimulationParams params;
+  params.dt = 0.045;
+  params.protocol = RateControlledShear{.shear_rate = 0.02};
+  Simulation sim(state.particles, state.box, params);
+  sim.run(5000);
+  const std::size_t settled = sim.memory_bytes();
+  const long builds = sim.neighbor_list().builds();
+  for (int k = 0; k < 20; ++k) {
+    sim.run(1000);
+    EXPECT_EQ(sim.memory_bytes(), settled) << "after " << sim.step_count() << " steps";
+  }
+  EXPECT_GT(sim.flips(), 0);
+  EXPECT_GT(sim.neighbor_list().builds() - builds, 20);
+  // Particles (17 doubles, a label and a type), the list with its history and the cell list.
+  EXPECT_LT(settled / sim.particles().size(), 2000u);
+}
+
 }  // namespace
 }  // namespace flowarrest
