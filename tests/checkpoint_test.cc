@@ -27,11 +27,13 @@ const char* kShearRun = R"({"N": 200, "seed": 4, "start": {"kind": "random", "ph
   "protocol": {"kind": "shear_rate", "shear_rate": 0.05},
   "steps": 6000, "sample_every": 100, "dump_every": 1000, "checkpoint_every": 1000})";
 
-// summary.json without its wall-clock figures.
+// summary.json without its wall-clock figures and the memory held (a resumed run allocates
+// its vectors afresh, to size, where the uninterrupted one grew them).
 nlohmann::json reproducible_summary(const fs::path& dir) {
   auto j = nlohmann::json::parse(read_text(dir / "summary.json"));
   j.erase("wall_seconds");
   j.erase("particle_steps_per_second");
+  j.erase("memory_bytes_per_particle");
   return j;
 }
 
