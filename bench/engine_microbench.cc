@@ -3,6 +3,9 @@
 // (items/s), the figure the LAMMPS comparison in bench/ uses.
 #include <benchmark/benchmark.h>
 
+#include <array>
+#include <vector>
+
 #include "engine/contact_forces.h"
 #include "engine/lammps_data.h"
 #include "engine/simulation.h"
@@ -31,13 +34,50 @@ SystemState replicated_packing(int k) {
   return out;
 }
 
+// The contact law alone (the pair kernel), on the touching pairs of the reference packing as
+// the batched loop would see them; items are contacts.
+void BM_ContactLaw(benchmark::State& state) {
+  SystemState s = replicated_packing(1);
+  NeighborList list(0.2);
+  list.build(s.particles, s.box);
+  const auto shifts = NeighborList::image_shifts(s.box);
+  std::vector<ContactInput> inputs;
+  std::vector<std::array<double, 3>> history;
+  const Particles& p = s.particles;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (int k = list.begin(i); k < list.end(i); ++k) {
+      const auto j = static_cast<std::size_t>(list.neighbor(k));
+      const Vec3 d = Vec3(p.x[i] - p.x[j], p.y[i] - p.y[j], p.z[i] - p.z[j]) - shifts[list.image(k)];
+      if (d.squaredNorm() >= (p.radius[i] + p.radius[j]) * (p.radius[i] + p.radius[j])) continue;
+      inputs.push_back({d[0], d[1], d[2], d.squaredNorm(), p.radius[i], p.radius[j],
+                        p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]), p.vx[i] - p.vx[j], p.vy[i] - p.vy[j],
+                        p.vz[i] - p.vz[j], 0.01, 0, 0, 0, -0.01, 0});
+      history.push_back({1e-3, -2e-3, 5e-4});
+    }
+  const ContactParams contact;
+  const HookeHistoryEvaluator law(contact, 0.045, true);
+  ContactOutput out{};
+  for (auto _ : state) {
+    for (std::size_t m = 0; m < inputs.size(); ++m) {
+      std::array<double, 3> h = history[m];
+      law(inputs[m], h.data(), out);
+      benchmark::DoNotOptimize(out);
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(inputs.size()));
+}
+BENCHMARK(BM_ContactLaw);
+
+// The whole batched force call (select, gather, law, apply); items are particles.
 void BM_ContactForces(benchmark::State& state) {
   SystemState s = replicated_packing(static_cast<int>(state.range(0)));
   NeighborList list(0.2);
   list.build(s.particles, s.box);
   const ContactParams contact;
   const ForceCall call{&contact, 0.045, true, Mat3::Zero()};
-  for (auto _ : state) compute_contact_forces(s.particles, s.box, list, call, nullptr);
+  ContactForces forces;
+  ContactTally tally;
+  for (auto _ : state) forces.compute(s.particles, s.box, list, call, &tally, TallyLevel::kVirial);
   state.SetItemsProcessed(state.iterations() * static_cast<long>(s.particles.size()));
 }
 BENCHMARK(BM_ContactForces)->Arg(1)->Arg(2)->Arg(4);
@@ -59,6 +99,22 @@ void BM_ShearStep(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * static_cast<long>(sim.particles().size()));
 }
 BENCHMARK(BM_ShearStep)->Arg(1)->Arg(2)->Arg(4);
+
+// A stress-controlled step (the paper's protocol): integrator, barostat, rebuild check, forces.
+// The packing, made at a higher pressure, decompresses towards p_a and loses contacts as it
+// goes, so this shows the integrator's and the barostat's share more than the force call's.
+void BM_StressStep(benchmark::State& state) {
+  SystemState s = replicated_packing(static_cast<int>(state.range(0)));
+  SimulationParams params;
+  StressControlled stress;
+  stress.pressure = 1e-4;
+  stress.stress_ratio = 0.2;
+  params.protocol = stress;
+  Simulation sim(std::move(s.particles), s.box, params);
+  for (auto _ : state) sim.step();
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(sim.particles().size()));
+}
+BENCHMARK(BM_StressStep)->Arg(1)->Arg(2)->Arg(4);
 
 }  // namespace
 }  // namespace flowarrest

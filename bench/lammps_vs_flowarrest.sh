@@ -342,14 +342,22 @@ EOF
 }
 
 # ---- step 3: timed runs ---------------------------------------------------------------
-# Each sets RUN_LOOP (s), RUN_PROC (s), RUN_BUILDS, RUN_Z (end of run).
+# Each sets RUN_LOOP (s), RUN_PROC (s), RUN_BUILDS, RUN_Z (end of run) and RUN_RSS (peak
+# resident memory in MB, "-" without GNU time).
+GNU_TIME=$(command -v /usr/bin/time || true)
+with_peak_rss() {  # with_peak_rss file command...: runs it, writing its peak RSS (kB) to file
+  local file=$1; shift
+  if [[ -n "$GNU_TIME" ]]; then "$GNU_TIME" -f '%M' -o "$file" "$@"; else echo - > "$file"; "$@"; fi
+}
+rss_mb() { awk 'NR==1 && $1 ~ /^[0-9]+$/ {printf "%.1f", $1/1024; found=1} END{if (!found) printf "-"}' "$1"; }
 run_lammps() {  # run_lammps dir rep steps
   local dir=$1 rep=$2 steps=$3 log="runs/lammps-$2.log" t0 t1
   t0=$(now)
-  (cd "$dir" && "$LMP_BIN" -in in.lammps -log "$log" -screen none -nocite) ||
+  (cd "$dir" && with_peak_rss "runs/lammps-$rep.rss" "$LMP_BIN" -in in.lammps -log "$log" -screen none -nocite) ||
     fail_with_log "LAMMPS run failed in $dir" "$dir/$log"
   t1=$(now)
   RUN_PROC=$(elapsed "$t0" "$t1")
+  RUN_RSS=$(rss_mb "$dir/runs/lammps-$rep.rss")
   local loop
   loop=$(grep -m1 '^Loop time of ' "$dir/$log") ||
     fail_with_log "no 'Loop time' in $dir/$log" "$dir/$log"
@@ -371,16 +379,18 @@ run_lammps() {  # run_lammps dir rep steps
 run_flowarrest() {  # run_flowarrest dir rep steps
   local dir=$1 rep=$2 steps=$3 out="runs/flowarrest-$2" t0 t1
   t0=$(now)
-  (cd "$dir" && "$FA_BIN" run flowarrest.json --out "$out" --force --quiet > "$out.out" 2>&1) ||
+  (cd "$dir" && with_peak_rss "$out.rss" "$FA_BIN" run flowarrest.json --out "$out" --force --quiet > "$out.out" 2>&1) ||
     fail_with_log "flowarrest run failed in $dir" "$dir/$out.out"
   t1=$(now)
   RUN_PROC=$(elapsed "$t0" "$t1")
+  RUN_RSS=$(rss_mb "$dir/$out.rss")
   local summary="$dir/$out/summary.json" series="$dir/$out/timeseries.csv"
   [[ "$(json_top "$summary" status)" == completed ]] ||
     fail_with_log "flowarrest run did not complete in $dir" "$summary"
   [[ "$(json_top "$summary" steps)" == "$steps" ]] ||
     fail_with_log "flowarrest ran $(json_top "$summary" steps) steps, not $steps" "$summary"
   RUN_LOOP=$(json_top "$summary" wall_seconds)
+  RUN_ENGINE_BYTES=$(printf '%.0f' "$(json_top "$summary" memory_bytes_per_particle)")
   RUN_BUILDS=$(series_value "$series" neighbor_builds last)
   RUN_Z=$(printf '%.3f' "$(series_value "$series" Z last)")
   if [[ "$rep" == 1 ]]; then
@@ -418,9 +428,9 @@ for cs in $CASES; do
     lmp_rates=() fa_rates=()
     for rep in $(seq 1 "$REPEATS"); do
       run_lammps "$dir" "$rep" "$steps"
-      l_loop=$RUN_LOOP l_proc=$RUN_PROC l_builds=$RUN_BUILDS l_z=$RUN_Z
+      l_loop=$RUN_LOOP l_proc=$RUN_PROC l_builds=$RUN_BUILDS l_z=$RUN_Z l_rss=$RUN_RSS
       run_flowarrest "$dir" "$rep" "$steps"
-      f_loop=$RUN_LOOP f_proc=$RUN_PROC f_builds=$RUN_BUILDS f_z=$RUN_Z
+      f_loop=$RUN_LOOP f_proc=$RUN_PROC f_builds=$RUN_BUILDS f_z=$RUN_Z f_rss=$RUN_RSS f_bytes=$RUN_ENGINE_BYTES
       l_rate=$(awk -v n="$n" -v s="$steps" -v t="$l_loop" 'BEGIN{printf "%.6g", n*s/t}')
       f_rate=$(awk -v n="$n" -v s="$steps" -v t="$f_loop" 'BEGIN{printf "%.6g", n*s/t}')
       lmp_rates+=("$l_rate") fa_rates+=("$f_rate")
@@ -432,13 +442,13 @@ for cs in $CASES; do
     l_med=$(median "${lmp_rates[@]}")
     f_med=$(median "${fa_rates[@]}")
     ratio=$(awk -v f="$f_med" -v l="$l_med" 'BEGIN{printf "%.2f", f/l}')
-    ROWS+=("$cs|$n|$steps|$(printf '%.4f' "$SYS_PHI")|$(printf '%.2f' "$SYS_Z")|$(printf '%.2f' "$SYS_LMP_Z0")|$(awk -v x="$l_med" 'BEGIN{printf "%.2f", x/1e6}')|$(awk -v x="$f_med" 'BEGIN{printf "%.2f", x/1e6}')|$ratio|$l_z|$f_z")
+    ROWS+=("$cs|$n|$steps|$(printf '%.4f' "$SYS_PHI")|$(printf '%.2f' "$SYS_Z")|$(printf '%.2f' "$SYS_LMP_Z0")|$(awk -v x="$l_med" 'BEGIN{printf "%.2f", x/1e6}')|$(awk -v x="$f_med" 'BEGIN{printf "%.2f", x/1e6}')|$ratio|$l_z|$f_z|$l_rss|$f_rss|$f_bytes")
   done
 done
 
 [[ "$GENERATE_ONLY" == 0 ]] || { echo; echo "systems ready (--generate-only)"; exit 0; }
 
-HEAD="case|N|steps|phi|Z|Z (LAMMPS)|LAMMPS Mps/s|flowarrest Mps/s|flowarrest/LAMMPS|Z end LAMMPS|Z end flowarrest"
+HEAD="case|N|steps|phi|Z|Z (LAMMPS)|LAMMPS Mps/s|flowarrest Mps/s|flowarrest/LAMMPS|Z end LAMMPS|Z end flowarrest|LAMMPS peak RSS MB|flowarrest peak RSS MB|flowarrest engine B/particle"
 echo
 echo "Median over $REPEATS runs each, timestep loop only; Mps/s = 1e6 particle-steps per second."
 { echo "$HEAD"; printf '%s\n' "${ROWS[@]}"; } | column -t -s '|'
@@ -451,7 +461,9 @@ echo "$(date -u +%Y-%m-%d), ${cpu:-unknown CPU}, one core each; ${LMP_VERSION:-L
      "${FA_VERSION:-}. Median of $REPEATS alternating runs per code; timestep loop only" \
      "(LAMMPS \"Loop time\", flowarrest summary.json wall_seconds). phi and Z: the generated" \
      "system at step 0, Z from flowarrest (contacts with non-zero normal force, rattlers" \
-     "included) and from LAMMPS compute contact/atom; Z end: after the timed run."
+     "included) and from LAMMPS compute contact/atom; Z end: after the timed run. Peak RSS" \
+     "of the last run of each (whole process); engine B/particle: flowarrest's own account of" \
+     "its particles, neighbour list, history and contact batch (summary.json)."
 echo
 echo "| ${HEAD//|/ | } |"
 echo "|$(sed 's/[^|]*/---/g' <<<"$HEAD")|"

@@ -43,59 +43,17 @@ void write_atomically(const std::string& path, const std::string& text) {
   }
 }
 
-}  // namespace
-
-int report_critical(const ReportCommandOptions& o) {
-  return exit_status_of([&] {
-    const reports::ReportFormat format = reports::parse_report_format(o.format);
-    if (!std::filesystem::exists(o.db_path)) throw db::StoreError(fmt::format("{}: no such database", o.db_path));
-    const db::Store store = db::Store::open(o.db_path, db::Store::Mode::kReadOnly);
-    const std::int64_t id = resolve_campaign(store, o.db_path, o.campaign);
-    const auto records = store.critical_values(id);
-    if (records.empty()) {
-      std::cerr << "error: no critical values yet: run or resume the campaign\n";
-      return 2;
-    }
-    const std::string text = reports::render(reports::build_critical_table(records), format);
-    if (o.out.empty()) {
-      std::cout << text;
-    } else {
-      write_atomically(o.out, text);
-    }
-    return 0;
-  });
-}
-
-int report_figures(const ReportCommandOptions& o) {
+// Opens the database read-only, finds the campaign and runs report(store, id), mapping the
+// reports' errors to exit statuses: nothing to report or an unwritable output is bad input
+// (2), a missing or failing gnuplot is a failure (1).
+template <class Report>
+int with_campaign(const ReportCommandOptions& o, const Report& report) {
   return exit_status_of([&] {
     if (!std::filesystem::exists(o.db_path)) throw db::StoreError(fmt::format("{}: no such database", o.db_path));
     const db::Store store = db::Store::open(o.db_path, db::Store::Mode::kReadOnly);
     const std::int64_t id = resolve_campaign(store, o.db_path, o.campaign);
-    reports::FiguresSummary summary;
     try {
-      summary = reports::write_figures(store, id, o.figures_out);
-    } catch (const reports::ReportDataError& e) {
-      std::cerr << "error: " << e.what() << "\n";
-      return 2;
-    } catch (const reports::GnuplotError& e) {
-      std::cerr << "error: " << e.what() << "\n";
-      return 1;
-    }
-    for (const auto& path : summary.written) std::cout << path.string() << "\n";
-    for (const auto& s : summary.skipped) std::cout << "skipped " << s.name << ": " << s.reason << "\n";
-    for (const auto& note : summary.notes) std::cout << "note: " << note << "\n";
-    return 0;
-  });
-}
-
-int report_all(const ReportCommandOptions& o) {
-  return exit_status_of([&] {
-    if (!std::filesystem::exists(o.db_path)) throw db::StoreError(fmt::format("{}: no such database", o.db_path));
-    const db::Store store = db::Store::open(o.db_path, db::Store::Mode::kReadOnly);
-    const std::int64_t id = resolve_campaign(store, o.db_path, o.campaign);
-    reports::BundleSummary summary;
-    try {
-      summary = reports::write_bundle(store, id, o.db_path, o.figures_out);
+      return report(store, id);
     } catch (const reports::ReportDataError& e) {
       std::cerr << "error: " << e.what() << "\n";
       return 2;
@@ -106,10 +64,49 @@ int report_all(const ReportCommandOptions& o) {
       std::cerr << fmt::format("error: {}: cannot write the report ({})\n", o.figures_out, e.code().message());
       return 2;
     }
+  });
+}
+
+void print_figure_notes(const reports::FiguresSummary& summary) {
+  for (const auto& s : summary.skipped) std::cout << "skipped " << s.name << ": " << s.reason << "\n";
+  for (const auto& note : summary.notes) std::cout << "note: " << note << "\n";
+}
+
+}  // namespace
+
+int report_critical(const ReportCommandOptions& o) {
+  return exit_status_of([&] {
+    // The format is checked before the database is touched.
+    const reports::ReportFormat format = reports::parse_report_format(o.format);
+    return with_campaign(o, [&](const db::Store& store, std::int64_t id) {
+      const auto records = store.critical_values(id);
+      if (records.empty()) throw reports::ReportDataError("no critical values yet: run or resume the campaign");
+      const std::string text = reports::render(reports::build_critical_table(records), format);
+      if (o.out.empty()) {
+        std::cout << text;
+      } else {
+        write_atomically(o.out, text);
+      }
+      return 0;
+    });
+  });
+}
+
+int report_figures(const ReportCommandOptions& o) {
+  return with_campaign(o, [&](const db::Store& store, std::int64_t id) {
+    const reports::FiguresSummary summary = reports::write_figures(store, id, o.figures_out);
+    for (const auto& path : summary.written) std::cout << path.string() << "\n";
+    print_figure_notes(summary);
+    return 0;
+  });
+}
+
+int report_all(const ReportCommandOptions& o) {
+  return with_campaign(o, [&](const db::Store& store, std::int64_t id) {
+    const reports::BundleSummary summary = reports::write_bundle(store, id, o.db_path, o.figures_out);
     std::cout << fmt::format("{}: {} files; open {}\n", o.figures_out, summary.files.size(),
                              (std::filesystem::path(o.figures_out) / "README.md").string());
-    for (const auto& s : summary.figures.skipped) std::cout << "skipped " << s.name << ": " << s.reason << "\n";
-    for (const auto& note : summary.figures.notes) std::cout << "note: " << note << "\n";
+    print_figure_notes(summary.figures);
     return 0;
   });
 }

@@ -11,7 +11,7 @@ PACKAGES=(
   cmake g++ make pkg-config
   libeigen3-dev nlohmann-json3-dev libfmt-dev libspdlog-dev libcli11-dev
   libsqlite3-dev libsqlitecpp-dev
-  libgtest-dev libgmock-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox
 )
 

@@ -114,6 +114,24 @@ class ReportFigures : public ::testing::Test {
 
   std::int64_t id_of(const Store& store, const std::string& name) const { return *store.find_campaign(name); }
 
+  struct BadInput {
+    std::vector<std::string> args;
+    std::string fragment;  // of the one-line error
+  };
+  // `flowarrest report SUBCOMMAND args...` fails with one line naming the fragment, status 2
+  // and nothing on standard output.
+  void expect_bad_inputs(const std::string& subcommand, const std::vector<BadInput>& cases) const {
+    for (const auto& c : cases) {
+      std::string command = flowarrest_command({"report", subcommand});
+      for (const auto& a : c.args) command += ' ' + testing::shell_quote(a);
+      const auto r = run_shell(command, dir_);
+      EXPECT_EQ(r.status, 2) << command;
+      EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+      EXPECT_NE(r.err.find(c.fragment), std::string::npos) << r.err;
+      EXPECT_EQ(r.out, "") << command;
+    }
+  }
+
   fs::path dir_;
   std::string db_;
 };
@@ -226,26 +244,14 @@ TEST_F(ReportFigures, CliWritesTheFilesAndPrintsThem) {
 }
 
 TEST_F(ReportFigures, CliBadInputsGiveOneLineAndStatusTwo) {
-  struct Case {
-    std::vector<std::string> args;
-    std::string fragment;
-  };
   const std::string out = (dir_ / "bad").string();
-  const std::vector<Case> cases = {
+  const std::vector<BadInput> cases = {
       {{"--db", db_, "--campaign", "nope", "--out", out}, "no campaign named 'nope'"},
       {{"--db", (dir_ / "missing.sqlite").string(), "--out", out}, "no such database"},
       {{"--db", db_, "--campaign", "queued", "--out", out}, "has no done runs: nothing to plot"},
       {{"--db", db_, "--campaign", "sweep"}, "--out"},
   };
-  for (const auto& c : cases) {
-    std::string command = flowarrest_command({"report", "figures"});
-    for (const auto& a : c.args) command += ' ' + testing::shell_quote(a);
-    const auto r = run_shell(command, dir_);
-    EXPECT_EQ(r.status, 2) << command;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-    EXPECT_NE(r.err.find(c.fragment), std::string::npos) << r.err;
-    EXPECT_EQ(r.out, "") << command;
-  }
+  expect_bad_inputs("figures", cases);
 }
 
 TEST_F(ReportFigures, BundleHoldsTablesFiguresAndAReadmeShowingThem) {
@@ -307,25 +313,13 @@ TEST_F(ReportFigures, CliReportAllWritesTheBundle) {
 TEST_F(ReportFigures, CliReportAllBadInputsGiveOneLineAndStatusTwo) {
   const fs::path blocker = dir_ / "a_file";
   testing::write_text(blocker, "not a directory\n");
-  struct Case {
-    std::vector<std::string> args;
-    std::string fragment;
-  };
-  const std::vector<Case> cases = {
+  const std::vector<BadInput> cases = {
       {{"--db", db_, "--campaign", "nope", "--out", (dir_ / "r").string()}, "no campaign named 'nope'"},
       {{"--db", db_, "--campaign", "empty", "--out", (dir_ / "r").string()}, "has no state points: nothing to plot"},
       {{"--db", db_, "--campaign", "sweep", "--out", (blocker / "r").string()}, "cannot write the report"},
       {{"--db", db_, "--campaign", "sweep"}, "--out"},
   };
-  for (const auto& c : cases) {
-    std::string command = flowarrest_command({"report", "all"});
-    for (const auto& a : c.args) command += ' ' + testing::shell_quote(a);
-    const auto r = run_shell(command, dir_);
-    EXPECT_EQ(r.status, 2) << command;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-    EXPECT_NE(r.err.find(c.fragment), std::string::npos) << r.err;
-    EXPECT_EQ(r.out, "") << command;
-  }
+  expect_bad_inputs("all", cases);
   EXPECT_FALSE(fs::exists(dir_ / "r"));
   EXPECT_EQ(read_text(blocker), "not a directory\n");
 }
