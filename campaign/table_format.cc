@@ -1,5 +1,7 @@
 #include "campaign/table_format.h"
 
+#include "reports/table_text.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -18,12 +20,7 @@ TableFormat parse_table_format(const std::string& name) {
 
 namespace {
 
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
+using reports::csv_field;
 
 // For reading, not for round trips: long numbers are shortened to 6 significant digits.
 std::string readable(const std::string& cell) {

@@ -6,6 +6,7 @@ add_library(flowarrest_reports
   flow_scaling.cc
   gnuplot.cc
   line_fit.cc
+  table_text.cc
   internal/arrest_time_figure.cc
   internal/contact_figures.cc
   internal/critical_values_figure.cc
@@ -14,7 +15,6 @@ add_library(flowarrest_reports
   internal/phase_figures.cc
   internal/rheology_figure.cc
   internal/scaling_panel.cc
-  internal/table_text.cc
   internal/timeseries_figure.cc
 )
 target_link_libraries(flowarrest_reports PUBLIC flowarrest_db PRIVATE fmt::fmt nlohmann_json::nlohmann_json)

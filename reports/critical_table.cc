@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <tuple>
 
-#include "reports/internal/table_text.h"
+#include "reports/table_text.h"
 
 namespace flowarrest::reports {
 
@@ -21,12 +21,10 @@ const std::vector<CriticalQuantity> kCriticalQuantities = {
     {"bracket_width", "bracket width", "bracket width"},
 };
 
-using internal::csv_field;
-using internal::markdown_escape;
 
 namespace {
 
-std::string full(double v) { return internal::full_precision(v); }
+std::string full(double v) { return full_precision(v); }
 
 bool is_inequality(const std::string& bound) { return bound.starts_with(">") || bound.starts_with("<"); }
 

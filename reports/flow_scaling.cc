@@ -4,14 +4,12 @@
 #include <fmt/format.h>
 
 #include "reports/internal/measured.h"
-#include "reports/internal/table_text.h"
+#include "reports/table_text.h"
 
 namespace flowarrest::reports {
 
-using internal::csv_field;
-using internal::markdown_escape;
 using internal::measured;
-constexpr auto full = internal::full_precision;
+constexpr auto full = full_precision;
 
 const std::vector<ScalingLaw> kScalingLaws = {
     {"alpha", "mu - mu_c ~ I^alpha", &FlowScaling::alpha},

@@ -1,8 +1,8 @@
-#include "reports/internal/table_text.h"
+#include "reports/table_text.h"
 
 #include <fmt/format.h>
 
-namespace flowarrest::reports::internal {
+namespace flowarrest::reports {
 
 std::string csv_field(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
@@ -19,4 +19,4 @@ std::string markdown_escape(const std::string& s) {
 
 std::string full_precision(double v) { return fmt::format("{:.17g}", v); }
 
-}  // namespace flowarrest::reports::internal
+}  // namespace flowarrest::reports

@@ -1,11 +1,11 @@
 #pragma once
-// Cell text shared by the tables' renderers.
+// Cell text shared by the tables' renderers (reports and the campaign commands).
 #include <string>
 
-namespace flowarrest::reports::internal {
+namespace flowarrest::reports {
 
 std::string csv_field(const std::string& s);        // quoted when it holds , " or a newline
 std::string markdown_escape(const std::string& s);  // | escaped
 std::string full_precision(double v);               // round-trip ("{:.17g}")
 
-}  // namespace flowarrest::reports::internal
+}  // namespace flowarrest::reports
