@@ -9,24 +9,31 @@ namespace flowarrest {
 
 namespace internal {
 
+namespace {
+
+// Every column of the batch, const or not, to f.
+template <class Batch, class F>
+void for_each_column(Batch& b, const F& f) {
+  for (auto* v : {&b.entry, &b.i, &b.j}) f(*v);
+  for (auto* v : {&b.delx, &b.dely, &b.delz, &b.rsq, &b.radi, &b.radj, &b.meff, &b.vr1, &b.vr2, &b.vr3, &b.wi1, &b.wi2,
+                  &b.wi3, &b.wj1, &b.wj2, &b.wj3, &b.s1, &b.s2, &b.s3, &b.fx, &b.fy, &b.fz, &b.tor1, &b.tor2, &b.tor3,
+                  &b.ccel}) {
+    f(*v);
+  }
+}
+
+}  // namespace
+
 void ContactBatch::reserve(std::size_t pairs) {
   // One slot more than the pairs: the select pass writes a slot before knowing whether it keeps it.
   const std::size_t n = pairs + 1;
   if (entry.size() >= n) return;
-  for (auto* v : {&entry, &i, &j}) v->resize(n);
-  for (auto* v : {&delx, &dely, &delz, &rsq, &radi, &radj, &meff, &vr1, &vr2, &vr3, &wi1, &wi2, &wi3, &wj1, &wj2,
-                  &wj3, &s1, &s2, &s3, &fx, &fy, &fz, &tor1, &tor2, &tor3, &ccel}) {
-    v->resize(n);
-  }
+  for_each_column(*this, [n](auto& column) { column.resize(n); });
 }
 
 std::size_t ContactBatch::memory_bytes() const {
   std::size_t bytes = 0;
-  for (const auto* v : {&entry, &i, &j}) bytes += v->capacity() * sizeof(int);
-  for (const auto* v : {&delx, &dely, &delz, &rsq, &radi, &radj, &meff, &vr1, &vr2, &vr3, &wi1, &wi2, &wi3, &wj1, &wj2,
-                        &wj3, &s1, &s2, &s3, &fx, &fy, &fz, &tor1, &tor2, &tor3, &ccel}) {
-    bytes += v->capacity() * sizeof(double);
-  }
+  for_each_column(*this, [&bytes](const auto& column) { bytes += column.capacity() * sizeof(column[0]); });
   return bytes;
 }
 
