@@ -91,6 +91,22 @@ std::string figures_section(const FiguresSummary& summary) {
   return s;
 }
 
+// Marks a directory as a report bundle, so that only bundles are ever replaced.
+constexpr const char* kMarker = ".flowarrest-report";
+
+// An existing out_dir is replaced only when it is a bundle (or empty): a mistyped --out must
+// never delete a directory of the user's.
+void check_replaceable(const fs::path& out_dir) {
+  std::error_code ec;
+  if (!fs::exists(out_dir, ec)) return;
+  if (!fs::is_directory(out_dir, ec)) {
+    throw ReportDataError(out_dir.string() + ": exists and is not a directory; choose another --out");
+  }
+  if (fs::exists(out_dir / kMarker, ec) || fs::is_empty(out_dir, ec)) return;
+  throw ReportDataError(out_dir.string() +
+                        ": exists and is not a flowarrest report, so it is not replaced; choose another --out");
+}
+
 // Replaces out_dir by staging: the old bundle moves aside, the new one moves in, the old one
 // goes. A crash in between leaves both directories, never a half-written bundle.
 void swap_into_place(const fs::path& staging, const fs::path& out_dir) {
@@ -110,6 +126,7 @@ BundleSummary write_bundle(const db::Store& store, std::int64_t campaign_id, con
                            const fs::path& out_dir_given) {
   const fs::path out_dir = out_dir_given.filename().empty() ? out_dir_given.parent_path() : out_dir_given;
   const std::string campaign = campaign_name(store, campaign_id);
+  check_replaceable(out_dir);
   if (!out_dir.parent_path().empty()) fs::create_directories(out_dir.parent_path());
   const fs::path staging = out_dir.parent_path() / fmt::format(".{}.partial.{}", out_dir.filename().string(), ::getpid());
   fs::remove_all(staging);
@@ -148,6 +165,7 @@ BundleSummary write_bundle(const db::Store& store, std::int64_t campaign_id, con
     readme += scalings.empty() ? "No boundaries with critical values yet.\n\n" : render_flow_scaling_markdown(scalings) + "\n";
     readme += figures_section(summary.figures);
     write_file(staging / "README.md", readme);
+    write_file(staging / kMarker, "This directory is a flowarrest report; `flowarrest report all` replaces it whole.\n");
     summary.files.emplace_back("README.md");
     for (auto& path : summary.figures.written) {
       path = fs::path("figures") / path.filename();

@@ -6,7 +6,9 @@
 //   flow_scaling.md|csv    the flowing states' scaling laws (flow_scaling.h)
 //   figures/NAME.png|svg   the figures (figures.h)
 // The bundle is built in a sibling staging directory and then swapped into place, so out_dir
-// holds either the previous bundle or the whole new one, never a mixture.
+// holds either the previous bundle or the whole new one, never a mixture. A marker file
+// (.flowarrest-report) identifies a bundle: an existing out_dir that is neither a bundle nor
+// empty is refused (ReportDataError) and left untouched.
 #include <cstdint>
 #include <filesystem>
 #include <string>

@@ -313,15 +313,22 @@ TEST_F(ReportFigures, CliReportAllWritesTheBundle) {
 TEST_F(ReportFigures, CliReportAllBadInputsGiveOneLineAndStatusTwo) {
   const fs::path blocker = dir_ / "a_file";
   testing::write_text(blocker, "not a directory\n");
+  const fs::path users = dir_ / "users_directory";  // not a report: must survive a mistyped --out
+  fs::create_directories(users);
+  testing::write_text(users / "notes.txt", "keep me\n");
   const std::vector<BadInput> cases = {
       {{"--db", db_, "--campaign", "nope", "--out", (dir_ / "r").string()}, "no campaign named 'nope'"},
       {{"--db", db_, "--campaign", "empty", "--out", (dir_ / "r").string()}, "has no state points: nothing to plot"},
       {{"--db", db_, "--campaign", "sweep", "--out", (blocker / "r").string()}, "cannot write the report"},
+      {{"--db", db_, "--campaign", "sweep", "--out", blocker.string()}, "exists and is not a directory"},
+      {{"--db", db_, "--campaign", "sweep", "--out", users.string()}, "exists and is not a flowarrest report"},
       {{"--db", db_, "--campaign", "sweep"}, "--out"},
   };
   expect_bad_inputs("all", cases);
   EXPECT_FALSE(fs::exists(dir_ / "r"));
   EXPECT_EQ(read_text(blocker), "not a directory\n");
+  EXPECT_EQ(read_text(users / "notes.txt"), "keep me\n");
+  EXPECT_EQ(std::distance(fs::directory_iterator(users), fs::directory_iterator()), 1);
 }
 
 }  // namespace
