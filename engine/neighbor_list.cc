@@ -113,8 +113,8 @@ void NeighborList::bin_particles(const Particles& p, const TriclinicBox& box) {
 }
 
 // The cell list's order, cell after cell, becomes the particles' order: neighbours then sit
-// close in memory, so the cost per particle stays flat as N grows instead of degrading as the
-// particles' order drifts from their positions.
+// close in memory, instead of the particles' order drifting away from their positions as
+// they move.
 void NeighborList::sort_by_cell(Particles& p) {
   order_ = cell_particles_;
   p.permute(order_);

@@ -56,10 +56,8 @@ std::string parameters_section(const std::string& config_text) {
   return s;
 }
 
-std::string runs_section(const db::Store& store, std::int64_t id) {
-  const db::StatusCounts c = store.counts(id);
+std::string runs_section(const db::StatusCounts& c, const std::vector<db::StatePoint>& points) {
   int arrest = 0, flow = 0, mixed = 0, other = 0;
-  const auto points = store.state_points(id);
   for (const auto& sp : points) {
     (sp.outcome == "arrest" ? arrest : sp.outcome == "flow" ? flow : sp.outcome == "mixed" ? mixed : other) += 1;
   }
@@ -136,8 +134,9 @@ BundleSummary write_bundle(const db::Store& store, std::int64_t campaign_id, con
     summary.figures = write_figures(store, campaign_id, staging / "figures");
     const auto records = store.critical_values(campaign_id);
     const CriticalTable critical = build_critical_table(records);
+    const auto points = store.state_points(campaign_id);
     std::vector<db::StatePoint> done;
-    for (const auto& sp : store.state_points(campaign_id)) {
+    for (const auto& sp : points) {
       if (sp.done > 0) done.push_back(sp);
     }
     const auto scalings = flow_scalings(done, critical);
@@ -155,7 +154,7 @@ BundleSummary write_bundle(const db::Store& store, std::int64_t campaign_id, con
     std::string readme = fmt::format("# Campaign {}\n\nFrom `{}`, written {:%Y-%m-%d %H:%M} UTC by `flowarrest report all`.\n\n",
                                      campaign, database_label, fmt::gmtime(std::chrono::system_clock::to_time_t(std::chrono::system_clock::now())));
     readme += parameters_section(store.campaign_config(campaign_id));
-    readme += runs_section(store, campaign_id);
+    readme += runs_section(store.counts(campaign_id), points);
     readme += "## Critical values\n\nBracketed by the arrested and the flowing state point nearest the transition: "
               "value = midpoint, error = half the gap combined with the standard errors; an unbracketed value shows "
               "its bound. Also as [CSV](critical.csv) and [LaTeX](critical.tex).\n\n";

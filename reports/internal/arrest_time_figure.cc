@@ -17,8 +17,10 @@ struct Divergence {
 std::optional<Divergence> divergence_of(const FigureInput& in, const Boundary& b) {
   const CriticalRow* row = find_row(in.critical, b.mu_s, b.pressure, b.n);
   const auto beta = record_value(in, b, "t_arrest_exponent"), amplitude = record_value(in, b, "t_arrest_amplitude");
-  if (!row || !cell(*row, "mu_c_fit").value || !beta || !amplitude) return std::nullopt;
-  return Divergence{*cell(*row, "mu_c_fit").value, cell(*row, "mu_c_fit").error, *beta, *amplitude};
+  if (!row || !beta || !amplitude) return std::nullopt;
+  const CriticalCell& mu_c = cell(*row, "mu_c_fit");
+  if (!mu_c.value) return std::nullopt;
+  return Divergence{*mu_c.value, mu_c.error, *beta, *amplitude};
 }
 
 // The fitted law from the smallest fitted ratio to just short of mu_c, denser near mu_c.
