@@ -23,6 +23,7 @@ find_package(SQLiteCpp REQUIRED)
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(FLOWARREST_NATIVE)
   add_compile_options(-march=native)
+  add_compile_definitions(FLOWARREST_NATIVE_BUILD)
 endif()
 
 add_subdirectory(engine)

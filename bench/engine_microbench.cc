@@ -8,6 +8,7 @@
 
 #include "engine/contact_forces.h"
 #include "engine/lammps_data.h"
+#include "engine/reference_contact_forces.h"
 #include "engine/simulation.h"
 
 namespace flowarrest {
@@ -81,6 +82,19 @@ void BM_ContactForces(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * static_cast<long>(s.particles.size()));
 }
 BENCHMARK(BM_ContactForces)->Arg(1)->Arg(2)->Arg(4);
+
+// The plain loop kept as the oracle, for the batched loop's gain.
+void BM_ReferenceContactForces(benchmark::State& state) {
+  SystemState s = replicated_packing(static_cast<int>(state.range(0)));
+  NeighborList list(0.2);
+  list.build(s.particles, s.box);
+  const ContactParams contact;
+  const ForceCall call{&contact, 0.045, true, Mat3::Zero()};
+  ContactTally tally;
+  for (auto _ : state) reference_contact_forces(s.particles, s.box, list, call, &tally);
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(s.particles.size()));
+}
+BENCHMARK(BM_ReferenceContactForces)->Arg(1)->Arg(2)->Arg(4);
 
 void BM_NeighborBuild(benchmark::State& state) {
   SystemState s = replicated_packing(static_cast<int>(state.range(0)));

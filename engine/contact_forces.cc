@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "engine/internal/contact_tally.h"
+#include "engine/internal/cpu_clones.h"
 
 namespace flowarrest {
 
@@ -15,7 +16,7 @@ namespace {
 template <class Batch, class F>
 void for_each_column(Batch& b, const F& f) {
   for (auto* v : {&b.entry, &b.i, &b.j}) f(*v);
-  for (auto* v : {&b.delx, &b.dely, &b.delz, &b.rsq, &b.radi, &b.radj, &b.meff, &b.vr1, &b.vr2, &b.vr3, &b.wi1, &b.wi2,
+  for (auto* v : {&b.delx, &b.dely, &b.delz, &b.rsq, &b.radi, &b.radj, &b.massi, &b.massj, &b.vr1, &b.vr2, &b.vr3, &b.wi1, &b.wi2,
                   &b.wi3, &b.wj1, &b.wj2, &b.wj3, &b.s1, &b.s2, &b.s3, &b.fx, &b.fy, &b.fz, &b.tor1, &b.tor2, &b.tor3,
                   &b.ccel}) {
     f(*v);
@@ -44,14 +45,14 @@ namespace {
 using internal::ContactBatch;
 
 // The batch holds about this many touching pairs at a time, so that it stays in cache between
-// the passes (29 doubles a pair).
+// the passes (30 numbers a pair).
 constexpr std::size_t kChunk = 512;
 
-// Pass 1: the separations of the listed pairs of particles first, first + 1, ... until the
+// Pass 1: the separations of the candidate pairs of particles first, first + 1, ... until the
 // batch holds kChunk touching pairs or the particles run out; the touching ones go to the
-// batch. Returns the next particle; count is set to the number of touching pairs. The batch
+// batch (no other listed pair can touch). Returns the next particle; count is set to the number of touching pairs. The batch
 // must hold kChunk + NeighborList::max_entries() pairs.
-std::size_t select_touching(const Particles& p, const std::array<Vec3, 27>& shifts, const NeighborList& list,
+FLOWARREST_CPU_CLONES std::size_t select_touching(const Particles& p, const std::array<Vec3, 27>& shifts, const NeighborList& list,
                             ContactBatch& b, std::size_t first, std::size_t& count) {
   const double* __restrict x = p.x.data();
   const double* __restrict y = p.y.data();
@@ -62,8 +63,9 @@ std::size_t select_touching(const Particles& p, const std::array<Vec3, 27>& shif
   std::size_t i = first;
   for (; i < n && m < kChunk; ++i) {
     const double xi = x[i], yi = y[i], zi = z[i], radi = rad[i];
-    const int end = list.end(i);
-    for (int k = list.begin(i); k < end; ++k) {
+    const int end = list.candidates_end(i);
+    for (int c = list.candidates_begin(i); c < end; ++c) {
+      const int k = list.candidate(c);
       const int j = list.neighbor(k);
       const Vec3& shift = shifts[list.image(k)];
       const double delx = xi - x[j] - shift[0];
@@ -88,14 +90,15 @@ std::size_t select_touching(const Particles& p, const std::array<Vec3, 27>& shif
 // Pass 2: the touching pairs' particle data and history into the batch, the relative
 // velocity with the affine part in "full" mode.
 template <bool kAffine>
-void gather(const Particles& p, const NeighborList& list, const ForceCall& call, ContactBatch& b, std::size_t count) {
+FLOWARREST_CPU_CLONES void gather(const Particles& p, const NeighborList& list, const ForceCall& call, ContactBatch& b, std::size_t count) {
   const Mat3& L = call.velocity_gradient;
   const double l00 = L(0, 0), l01 = L(0, 1), l02 = L(0, 2), l11 = L(1, 1), l12 = L(1, 2), l22 = L(2, 2);
   for (std::size_t m = 0; m < count; ++m) {
     const int i = b.i[m], j = b.j[m];
     b.radi[m] = p.radius[i];
     b.radj[m] = p.radius[j];
-    b.meff[m] = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+    b.massi[m] = p.mass[i];
+    b.massj[m] = p.mass[j];
     double vr1 = p.vx[i] - p.vx[j], vr2 = p.vy[i] - p.vy[j], vr3 = p.vz[i] - p.vz[j];
     if constexpr (kAffine) {
       vr1 += l00 * b.delx[m] + l01 * b.dely[m] + l02 * b.delz[m];
@@ -120,7 +123,7 @@ void gather(const Particles& p, const NeighborList& list, const ForceCall& call,
 
 // Pass 3: the contact law on each touching pair, results into the batch. Contiguous arrays in
 // and out and a branch-free law: the loop vectorises.
-void evaluate(const ForceCall& call, ContactBatch& b, std::size_t count) {
+FLOWARREST_CPU_CLONES void evaluate(const ForceCall& call, ContactBatch& b, std::size_t count) {
   const HookeHistoryEvaluator contact(*call.params, call.dt, call.update_history);
   const double* __restrict delx = b.delx.data();
   const double* __restrict dely = b.dely.data();
@@ -128,7 +131,8 @@ void evaluate(const ForceCall& call, ContactBatch& b, std::size_t count) {
   const double* __restrict rsq = b.rsq.data();
   const double* __restrict radi = b.radi.data();
   const double* __restrict radj = b.radj.data();
-  const double* __restrict meff = b.meff.data();
+  const double* __restrict massi = b.massi.data();
+  const double* __restrict massj = b.massj.data();
   const double* __restrict vr1 = b.vr1.data();
   const double* __restrict vr2 = b.vr2.data();
   const double* __restrict vr3 = b.vr3.data();
@@ -151,7 +155,9 @@ void evaluate(const ForceCall& call, ContactBatch& b, std::size_t count) {
   // The batch's arrays are distinct vectors; GCC does not take __restrict on locals as proof.
 #pragma GCC ivdep
   for (std::size_t m = 0; m < count; ++m) {
-    const ContactInput c{delx[m], dely[m], delz[m], rsq[m], radi[m], radj[m], meff[m], vr1[m], vr2[m], vr3[m],
+    // The effective mass here rather than in the gather: its division vectorises here.
+    const double meff = massi[m] * massj[m] / (massi[m] + massj[m]);
+    const ContactInput c{delx[m], dely[m], delz[m], rsq[m], radi[m], radj[m], meff,   vr1[m], vr2[m], vr3[m],
                          wi1[m],  wi2[m],  wi3[m],  wj1[m], wj2[m],  wj3[m]};
     double shear[3] = {s1[m], s2[m], s3[m]};
     ContactOutput out;
@@ -184,15 +190,19 @@ struct VirialSums {
 };
 
 // Pass 4: forces and torques onto the particles and the history back into the list, in list
-// order, where every pair of the chunk's entries [first_entry, end_entry) that does not touch
-// loses its history; the tally to its level. Particle i's share of its pairs is summed before it is added,
-// so the sums associate differently from LAMMPS's loop (rounding only).
+// order, where every candidate of the chunk's [first_candidate, end_candidate) that does not
+// touch loses its history (the other entries' history is zero already); the tally to its
+// level. Particle i's share of its pairs is summed before it is added, so the sums associate
+// differently from LAMMPS's loop (rounding only).
 template <TallyLevel kLevel>
-void apply(Particles& p, NeighborList& list, const ForceCall& call, const ContactBatch& b, std::size_t count,
-           int first_entry, int end_entry, VirialSums& virial, ContactTally* tally) {
-  int cleared_to = first_entry;
+FLOWARREST_CPU_CLONES void apply(Particles& p, NeighborList& list, const ForceCall& call, const ContactBatch& b, std::size_t count,
+           int first_candidate, int end_candidate, VirialSums& virial, ContactTally* tally) {
+  // The touching entries are a subsequence of the candidates.
+  int candidate = first_candidate;
   auto clear_until = [&](int k) {
-    if (k > cleared_to) std::fill_n(list.shear(cleared_to), 3 * static_cast<std::size_t>(k - cleared_to), 0.0);
+    for (; candidate < end_candidate && list.candidate(candidate) != k; ++candidate) {
+      std::fill_n(list.shear(list.candidate(candidate)), 3, 0.0);
+    }
   };
   double* __restrict fx = p.fx.data();
   double* __restrict fy = p.fy.data();
@@ -229,7 +239,7 @@ void apply(Particles& p, NeighborList& list, const ForceCall& call, const Contac
     ty[j] -= radj * b.tor2[m];
     tz[j] -= radj * b.tor3[m];
     clear_until(b.entry[m]);
-    cleared_to = b.entry[m] + 1;
+    ++candidate;
     double* shear = list.shear(b.entry[m]);
     shear[0] = b.s1[m];
     shear[1] = b.s2[m];
@@ -248,7 +258,7 @@ void apply(Particles& p, NeighborList& list, const ForceCall& call, const Contac
     }
   }
   if (count > 0) flush();
-  clear_until(end_entry);
+  clear_until(-1);  // no entry is -1: clears the rest
 }
 
 
@@ -265,7 +275,8 @@ void compute_in_chunks(Particles& p, const TriclinicBox& box, NeighborList& list
     next = select_touching(p, shifts, list, batch, first, count);
     affine ? gather<true>(p, list, call, batch, count) : gather<false>(p, list, call, batch, count);
     evaluate(call, batch, count);
-    apply<kLevel>(p, list, call, batch, count, list.begin(first), list.end(next - 1), virial, tally);
+    apply<kLevel>(p, list, call, batch, count, list.candidates_begin(first), list.candidates_end(next - 1), virial,
+                  tally);
   }
   if constexpr (kLevel != TallyLevel::kNone) tally->virial = virial.matrix();
 }

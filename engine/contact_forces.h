@@ -43,7 +43,7 @@ struct ContactBatch {
   std::vector<int> entry, i, j;  // list entry and its pair
   std::vector<double> delx, dely, delz, rsq;
   // The pair's particles, gathered so that the contact loop reads only contiguous arrays.
-  std::vector<double> radi, radj, meff, vr1, vr2, vr3, wi1, wi2, wi3, wj1, wj2, wj3;
+  std::vector<double> radi, radj, massi, massj, vr1, vr2, vr3, wi1, wi2, wi3, wj1, wj2, wj3;
   std::vector<double> s1, s2, s3;  // contact history: in, then updated
   std::vector<double> fx, fy, fz, tor1, tor2, tor3, ccel;
   void reserve(std::size_t pairs);  // grows only

@@ -74,6 +74,7 @@ void NeighborList::build(Particles& p, const TriclinicBox& box) {
   z0_ = p.z;
   box0_ = box;
   ++builds_;
+  select_candidates(p, box);
 }
 
 void NeighborList::bin_particles(const Particles& p, const TriclinicBox& box) {
@@ -208,7 +209,8 @@ std::size_t capacity_bytes(const Vectors&... v) {
 
 std::size_t NeighborList::memory_bytes() const {
   return capacity_bytes(offsets_, neighbors_, images_, shear_, old_offsets_, old_neighbors_, old_shear_, cell_of_,
-                        cell_start_, cell_particles_, sx_, sy_, sz_, order_, scratch_, x0_, y0_, z0_);
+                        cell_start_, cell_particles_, sx_, sy_, sz_, order_, scratch_, x0_, y0_, z0_,
+                        candidate_offsets_, candidates_, xc_, yc_, zc_);
 }
 
 void NeighborList::save(internal::BinaryWriter& w) const {
@@ -241,29 +243,106 @@ void NeighborList::restore(internal::BinaryReader& r) {
   box0_ = internal::get_box(r);
 }
 
-bool NeighborList::needs_rebuild(const Particles& p, const TriclinicBox& box) const {
-  if (x0_.size() != p.size()) return true;
-  // Displacement net of the cell's affine map: d = x - lo - F (x0 - lo0), F upper triangular.
-  const Mat3 f = box.h() * box0_.h_inverse();
-  const double strain = (f - Mat3::Identity()).norm();  // Frobenius >= spectral norm
-  const Vec3 lo = box.lo(), lo0 = box0_.lo();
-  const double f00 = f(0, 0), f01 = f(0, 1), f02 = f(0, 2), f11 = f(1, 1), f12 = f(1, 2), f22 = f(2, 2);
+namespace {
+
+// A particle's displacement since a reference state (a build or a selection), net of the
+// cell's affine map F = H H_ref^-1 (upper triangular) since then: d = x - lo - F (x_ref - lo_ref).
+class Drift {
+ public:
+  Drift(const TriclinicBox& box, const TriclinicBox& ref, const std::vector<double>& x0,
+        const std::vector<double>& y0, const std::vector<double>& z0)
+      : x0_(x0.data()), y0_(y0.data()), z0_(z0.data()) {
+    const Mat3 f = box.h() * ref.h_inverse();
+    strain_ = (f - Mat3::Identity()).norm();  // Frobenius >= spectral norm
+    f00_ = f(0, 0), f01_ = f(0, 1), f02_ = f(0, 2), f11_ = f(1, 1), f12_ = f(1, 2), f22_ = f(2, 2);
+    lo_ = box.lo();
+    lo0_ = ref.lo();
+  }
+  double squared(std::size_t i, double x, double y, double z) const {
+    const double rx = x0_[i] - lo0_[0], ry = y0_[i] - lo0_[1], rz = z0_[i] - lo0_[2];
+    const double dx = x - lo_[0] - (f00_ * rx + f01_ * ry + f02_ * rz);
+    const double dy = y - lo_[1] - (f11_ * ry + f12_ * rz);
+    const double dz = z - lo_[2] - f22_ * rz;
+    return dx * dx + dy * dy + dz * dz;
+  }
+  // Whether a pair that was farther apart than its contact distance plus shell at the
+  // reference can now touch: two particles' displacements plus the strain's stretch of the
+  // longest such separation, range (the largest diameter plus the shell).
+  static bool exceeds(double max_squared, double strain, double range, double shell) {
+    return 2 * std::sqrt(max_squared) + strain * range > shell;
+  }
+  double strain() const { return strain_; }
+
+ private:
+  const double* __restrict x0_;
+  const double* __restrict y0_;
+  const double* __restrict z0_;
+  double strain_, f00_, f01_, f02_, f11_, f12_, f22_;
+  Vec3 lo_, lo0_;
+};
+
+}  // namespace
+
+bool NeighborList::update(Particles& p, const TriclinicBox& box) {
+  if (x0_.size() != p.size() || xc_.size() != p.size()) {
+    build(p, box);
+    return true;
+  }
+  const Drift since_build(box, box0_, x0_, y0_, z0_);
+  const Drift since_selection(box, boxc_, xc_, yc_, zc_);
   const double* __restrict x = p.x.data();
   const double* __restrict y = p.y.data();
   const double* __restrict z = p.z.data();
-  const double* __restrict x0 = x0_.data();
-  const double* __restrict y0 = y0_.data();
-  const double* __restrict z0 = z0_.data();
-  double max_sq = 0;
+  double build_sq = 0, selection_sq = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const double rx = x0[i] - lo0[0], ry = y0[i] - lo0[1], rz = z0[i] - lo0[2];
-    const double dx = x[i] - lo[0] - (f00 * rx + f01 * ry + f02 * rz);
-    const double dy = y[i] - lo[1] - (f11 * ry + f12 * rz);
-    const double dz = z[i] - lo[2] - f22 * rz;
-    const double d_sq = dx * dx + dy * dy + dz * dz;
-    max_sq = d_sq > max_sq ? d_sq : max_sq;
+    const double a = since_build.squared(i, x[i], y[i], z[i]);
+    const double b = since_selection.squared(i, x[i], y[i], z[i]);
+    build_sq = a > build_sq ? a : build_sq;
+    selection_sq = b > selection_sq ? b : selection_sq;
   }
-  return 2 * std::sqrt(max_sq) + strain * range_ > skin_;
+  if (Drift::exceeds(build_sq, since_build.strain(), range_, skin_)) {
+    build(p, box);
+    return true;
+  }
+  const double candidate_range = range_ - skin_ + margin_;
+  if (Drift::exceeds(selection_sq, since_selection.strain(), candidate_range, margin_)) select_candidates(p, box);
+  return false;
+}
+
+// Every entry within the margin of touching becomes a candidate; every other entry's history
+// is zeroed, as the force loop would zero it when it found the pair apart.
+void NeighborList::select_candidates(const Particles& p, const TriclinicBox& box) {
+  const auto shifts = image_shifts(box);
+  const std::size_t n = p.size();
+  const double* __restrict x = p.x.data();
+  const double* __restrict y = p.y.data();
+  const double* __restrict z = p.z.data();
+  const double* __restrict rad = p.radius.data();
+  candidate_offsets_.resize(n + 1);
+  candidates_.resize(neighbors_.size());
+  int m = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    candidate_offsets_[i] = m;
+    for (int k = offsets_[i]; k < offsets_[i + 1]; ++k) {
+      const int j = neighbors_[k];
+      const Vec3& shift = shifts[images_[k]];
+      const double delx = x[i] - x[j] - shift[0];
+      const double dely = y[i] - y[j] - shift[1];
+      const double delz = z[i] - z[j] - shift[2];
+      const double cut = rad[i] + rad[j] + margin_;
+      const bool near = delx * delx + dely * dely + delz * delz < cut * cut;
+      candidates_[m] = k;
+      m += near;
+      if (!near) std::fill_n(shear(k), 3, 0.0);
+    }
+  }
+  candidate_offsets_[n] = m;
+  candidates_.resize(static_cast<std::size_t>(m));
+  xc_ = p.x;
+  yc_ = p.y;
+  zc_ = p.z;
+  boxc_ = box;
+  ++selections_;
 }
 
 }  // namespace flowarrest

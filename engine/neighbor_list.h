@@ -16,6 +16,14 @@
 // Each build also sorts the particles into cell order (Particles::permute), so that neighbours
 // are close in memory: particle indices change at every build; labels (Particles::id) do not.
 //
+// Contact candidates, a second, thinner shell inside the list: the entries whose pair was
+// within candidate_margin() of touching when they were selected, in list order. The force
+// loop tests only these, about a third of the list in a dense packing. They are reselected
+// from the list, without the cell search, by the same criterion with the margin in place of
+// the skin, measured from the positions at the selection; every other entry's history is zero
+// (its pair cannot touch before the next selection). The candidates change only which pairs
+// are tested, never a force or a history, so they are not saved in a checkpoint.
+//
 // Contact history (the tangential spring) is kept per entry and carried across rebuilds by
 // matching the pair through the permutation; flips change only the basis of the lattice, so
 // the history, being a Cartesian vector of the pair, passes through unchanged.
@@ -38,14 +46,24 @@ class CellTooSmallError : public std::runtime_error {
 
 class NeighborList {
  public:
-  explicit NeighborList(double skin = 0.2) : skin_(skin) {}
+  // The candidates' margin is this fraction of the skin (tuned in bench/: their selection
+  // runs every few tens of steps instead of every few hundred, over a third of the entries).
+  static constexpr double kCandidateMarginFraction = 0.125;
+
+  explicit NeighborList(double skin = 0.2) : skin_(skin), margin_(skin * kCandidateMarginFraction) {}
 
   // Wraps every particle into the primary cell (points already inside are untouched), sorts
   // the particles into cell order, then lists all pairs closer than r_i + r_j + skin and
-  // carries their history over.
+  // carries their history over, and selects the candidates.
   // Throws CellTooSmallError when the cell is thinner than twice the list range.
   void build(Particles& p, const TriclinicBox& box);
-  bool needs_rebuild(const Particles& p, const TriclinicBox& box) const;
+  // After the particles or the cell moved: rebuilds the list if a pair outside it could now
+  // touch, else reselects the candidates if a pair outside them could. Returns whether it
+  // rebuilt. One pass over the particles measures both.
+  bool update(Particles& p, const TriclinicBox& box);
+  // Reselects the candidates from the current positions (after a restore, or after the
+  // particles were changed by hand).
+  void select_candidates(const Particles& p, const TriclinicBox& box);
 
   std::size_t num_particles() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
   std::size_t num_pairs() const { return neighbors_.size(); }
@@ -54,6 +72,13 @@ class NeighborList {
   int neighbor(int k) const { return neighbors_[k]; }
   int max_entries() const { return max_entries_; }  // the most entries any particle has
   int image(int k) const { return images_[k]; }
+  // Particle i's candidates are the entries candidate(c) for c in [candidates_begin(i), candidates_end(i)).
+  int candidates_begin(std::size_t i) const { return candidate_offsets_[i]; }
+  int candidates_end(std::size_t i) const { return candidate_offsets_[i + 1]; }
+  int candidate(int c) const { return candidates_[c]; }
+  std::size_t num_candidates() const { return candidates_.size(); }
+  double candidate_margin() const { return margin_; }
+  long candidate_selections() const { return selections_; }
   double* shear(int k) { return &shear_[3 * static_cast<std::size_t>(k)]; }
   const double* shear(int k) const { return &shear_[3 * static_cast<std::size_t>(k)]; }
   // Lattice shift H n for each image code, to subtract from x_i - x_j.
@@ -76,8 +101,10 @@ class NeighborList {
   void carry_history();
 
   double skin_;
-  double range_ = 0;
+  double margin_;
+  double range_ = 0;  // largest diameter + skin
   long builds_ = 0;
+  long selections_ = 0;
 
   std::vector<int> offsets_, neighbors_;
   int max_entries_ = 0;
@@ -97,6 +124,11 @@ class NeighborList {
   // State at the last build, for the rebuild criterion.
   std::vector<double> x0_, y0_, z0_;
   TriclinicBox box0_;
+
+  std::vector<int> candidate_offsets_, candidates_;
+  // State at the last selection, for its criterion.
+  std::vector<double> xc_, yc_, zc_;
+  TriclinicBox boxc_;
 };
 
 }  // namespace flowarrest

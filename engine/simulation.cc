@@ -73,7 +73,10 @@ Mat3 Simulation::velocity_gradient() const {
                     params_.protocol);
 }
 
-void Simulation::refresh() { compute_forces(false, true); }
+void Simulation::refresh() {
+  list_.select_candidates(p_, box_);  // the particles may have been moved by hand
+  compute_forces(false, true);
+}
 
 void Simulation::compute_forces(bool update_history, bool tally) {
   ForceCall call{&params_.contact, params_.dt, update_history, velocity_gradient()};
@@ -242,8 +245,8 @@ void Simulation::update_neighbors() {
     box_ = flipped;
     ++flips_;
     list_.build(p_, box_);  // image codes refer to the old basis
-  } else if (list_.needs_rebuild(p_, box_)) {
-    list_.build(p_, box_);
+  } else {
+    list_.update(p_, box_);
   }
 }
 
@@ -315,6 +318,7 @@ void Simulation::restore(internal::BinaryReader& r) {
   for (auto* column : particle_columns(p_)) {
     if (column->size() != n) throw internal::TruncatedData("particle count differs from the config's");
   }
+  list_.select_candidates(p_, box_);
 }
 
 ExtendedEnergy Simulation::extended_energy() const {

@@ -219,5 +219,78 @@ TEST(NeighborList, FlipAndRebuildPreserveForcesAndHistory) {
   EXPECT_GT(loaded, 50);
 }
 
+// After a step, every listed pair that touched in the step's force call (the force loop's own
+// test, on the same positions) must be a contact candidate, and every other entry must have no
+// history. Checked at every step of fast shear, of a compressing and shearing stress-controlled
+// cell, and of a hot gas-like packing, each of which reselects the candidates many times.
+void expect_candidates_hold_every_touching_pair(Simulation& sim, long steps) {
+  const long selections = sim.neighbor_list().candidate_selections();
+  const long builds = sim.neighbor_list().builds();
+  long touching = 0;
+  for (long s = 0; s < steps; ++s) {
+    sim.step();
+    const NeighborList& list = sim.neighbor_list();
+    const Particles& p = sim.particles();
+    const auto shifts = NeighborList::image_shifts(sim.box());
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      std::set<int> candidates;
+      for (int c = list.candidates_begin(i); c < list.candidates_end(i); ++c) {
+        ASSERT_GE(list.candidate(c), list.begin(i));
+        ASSERT_LT(list.candidate(c), list.end(i));
+        if (c > list.candidates_begin(i)) {
+          ASSERT_GT(list.candidate(c), list.candidate(c - 1)) << "not in list order";
+        }
+        candidates.insert(list.candidate(c));
+      }
+      for (int k = list.begin(i); k < list.end(i); ++k) {
+        const int j = list.neighbor(k);
+        const Vec3 d = testing::position(p, i) - testing::position(p, j) - shifts[list.image(k)];
+        const double radsum = p.radius[i] + p.radius[j];
+        const bool touches = d.squaredNorm() < radsum * radsum;
+        touching += touches;
+        if (touches) {
+          ASSERT_TRUE(candidates.count(k)) << "step " << sim.step_count() << ": touching pair not a candidate";
+        }
+        if (!candidates.count(k)) {
+          for (int q = 0; q < 3; ++q) ASSERT_EQ(list.shear(k)[q], 0.0) << "history left on a non-candidate";
+        }
+      }
+    }
+  }
+  EXPECT_GT(touching, 50 * steps);
+  // Reselected between rebuilds, but not at every step.
+  const long reselected = sim.neighbor_list().candidate_selections() - selections - (sim.neighbor_list().builds() - builds);
+  EXPECT_GT(reselected, 10);
+  EXPECT_LT(sim.neighbor_list().candidate_selections() - selections, steps / 2);
+  EXPECT_LT(sim.neighbor_list().num_candidates(), sim.neighbor_list().num_pairs());
+}
+
+Simulation parity_packing_under(Protocol protocol, double speed) {
+  SystemState state = read_lammps_data(testing::source_path("tests/lammps/data.parity"));
+  if (speed > 0) testing::randomize_motion(state.particles, speed, speed, 7);
+  SimulationParams params;
+  params.dt = 0.045;
+  params.protocol = protocol;
+  return Simulation(state.particles, state.box, params);
+}
+
+TEST(NeighborList, CandidatesHoldEveryTouchingPairUnderFastShear) {
+  Simulation sim = parity_packing_under(RateControlledShear{.shear_rate = 0.05}, 0);
+  expect_candidates_hold_every_touching_pair(sim, 1500);
+}
+
+TEST(NeighborList, CandidatesHoldEveryTouchingPairInAStressControlledCell) {
+  StressControlled stress;
+  stress.pressure = 1e-4;  // far below the packing's: the cell expands and shears
+  stress.stress_ratio = 0.5;
+  Simulation sim = parity_packing_under(stress, 0);
+  expect_candidates_hold_every_touching_pair(sim, 1500);
+}
+
+TEST(NeighborList, CandidatesHoldEveryTouchingPairInAHotPacking) {
+  Simulation sim = parity_packing_under(FixedCell{}, 0.05);
+  expect_candidates_hold_every_touching_pair(sim, 1500);
+}
+
 }  // namespace
 }  // namespace flowarrest
