@@ -10,168 +10,145 @@ namespace flowarrest {
 
 namespace internal {
 
-namespace {
-
-// Every column of the batch, const or not, to f.
-template <class Batch, class F>
-void for_each_column(Batch& b, const F& f) {
-  for (auto* v : {&b.entry, &b.i, &b.j}) f(*v);
-  for (auto* v : {&b.delx, &b.dely, &b.delz, &b.rsq, &b.radi, &b.radj, &b.massi, &b.massj, &b.vr1, &b.vr2, &b.vr3, &b.wi1, &b.wi2,
-                  &b.wi3, &b.wj1, &b.wj2, &b.wj3, &b.s1, &b.s2, &b.s3, &b.fx, &b.fy, &b.fz, &b.tor1, &b.tor2, &b.tor3,
-                  &b.ccel}) {
-    f(*v);
-  }
-}
-
-}  // namespace
-
 void ContactBatch::reserve(std::size_t pairs) {
-  // One slot more than the pairs: the select pass writes a slot before knowing whether it keeps it.
-  const std::size_t n = pairs + 1;
-  if (entry.size() >= n) return;
-  for_each_column(*this, [n](auto& column) { column.resize(n); });
+  const std::size_t n = (pairs + kLanes - 1) / kLanes;
+  if (blocks.size() < n) blocks.resize(n);
 }
 
-std::size_t ContactBatch::memory_bytes() const {
-  std::size_t bytes = 0;
-  for_each_column(*this, [&bytes](const auto& column) { bytes += column.capacity() * sizeof(column[0]); });
-  return bytes;
-}
+std::size_t ContactBatch::memory_bytes() const { return blocks.capacity() * sizeof(PairBlock); }
 
 }  // namespace internal
 
 namespace {
 
 using internal::ContactBatch;
+using internal::kLanes;
+using internal::PairBlock;
 
-// The batch holds about this many touching pairs at a time, so that it stays in cache between
-// the passes (30 numbers a pair).
-constexpr std::size_t kChunk = 512;
+// A chunk's batch holds about this many candidate pairs, so that it stays in cache between
+// the passes (28 numbers a pair).
+constexpr int kChunk = 512;
 
-// Pass 1: the separations of the candidate pairs of particles first, first + 1, ... until the
-// batch holds kChunk touching pairs or the particles run out; the touching ones go to the
-// batch (no other listed pair can touch). Returns the next particle; count is set to the number of touching pairs. The batch
-// must hold kChunk + NeighborList::max_entries() pairs.
-FLOWARREST_CPU_CLONES std::size_t select_touching(const Particles& p, const std::array<Vec3, 27>& shifts, const NeighborList& list,
-                            ContactBatch& b, std::size_t first, std::size_t& count) {
+// Slot s of the batch: lane s % kLanes of block s / kLanes.
+struct Slot {
+  PairBlock& block;
+  std::size_t lane;
+};
+inline Slot slot(ContactBatch& b, std::size_t s) { return {b.blocks[s / kLanes], s % kLanes}; }
+inline const PairBlock& block_of(const ContactBatch& b, std::size_t s) { return b.blocks[s / kLanes]; }
+
+// The particles [first, end) and their candidates [first_candidate, end_candidate): slot s of
+// the batch holds candidate first_candidate + s.
+struct Chunk {
+  std::size_t first, end;
+  int first_candidate, end_candidate;
+  std::size_t size() const { return static_cast<std::size_t>(end_candidate - first_candidate); }
+};
+
+// Particles from first on until the chunk holds kChunk candidates: at most kChunk +
+// NeighborList::max_entries() of them.
+Chunk chunk_from(const NeighborList& list, std::size_t first, std::size_t n) {
+  const int base = list.candidates_begin(first);
+  std::size_t end = first;
+  while (end < n && list.candidates_begin(end) - base < kChunk) ++end;
+  return {first, end, base, list.candidates_end(end - 1)};
+}
+
+// Pass 1: each candidate pair's separation, its particles' data, its relative velocity (with
+// the affine part in "full" mode) and its history into the batch. Particle i's own data is
+// read once for all its pairs.
+template <bool kAffine>
+FLOWARREST_CPU_CLONES void collect(const Particles& p, const std::array<Vec3, 27>& shifts, const NeighborList& list,
+                                   const ForceCall& call, const Chunk& chunk, ContactBatch& b) {
+  const Mat3& L = call.velocity_gradient;
+  const double l00 = L(0, 0), l01 = L(0, 1), l02 = L(0, 2), l11 = L(1, 1), l12 = L(1, 2), l22 = L(2, 2);
   const double* __restrict x = p.x.data();
   const double* __restrict y = p.y.data();
   const double* __restrict z = p.z.data();
   const double* __restrict rad = p.radius.data();
-  std::size_t m = 0;
-  const std::size_t n = p.size();
-  std::size_t i = first;
-  for (; i < n && m < kChunk; ++i) {
-    const double xi = x[i], yi = y[i], zi = z[i], radi = rad[i];
+  const double* __restrict mass = p.mass.data();
+  const double* __restrict vx = p.vx.data();
+  const double* __restrict vy = p.vy.data();
+  const double* __restrict vz = p.vz.data();
+  const double* __restrict wx = p.wx.data();
+  const double* __restrict wy = p.wy.data();
+  const double* __restrict wz = p.wz.data();
+  for (std::size_t i = chunk.first; i < chunk.end; ++i) {
+    const double xi = x[i], yi = y[i], zi = z[i], radi = rad[i], massi = mass[i];
+    const double vxi = vx[i], vyi = vy[i], vzi = vz[i], wxi = wx[i], wyi = wy[i], wzi = wz[i];
     const int end = list.candidates_end(i);
     for (int c = list.candidates_begin(i); c < end; ++c) {
-      const int k = list.candidate(c);
-      const int j = list.neighbor(k);
-      const Vec3& shift = shifts[list.image(k)];
+      const std::size_t s = static_cast<std::size_t>(c - chunk.first_candidate);
+      const int j = list.candidate_neighbor(c);
+      const Vec3& shift = shifts[list.candidate_image(c)];
       const double delx = xi - x[j] - shift[0];
       const double dely = yi - y[j] - shift[1];
       const double delz = zi - z[j] - shift[2];
-      const double rsq = delx * delx + dely * dely + delz * delz;
-      const double radsum = radi + rad[j];
-      b.entry[m] = k;
-      b.i[m] = static_cast<int>(i);
-      b.j[m] = j;
-      b.delx[m] = delx;
-      b.dely[m] = dely;
-      b.delz[m] = delz;
-      b.rsq[m] = rsq;
-      m += rsq < radsum * radsum;
+      const auto [q, l] = slot(b, s);
+      q.j[l] = j;
+      q.delx[l] = delx;
+      q.dely[l] = dely;
+      q.delz[l] = delz;
+      q.rsq[l] = delx * delx + dely * dely + delz * delz;
+      q.radi[l] = radi;
+      q.radj[l] = rad[j];
+      q.massi[l] = massi;
+      q.massj[l] = mass[j];
+      double vr1 = vxi - vx[j], vr2 = vyi - vy[j], vr3 = vzi - vz[j];
+      if constexpr (kAffine) {
+        vr1 += l00 * delx + l01 * dely + l02 * delz;
+        vr2 += l11 * dely + l12 * delz;
+        vr3 += l22 * delz;
+      }
+      q.vr1[l] = vr1;
+      q.vr2[l] = vr2;
+      q.vr3[l] = vr3;
+      q.wi1[l] = wxi;
+      q.wi2[l] = wyi;
+      q.wi3[l] = wzi;
+      q.wj1[l] = wx[j];
+      q.wj2[l] = wy[j];
+      q.wj3[l] = wz[j];
+      const double* shear = list.shear(list.candidate(c));
+      q.s1[l] = shear[0];
+      q.s2[l] = shear[1];
+      q.s3[l] = shear[2];
     }
-  }
-  count = m;
-  return i;
-}
-
-// Pass 2: the touching pairs' particle data and history into the batch, the relative
-// velocity with the affine part in "full" mode.
-template <bool kAffine>
-FLOWARREST_CPU_CLONES void gather(const Particles& p, const NeighborList& list, const ForceCall& call, ContactBatch& b, std::size_t count) {
-  const Mat3& L = call.velocity_gradient;
-  const double l00 = L(0, 0), l01 = L(0, 1), l02 = L(0, 2), l11 = L(1, 1), l12 = L(1, 2), l22 = L(2, 2);
-  for (std::size_t m = 0; m < count; ++m) {
-    const int i = b.i[m], j = b.j[m];
-    b.radi[m] = p.radius[i];
-    b.radj[m] = p.radius[j];
-    b.massi[m] = p.mass[i];
-    b.massj[m] = p.mass[j];
-    double vr1 = p.vx[i] - p.vx[j], vr2 = p.vy[i] - p.vy[j], vr3 = p.vz[i] - p.vz[j];
-    if constexpr (kAffine) {
-      vr1 += l00 * b.delx[m] + l01 * b.dely[m] + l02 * b.delz[m];
-      vr2 += l11 * b.dely[m] + l12 * b.delz[m];
-      vr3 += l22 * b.delz[m];
-    }
-    b.vr1[m] = vr1;
-    b.vr2[m] = vr2;
-    b.vr3[m] = vr3;
-    b.wi1[m] = p.wx[i];
-    b.wi2[m] = p.wy[i];
-    b.wi3[m] = p.wz[i];
-    b.wj1[m] = p.wx[j];
-    b.wj2[m] = p.wy[j];
-    b.wj3[m] = p.wz[j];
-    const double* shear = list.shear(b.entry[m]);
-    b.s1[m] = shear[0];
-    b.s2[m] = shear[1];
-    b.s3[m] = shear[2];
   }
 }
 
-// Pass 3: the contact law on each touching pair, results into the batch. Contiguous arrays in
-// and out and a branch-free law: the loop vectorises.
+// Pass 2: the contact law on every candidate pair, results into the batch; a pair that does not
+// touch gets no force and loses its history. Contiguous arrays in and out and a branch-free
+// law: the loop vectorises. (The law's value for a pair apart, even a NaN, is discarded.)
 FLOWARREST_CPU_CLONES void evaluate(const ForceCall& call, ContactBatch& b, std::size_t count) {
   const HookeHistoryEvaluator contact(*call.params, call.dt, call.update_history);
-  const double* __restrict delx = b.delx.data();
-  const double* __restrict dely = b.dely.data();
-  const double* __restrict delz = b.delz.data();
-  const double* __restrict rsq = b.rsq.data();
-  const double* __restrict radi = b.radi.data();
-  const double* __restrict radj = b.radj.data();
-  const double* __restrict massi = b.massi.data();
-  const double* __restrict massj = b.massj.data();
-  const double* __restrict vr1 = b.vr1.data();
-  const double* __restrict vr2 = b.vr2.data();
-  const double* __restrict vr3 = b.vr3.data();
-  const double* __restrict wi1 = b.wi1.data();
-  const double* __restrict wi2 = b.wi2.data();
-  const double* __restrict wi3 = b.wi3.data();
-  const double* __restrict wj1 = b.wj1.data();
-  const double* __restrict wj2 = b.wj2.data();
-  const double* __restrict wj3 = b.wj3.data();
-  double* __restrict s1 = b.s1.data();
-  double* __restrict s2 = b.s2.data();
-  double* __restrict s3 = b.s3.data();
-  double* __restrict fx = b.fx.data();
-  double* __restrict fy = b.fy.data();
-  double* __restrict fz = b.fz.data();
-  double* __restrict tor1 = b.tor1.data();
-  double* __restrict tor2 = b.tor2.data();
-  double* __restrict tor3 = b.tor3.data();
-  double* __restrict ccel = b.ccel.data();
-  // The batch's arrays are distinct vectors; GCC does not take __restrict on locals as proof.
+  const std::size_t blocks = (count + kLanes - 1) / kLanes;
+  for (std::size_t n = 0; n < blocks; ++n) {
+    PairBlock& q = b.blocks[n];
+    // The lanes of a block are independent: one vector operation each (fewer lanes per
+    // operation on narrower machines). The unused lanes of the last block are computed too.
 #pragma GCC ivdep
-  for (std::size_t m = 0; m < count; ++m) {
-    // The effective mass here rather than in the gather: its division vectorises here.
-    const double meff = massi[m] * massj[m] / (massi[m] + massj[m]);
-    const ContactInput c{delx[m], dely[m], delz[m], rsq[m], radi[m], radj[m], meff,   vr1[m], vr2[m], vr3[m],
-                         wi1[m],  wi2[m],  wi3[m],  wj1[m], wj2[m],  wj3[m]};
-    double shear[3] = {s1[m], s2[m], s3[m]};
-    ContactOutput out;
-    contact(c, shear, out);
-    s1[m] = shear[0];
-    s2[m] = shear[1];
-    s3[m] = shear[2];
-    fx[m] = out.fx;
-    fy[m] = out.fy;
-    fz[m] = out.fz;
-    tor1[m] = out.tor1;
-    tor2[m] = out.tor2;
-    tor3[m] = out.tor3;
-    ccel[m] = out.ccel;
+    for (std::size_t l = 0; l < kLanes; ++l) {
+      // The effective mass here rather than in the collect pass: its division vectorises here.
+      const double meff = q.massi[l] * q.massj[l] / (q.massi[l] + q.massj[l]);
+      const ContactInput c{q.delx[l], q.dely[l], q.delz[l], q.rsq[l], q.radi[l], q.radj[l], meff,     q.vr1[l],
+                           q.vr2[l],  q.vr3[l],  q.wi1[l],  q.wi2[l], q.wi3[l],  q.wj1[l], q.wj2[l], q.wj3[l]};
+      double shear[3] = {q.s1[l], q.s2[l], q.s3[l]};
+      ContactOutput out;
+      contact(c, shear, out);
+      const double radsum = q.radi[l] + q.radj[l];
+      const bool touches = q.rsq[l] < radsum * radsum;
+      q.s1[l] = touches ? shear[0] : 0.0;
+      q.s2[l] = touches ? shear[1] : 0.0;
+      q.s3[l] = touches ? shear[2] : 0.0;
+      q.fx[l] = touches ? out.fx : 0.0;
+      q.fy[l] = touches ? out.fy : 0.0;
+      q.fz[l] = touches ? out.fz : 0.0;
+      q.tor1[l] = touches ? out.tor1 : 0.0;
+      q.tor2[l] = touches ? out.tor2 : 0.0;
+      q.tor3[l] = touches ? out.tor3 : 0.0;
+      q.ccel[l] = touches ? out.ccel : 0.0;
+    }
   }
 }
 
@@ -189,21 +166,13 @@ struct VirialSums {
   }
 };
 
-// Pass 4: forces and torques onto the particles and the history back into the list, in list
-// order, where every candidate of the chunk's [first_candidate, end_candidate) that does not
-// touch loses its history (the other entries' history is zero already); the tally to its
-// level. Particle i's share of its pairs is summed before it is added, so the sums associate
+// Pass 3: forces and torques onto the particles and the history back into the list, in list
+// order; the tally to its level. A pair apart adds zeros, which leave every sum as it is.
+// Particle i's share of its pairs is summed before it is added, so the sums associate
 // differently from LAMMPS's loop (rounding only).
 template <TallyLevel kLevel>
-FLOWARREST_CPU_CLONES void apply(Particles& p, NeighborList& list, const ForceCall& call, const ContactBatch& b, std::size_t count,
-           int first_candidate, int end_candidate, VirialSums& virial, ContactTally* tally) {
-  // The touching entries are a subsequence of the candidates.
-  int candidate = first_candidate;
-  auto clear_until = [&](int k) {
-    for (; candidate < end_candidate && list.candidate(candidate) != k; ++candidate) {
-      std::fill_n(list.shear(list.candidate(candidate)), 3, 0.0);
-    }
-  };
+FLOWARREST_CPU_CLONES void apply(Particles& p, NeighborList& list, const ForceCall& call, const Chunk& chunk,
+                                 const ContactBatch& b, VirialSums& virial, ContactTally* tally) {
   double* __restrict fx = p.fx.data();
   double* __restrict fy = p.fy.data();
   double* __restrict fz = p.fz.data();
@@ -211,56 +180,53 @@ FLOWARREST_CPU_CLONES void apply(Particles& p, NeighborList& list, const ForceCa
   double* __restrict ty = p.ty.data();
   double* __restrict tz = p.tz.data();
   const double* __restrict rad = p.radius.data();
-  // The batch runs through i in order: i's sums stay in registers until i changes.
-  int owner = count > 0 ? b.i[0] : 0;
-  double ofx = 0, ofy = 0, ofz = 0, otx = 0, oty = 0, otz = 0;
-  auto flush = [&] {
-    fx[owner] += ofx, fy[owner] += ofy, fz[owner] += ofz;
-    tx[owner] += otx, ty[owner] += oty, tz[owner] += otz;
-    ofx = ofy = ofz = otx = oty = otz = 0;
-  };
-  for (std::size_t m = 0; m < count; ++m) {
-    const int i = b.i[m], j = b.j[m];
-    const double radi = rad[i], radj = rad[j];
-    if (i != owner) {
-      flush();
-      owner = i;
+  for (std::size_t i = chunk.first; i < chunk.end; ++i) {
+    const double radi = rad[i];
+    double ofx = 0, ofy = 0, ofz = 0, otx = 0, oty = 0, otz = 0;
+    const int end = list.candidates_end(i);
+    for (int c = list.candidates_begin(i); c < end; ++c) {
+      const std::size_t s = static_cast<std::size_t>(c - chunk.first_candidate);
+      const PairBlock& q = block_of(b, s);
+      const std::size_t l = s % kLanes;
+      const int j = q.j[l];
+      const double radj = q.radj[l];
+      const double pfx = q.fx[l], pfy = q.fy[l], pfz = q.fz[l];
+      const double tor1 = q.tor1[l], tor2 = q.tor2[l], tor3 = q.tor3[l];
+      ofx += pfx;
+      ofy += pfy;
+      ofz += pfz;
+      otx -= radi * tor1;
+      oty -= radi * tor2;
+      otz -= radi * tor3;
+      fx[j] -= pfx;
+      fy[j] -= pfy;
+      fz[j] -= pfz;
+      tx[j] -= radj * tor1;
+      ty[j] -= radj * tor2;
+      tz[j] -= radj * tor3;
+      double* shear = list.shear(list.candidate(c));
+      shear[0] = q.s1[l];
+      shear[1] = q.s2[l];
+      shear[2] = q.s3[l];
+      if constexpr (kLevel != TallyLevel::kNone) virial.add(pfx, pfy, pfz, q.delx[l], q.dely[l], q.delz[l]);
+      if constexpr (kLevel == TallyLevel::kFull) {
+        if (q.rsq[l] < (radi + radj) * (radi + radj)) {
+          ContactInput in{};
+          in.delx = q.delx[l];
+          in.dely = q.dely[l];
+          in.delz = q.delz[l];
+          in.rsq = q.rsq[l];
+          in.radi = radi;
+          in.radj = radj;
+          const ContactOutput out{pfx, pfy, pfz, tor1, tor2, tor3, q.ccel[l]};
+          internal::tally_observables(in, out, shear, *call.params, *tally);
+        }
+      }
     }
-    ofx += b.fx[m];
-    ofy += b.fy[m];
-    ofz += b.fz[m];
-    otx -= radi * b.tor1[m];
-    oty -= radi * b.tor2[m];
-    otz -= radi * b.tor3[m];
-    fx[j] -= b.fx[m];
-    fy[j] -= b.fy[m];
-    fz[j] -= b.fz[m];
-    tx[j] -= radj * b.tor1[m];
-    ty[j] -= radj * b.tor2[m];
-    tz[j] -= radj * b.tor3[m];
-    clear_until(b.entry[m]);
-    ++candidate;
-    double* shear = list.shear(b.entry[m]);
-    shear[0] = b.s1[m];
-    shear[1] = b.s2[m];
-    shear[2] = b.s3[m];
-    if constexpr (kLevel != TallyLevel::kNone) virial.add(b.fx[m], b.fy[m], b.fz[m], b.delx[m], b.dely[m], b.delz[m]);
-    if constexpr (kLevel == TallyLevel::kFull) {
-      ContactInput c{};
-      c.delx = b.delx[m];
-      c.dely = b.dely[m];
-      c.delz = b.delz[m];
-      c.rsq = b.rsq[m];
-      c.radi = radi;
-      c.radj = radj;
-      const ContactOutput out{b.fx[m], b.fy[m], b.fz[m], b.tor1[m], b.tor2[m], b.tor3[m], b.ccel[m]};
-      internal::tally_observables(c, out, shear, *call.params, *tally);
-    }
+    fx[i] += ofx, fy[i] += ofy, fz[i] += ofz;
+    tx[i] += otx, ty[i] += oty, tz[i] += otz;
   }
-  if (count > 0) flush();
-  clear_until(-1);  // no entry is -1: clears the rest
 }
-
 
 template <TallyLevel kLevel>
 void compute_in_chunks(Particles& p, const TriclinicBox& box, NeighborList& list, const ForceCall& call,
@@ -270,13 +236,11 @@ void compute_in_chunks(Particles& p, const TriclinicBox& box, NeighborList& list
   batch.reserve(kChunk + static_cast<std::size_t>(list.max_entries()));
   VirialSums virial;
   for (std::size_t next = 0; next < p.size();) {
-    std::size_t count = 0;
-    const std::size_t first = next;
-    next = select_touching(p, shifts, list, batch, first, count);
-    affine ? gather<true>(p, list, call, batch, count) : gather<false>(p, list, call, batch, count);
-    evaluate(call, batch, count);
-    apply<kLevel>(p, list, call, batch, count, list.candidates_begin(first), list.candidates_end(next - 1), virial,
-                  tally);
+    const Chunk chunk = chunk_from(list, next, p.size());
+    affine ? collect<true>(p, shifts, list, call, chunk, batch) : collect<false>(p, shifts, list, call, chunk, batch);
+    evaluate(call, batch, chunk.size());
+    apply<kLevel>(p, list, call, chunk, batch, virial, tally);
+    next = chunk.end;
   }
   if constexpr (kLevel != TallyLevel::kNone) tally->virial = virial.matrix();
 }

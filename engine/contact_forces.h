@@ -1,8 +1,10 @@
 #pragma once
-// The neighbour-list loop that applies the contact law to every listed pair, in passes over a
-// batch of touching pairs: select the pairs that touch (branch-free), gather their particles'
-// data, evaluate the contact law on them in a loop with no branches, gathers or stores into
-// the particles, so that it vectorises, then add the forces to the particles in list order.
+// The neighbour-list loop that applies the contact law to every listed pair that touches, in
+// three passes over a cache-sized batch of the list's contact candidates (the only pairs that
+// can touch): collect each pair's separation and its particles' data, evaluate the contact
+// law on all of them in a loop with no branches, gathers or stores into the particles, so
+// that it vectorises (a pair found apart gets no force and loses its history), then add the
+// forces to the particles and write the history back, in list order.
 #include <vector>
 
 #include "engine/box.h"
@@ -37,15 +39,26 @@ struct ForceCall {
 };
 
 namespace internal {
-// A chunk of the touching pairs of one force call, structure of arrays; kept between calls so
-// that the step loop does not allocate, and small, so that it stays in cache.
+// Pairs go in blocks of kLanes, each field of a block contiguous: one vector register per
+// field for the contact law, and one base address per block for the passes that fill and read
+// it.
+inline constexpr std::size_t kLanes = 8;
+
+struct alignas(64) PairBlock {
+  double delx[kLanes], dely[kLanes], delz[kLanes], rsq[kLanes];
+  // The pair's particles, copied so that the contact law reads only this block.
+  double radi[kLanes], radj[kLanes], massi[kLanes], massj[kLanes];
+  double vr1[kLanes], vr2[kLanes], vr3[kLanes];
+  double wi1[kLanes], wi2[kLanes], wi3[kLanes], wj1[kLanes], wj2[kLanes], wj3[kLanes];
+  double s1[kLanes], s2[kLanes], s3[kLanes];  // contact history: in, then updated
+  double fx[kLanes], fy[kLanes], fz[kLanes], tor1[kLanes], tor2[kLanes], tor3[kLanes], ccel[kLanes];
+  int j[kLanes];  // the pair's second particle
+};
+
+// A chunk of the candidate pairs of one force call; kept between calls so that the step loop
+// does not allocate, and small, so that it stays in cache.
 struct ContactBatch {
-  std::vector<int> entry, i, j;  // list entry and its pair
-  std::vector<double> delx, dely, delz, rsq;
-  // The pair's particles, gathered so that the contact loop reads only contiguous arrays.
-  std::vector<double> radi, radj, massi, massj, vr1, vr2, vr3, wi1, wi2, wi3, wj1, wj2, wj3;
-  std::vector<double> s1, s2, s3;  // contact history: in, then updated
-  std::vector<double> fx, fy, fz, tor1, tor2, tor3, ccel;
+  std::vector<PairBlock> blocks;
   void reserve(std::size_t pairs);  // grows only
   std::size_t memory_bytes() const;
 };

@@ -210,7 +210,8 @@ std::size_t capacity_bytes(const Vectors&... v) {
 std::size_t NeighborList::memory_bytes() const {
   return capacity_bytes(offsets_, neighbors_, images_, shear_, old_offsets_, old_neighbors_, old_shear_, cell_of_,
                         cell_start_, cell_particles_, sx_, sy_, sz_, order_, scratch_, x0_, y0_, z0_,
-                        candidate_offsets_, candidates_, xc_, yc_, zc_);
+                        candidate_offsets_, candidates_, candidate_neighbors_, candidate_images_, xc_, yc_,
+                        zc_);
 }
 
 void NeighborList::save(internal::BinaryWriter& w) const {
@@ -320,6 +321,8 @@ void NeighborList::select_candidates(const Particles& p, const TriclinicBox& box
   const double* __restrict rad = p.radius.data();
   candidate_offsets_.resize(n + 1);
   candidates_.resize(neighbors_.size());
+  candidate_neighbors_.resize(neighbors_.size());
+  candidate_images_.resize(neighbors_.size());
   int m = 0;
   for (std::size_t i = 0; i < n; ++i) {
     candidate_offsets_[i] = m;
@@ -332,12 +335,15 @@ void NeighborList::select_candidates(const Particles& p, const TriclinicBox& box
       const double cut = rad[i] + rad[j] + margin_;
       const bool near = delx * delx + dely * dely + delz * delz < cut * cut;
       candidates_[m] = k;
+      candidate_neighbors_[m] = j;
+      candidate_images_[m] = images_[k];
       m += near;
       if (!near) std::fill_n(shear(k), 3, 0.0);
     }
   }
   candidate_offsets_[n] = m;
-  candidates_.resize(static_cast<std::size_t>(m));
+  for (auto* v : {&candidates_, &candidate_neighbors_}) v->resize(static_cast<std::size_t>(m));
+  candidate_images_.resize(static_cast<std::size_t>(m));
   xc_ = p.x;
   yc_ = p.y;
   zc_ = p.z;

@@ -76,6 +76,9 @@ class NeighborList {
   int candidates_begin(std::size_t i) const { return candidate_offsets_[i]; }
   int candidates_end(std::size_t i) const { return candidate_offsets_[i + 1]; }
   int candidate(int c) const { return candidates_[c]; }
+  // The candidate's neighbor(candidate(c)) and image(candidate(c)), stored with it.
+  int candidate_neighbor(int c) const { return candidate_neighbors_[c]; }
+  int candidate_image(int c) const { return candidate_images_[c]; }
   std::size_t num_candidates() const { return candidates_.size(); }
   double candidate_margin() const { return margin_; }
   long candidate_selections() const { return selections_; }
@@ -125,7 +128,8 @@ class NeighborList {
   std::vector<double> x0_, y0_, z0_;
   TriclinicBox box0_;
 
-  std::vector<int> candidate_offsets_, candidates_;
+  std::vector<int> candidate_offsets_, candidates_, candidate_neighbors_;
+  std::vector<std::uint8_t> candidate_images_;
   // State at the last selection, for its criterion.
   std::vector<double> xc_, yc_, zc_;
   TriclinicBox boxc_;
