@@ -11,17 +11,23 @@ add_library(flowarrest_campaign_core
 )
 target_link_libraries(flowarrest_campaign_core PUBLIC flowarrest_db flowarrest_engine PRIVATE flowarrest_reports)
 
-# Campaigns: configs, run identity, the local process pool, the manager and the commands.
+# Campaigns: configs, run identity, the executors (local process pool, Slurm arrays), the
+# manager and the commands.
 add_library(flowarrest_campaign
   campaign_command.cc
   campaign_config.cc
   campaign_manager.cc
+  internal/atomic_file.cc
+  internal/subprocess.cc
   local_executor.cc
   query_command.cc
   report_command.cc
   run_identity.cc
   run_results.cc
+  slurm_executor.cc
   table_format.cc
+  worker_command.cc
+  worker_record.cc
 )
 target_link_libraries(flowarrest_campaign PUBLIC flowarrest_campaign_core flowarrest_reports CLI11::CLI11 spdlog::spdlog)
 

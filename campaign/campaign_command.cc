@@ -8,12 +8,16 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <iostream>
+#include <optional>
+#include <regex>
 #include <spdlog/spdlog.h>
 
 #include "campaign/campaign_config.h"
 #include "campaign/campaign_manager.h"
 #include "campaign/input_errors.h"
 #include "campaign/critical_values.h"
+#include "campaign/internal/subprocess.h"
+#include "campaign/slurm_executor.h"
 #include "campaign/table_format.h"
 #include "db/store.h"
 #include "engine/run_config.h"
@@ -71,15 +75,19 @@ class ManagerLock {
   int fd_ = -1;
 };
 
-int run_and_report(db::Store& store, std::int64_t id, const CampaignConfig& config, const CampaignCommandOptions& o) {
+std::string self_program() { return std::filesystem::read_symlink("/proc/self/exe").string(); }
+
+CampaignOptions campaign_options(const CampaignCommandOptions& o) {
   CampaignOptions options;
   options.workers = o.workers;
   options.show_progress = !o.quiet;
   options.stop_requested = &g_campaign_stop;
-  options.program = std::filesystem::read_symlink("/proc/self/exe").string();
-  std::signal(SIGTERM, request_campaign_stop);
-  std::signal(SIGINT, request_campaign_stop);
-  const CampaignOutcome outcome = run_campaign(store, id, config, campaign_work_dir(o.db_path), options);
+  options.program = self_program();
+  return options;
+}
+
+int report_outcome(db::Store& store, std::int64_t id, const CampaignConfig& config, const CampaignCommandOptions& o,
+                   const CampaignOutcome& outcome) {
   if (outcome.interrupted) {
     std::cerr << fmt::format("campaign '{}' interrupted; continue with: flowarrest campaign resume --db {}\n",
                              config.name, o.db_path);
@@ -101,16 +109,107 @@ int run_and_report(db::Store& store, std::int64_t id, const CampaignConfig& conf
   return 0;
 }
 
+void stop_on_signals() {
+  std::signal(SIGTERM, request_campaign_stop);
+  std::signal(SIGINT, request_campaign_stop);
+}
+
+int run_and_report(db::Store& store, std::int64_t id, const CampaignConfig& config, const CampaignCommandOptions& o) {
+  const CampaignOptions options = campaign_options(o);
+  stop_on_signals();
+  return report_outcome(store, id, config, o, run_campaign(store, id, config, campaign_work_dir(o.db_path), options));
+}
+
+// sbatch's forms of a time limit: M, M:S, H:M:S, D-H, D-H:M, D-H:M:S.
+bool is_slurm_time(const std::string& t) {
+  static const std::regex form(R"(\d+(:\d+){0,2}|\d+-\d+(:\d+){0,2})");
+  return std::regex_match(t, form);
+}
+
+SlurmSettings slurm_settings(const CampaignCommandOptions& o, const CampaignConfig& config) {
+  if (!o.time_limit.empty() && !is_slurm_time(o.time_limit)) {
+    throw std::invalid_argument(fmt::format(
+        "campaign launch: --time '{}': not a Slurm time limit (MM, HH:MM:SS or D-HH:MM:SS)", o.time_limit));
+  }
+  if (internal::run_program({"sbatch", "--version"}).exit_status == 127) {
+    throw std::invalid_argument("campaign launch: --executor slurm: sbatch is not on PATH");
+  }
+  SlurmSettings s;
+  s.partition = o.partition;
+  s.time_limit = o.time_limit;
+  s.array_max = o.array_max;
+  s.runs_per_task = o.runs_per_task;
+  s.sbatch_args = o.sbatch_args;
+  s.signal_seconds = o.term_before;
+  s.program = self_program();
+  s.job_name = "flowarrest-" + config.name;
+  return s;
+}
+
+// Slurm's own failures (sbatch refusing a job, slurmctld down) are not bad input: exit 1.
+template <class Body>
+int with_slurm_errors(Body&& body) {
+  try {
+    return body();
+  } catch (const SlurmError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+void print_submitted(const SlurmExecutor& slurm, const db::StatusCounts& c, const std::string& db_path) {
+  std::string jobs;
+  for (std::int64_t id : slurm.job_ids()) jobs += (jobs.empty() ? "" : ", ") + std::to_string(id);
+  std::cout << fmt::format("runs: {} queued, {} running in Slurm (jobs {}), {} done, {} failed\n", c.queued,
+                           c.running, jobs.empty() ? "none" : jobs, c.done, c.failed);
+  std::cout << fmt::format("collect and submit the next rounds with: flowarrest campaign sync --db {}\n", db_path);
+}
+
+int run_on_slurm(db::Store& store, std::int64_t id, const CampaignConfig& config, const CampaignCommandOptions& o,
+                 const SlurmSettings& settings) {
+  return with_slurm_errors([&] {
+    SlurmExecutor slurm(campaign_work_dir(o.db_path), settings);
+    const CampaignOptions options = campaign_options(o);
+    if (o.detach) {
+      if (sync_campaign(slurm, store, id, config, options)) {
+        CampaignOutcome done;
+        done.runs_done = store.counts(id).done;
+        done.runs_failed = store.counts(id).failed;
+        return report_outcome(store, id, config, o, done);
+      }
+      print_submitted(slurm, store.counts(id), o.db_path);
+      return 0;
+    }
+    stop_on_signals();
+    CampaignOutcome outcome = run_campaign_with(slurm, store, id, config, options, o.poll_seconds);
+    if (outcome.interrupted) {
+      std::cerr << fmt::format("campaign '{}': manager stopped; its Slurm tasks go on. Collect them with: "
+                               "flowarrest campaign sync --db {} (or resume)\n",
+                               config.name, o.db_path);
+      return 3;
+    }
+    return report_outcome(store, id, config, o, outcome);
+  });
+}
 
 }  // namespace
 
 int campaign_launch(const CampaignCommandOptions& o) {
   return exit_status_of([&] {
     const CampaignConfig config = load_campaign_config(o.config_path);
+    if (o.executor != "slurm" && o.detach) throw std::invalid_argument("campaign launch: --detach needs --executor slurm");
+    const std::optional<SlurmSettings> slurm =
+        o.executor == "slurm" ? std::optional<SlurmSettings>(slurm_settings(o, config)) : std::nullopt;
     ManagerLock lock(o.db_path);
     db::Store store = db::Store::open(o.db_path);
     const std::int64_t id = plan_campaign(store, config);
-    return run_and_report(store, id, config, o);
+    const auto work_dir = campaign_work_dir(o.db_path);
+    if (!slurm) {
+      if (has_slurm_settings(work_dir)) std::filesystem::remove(work_dir / "slurm" / "settings.json");
+      return run_and_report(store, id, config, o);
+    }
+    save_slurm_settings(work_dir, *slurm);
+    return run_on_slurm(store, id, config, o, *slurm);
   });
 }
 
@@ -122,7 +221,35 @@ int campaign_resume(const CampaignCommandOptions& o) {
     const std::int64_t id = resolve_campaign(store, o.db_path, o.campaign);
     const CampaignConfig config =
         parse_campaign_config(store.campaign_config(id), o.db_path + " (campaign config)");
+    const auto work_dir = campaign_work_dir(o.db_path);
+    if (has_slurm_settings(work_dir)) return run_on_slurm(store, id, config, o, load_slurm_settings(work_dir));
     return run_and_report(store, id, config, o);
+  });
+}
+
+int campaign_sync(const CampaignCommandOptions& o) {
+  return exit_status_of([&] {
+    if (!std::filesystem::exists(o.db_path)) throw db::StoreError(fmt::format("{}: no such database", o.db_path));
+    const auto work_dir = campaign_work_dir(o.db_path);
+    if (!has_slurm_settings(work_dir)) {
+      throw std::invalid_argument(fmt::format(
+          "{}: not a Slurm campaign (launch it with --executor slurm); a local one continues with campaign resume",
+          o.db_path));
+    }
+    std::optional<ManagerLock> lock;
+    try {
+      lock.emplace(o.db_path);
+    } catch (const db::StoreError& e) {  // a manager is at work: nothing for this sync to do
+      std::cerr << "campaign sync: " << e.what() << "; nothing done\n";
+      return 0;
+    }
+    db::Store store = db::Store::open(o.db_path);
+    const std::int64_t id = resolve_campaign(store, o.db_path, o.campaign);
+    const CampaignConfig config =
+        parse_campaign_config(store.campaign_config(id), o.db_path + " (campaign config)");
+    CampaignCommandOptions detached = o;
+    detached.detach = true;
+    return run_on_slurm(store, id, config, detached, load_slurm_settings(work_dir));
   });
 }
 
@@ -138,6 +265,17 @@ int campaign_status(const CampaignCommandOptions& o) {
     const double mean_wall = table.rows.empty() || table.rows[0][1].empty() ? 0 : std::stod(table.rows[0][1]);
     std::cout << fmt::format("runs: {} queued, {} running, {} done, {} failed, {} lost\n", c.queued, c.running,
                              c.done, c.failed, c.lost);
+    const auto work_dir = campaign_work_dir(o.db_path);
+    if (has_slurm_settings(work_dir)) {
+      try {
+        const SlurmExecutor slurm(work_dir, load_slurm_settings(work_dir));
+        const SlurmQueueCounts q = slurm.queue_counts();
+        std::cout << fmt::format("slurm: {} array tasks pending, {} running{} in {} jobs\n", q.pending, q.running,
+                                 q.other ? fmt::format(", {} in other states", q.other) : "", slurm.job_ids().size());
+      } catch (const SlurmError& e) {
+        std::cout << "slurm: cannot tell (" << e.what() << ")\n";
+      }
+    }
     if (mean_wall > 0 && c.queued + c.running > 0) {
       std::cout << fmt::format("ETA: about {:.0f} s of single-core work left ({:.1f} s a run so far)\n",
                                mean_wall * static_cast<double>(c.queued + c.running), mean_wall);

@@ -1,5 +1,5 @@
 #pragma once
-// `flowarrest campaign launch|resume|status` and `flowarrest query`.
+// `flowarrest campaign launch|resume|status|sync` and `flowarrest query`.
 #include <CLI/CLI.hpp>
 #include <cstdint>
 #include <string>
@@ -15,6 +15,13 @@ struct CampaignCommandOptions {
   std::string campaign;  // name; may be omitted when the database holds one campaign
   int workers = 0;
   bool quiet = false;
+  // Slurm (launch --executor slurm; resume and sync reuse what launch stored).
+  std::string executor = "local";
+  std::string partition, time_limit;
+  int array_max = 0, runs_per_task = 1, term_before = 120;
+  std::vector<std::string> sbatch_args;
+  double poll_seconds = 10;
+  bool detach = false;
 };
 
 struct QueryCommandOptions {
@@ -37,6 +44,7 @@ void add_campaign_commands(CLI::App& app, CampaignCommandOptions& options, Query
 int campaign_launch(const CampaignCommandOptions& o);
 int campaign_resume(const CampaignCommandOptions& o);
 int campaign_status(const CampaignCommandOptions& o);
+int campaign_sync(const CampaignCommandOptions& o);
 int query_command(const QueryCommandOptions& o);
 
 }  // namespace flowarrest

@@ -23,12 +23,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string host_name() {
-  char name[256] = {};
-  gethostname(name, sizeof(name) - 1);
-  return name;
-}
-
 // User plus system CPU time of this process (RUSAGE_SELF) or of its waited-for children.
 double cpu_seconds(int who) {
   rusage usage{};
@@ -87,30 +81,47 @@ class CampaignProgress {
 
 class Manager {
  public:
-  Manager(db::Store& store, std::int64_t campaign_id, const CampaignConfig& config,
-          const fs::path& work_dir, const CampaignOptions& options)
-      : store_(store), id_(campaign_id), config_(config), options_(options),
-        executor_(work_dir, options.program, default_workers(config, options)),
-        progress_(options.show_progress), host_(host_name()) {}
+  Manager(db::Store& store, std::int64_t campaign_id, const CampaignConfig& config, Executor& executor,
+          const CampaignOptions& options)
+      : store_(store), id_(campaign_id), config_(config), options_(options), executor_(executor),
+        progress_(options.show_progress) {}
 
-  CampaignOutcome run() {
+  // Runs left running by an earlier manager that the executor cannot report on go back to
+  // the queue.
+  void requeue_lost() {
+    int lost = 0;
+    for (const db::RunRecord& run : store_.runs(id_, db::RunStatus::kRunning)) {
+      if (executor_.adopts(run.id, run.worker_host, run.worker_pid)) continue;
+      store_.requeue(run.id, "interrupted: requeued after the manager stopped");
+      ++lost;
+    }
+    if (lost > 0) spdlog::info("requeued {} runs left running by an earlier manager", lost);
+  }
+
+  // One round: record what has finished (waiting up to wait_seconds), refine when nothing is
+  // left to run, and start what is queued. Returns whether the campaign is complete.
+  bool step(double wait_seconds) {
+    for (const auto& c : executor_.wait(wait_seconds)) record(c);
+    executor_.recorded();
+    if (executor_.running() == 0 && queued().empty()) {
+      if (refine() == 0) return true;
+    }
+    start_queued();
+    progress_.update(store_.counts(id_), finished_here_);
+    return false;
+  }
+
+  CampaignOutcome run(double poll_seconds) {
     CampaignOutcome outcome;
-    if (int n = store_.requeue_interrupted(id_)) spdlog::info("requeued {} runs left running by an earlier manager", n);
+    requeue_lost();
     for (;;) {
       if (options_.stop_requested && options_.stop_requested->load()) {
-        for (const auto& c : executor_.stop_all()) record(c);
+        for (const auto& c : executor_.stop()) record(c);
+        executor_.recorded();
         outcome.interrupted = true;
         break;
       }
-      const bool started = fill_slots();
-      for (const auto& c : executor_.wait(0.25)) record(c);
-      progress_.update(store_.counts(id_), finished_here_);
-      if (executor_.running() > 0) continue;
-      if (!store_.runs(id_, db::RunStatus::kQueued).empty()) {
-        if (!started) std::this_thread::sleep_for(std::chrono::milliseconds(200));  // locked runs
-        continue;
-      }
-      if (refine() == 0) break;
+      if (step(poll_seconds)) break;
     }
     const db::StatusCounts c = store_.counts(id_);
     outcome.runs_done = c.done;
@@ -119,21 +130,20 @@ class Manager {
   }
 
  private:
-  bool fill_slots() {
-    bool started = false;
-    for (const db::RunRecord& run : store_.runs(id_, db::RunStatus::kQueued)) {
-      if (!executor_.has_free_slot()) break;
+  std::vector<db::RunRecord> queued() const { return store_.runs(id_, db::RunStatus::kQueued); }
+
+  void start_queued() {
+    std::vector<RunTask> tasks;
+    for (const db::RunRecord& run : queued()) {
       if (executor_.has_result(run.hash)) {  // finished before the last manager could record it
-        store_.mark_running(run.id, host_, 0);
+        store_.mark_running(run.id, "", 0);
         ingest(run.id, run.hash);
         continue;
       }
-      if (const pid_t pid = executor_.start({run.id, run.hash, run.spec_json})) {
-        store_.mark_running(run.id, host_, pid);
-        started = true;
-      }
+      tasks.push_back({run.id, run.hash, run.spec_json});
     }
-    return started;
+    if (tasks.empty()) return;
+    for (const StartedRun& s : executor_.start(tasks)) store_.mark_running(s.run_id, s.host, s.pid);
   }
 
   void ingest(std::int64_t run_id, const std::string& hash) {
@@ -161,12 +171,15 @@ class Manager {
   }
 
   void record(const RunCompletion& c) {
+    // A later manager may hear again of a run an earlier one recorded.
+    const auto run = store_.run_by_hash(c.hash);
+    if (!run || run->status == db::RunStatus::kDone || run->status == db::RunStatus::kFailed) return;
     switch (c.kind) {
       case RunCompletion::Kind::kFinished:
       case RunCompletion::Kind::kRunFailed:
         return ingest(c.run_id, c.hash);
       case RunCompletion::Kind::kInterrupted:
-        return store_.requeue(c.run_id, "interrupted: checkpoint written, resumes from it");
+        return store_.requeue(c.run_id, c.reason.empty() ? "interrupted: checkpoint written, resumes from it" : c.reason);
       case RunCompletion::Kind::kCrashed:
         return crashed(c.run_id, c.hash, c.reason);
     }
@@ -202,9 +215,8 @@ class Manager {
   std::int64_t id_;
   const CampaignConfig& config_;
   const CampaignOptions& options_;
-  LocalExecutor executor_;
+  Executor& executor_;
   CampaignProgress progress_;
-  std::string host_;
   long finished_here_ = 0;
 };
 
@@ -229,14 +241,30 @@ CampaignOutcome run_campaign(db::Store& store, std::int64_t campaign_id, const C
   fs::create_directories(work_dir);
   const auto start = std::chrono::steady_clock::now();
   const double self_before = cpu_seconds(RUSAGE_SELF), children_before = cpu_seconds(RUSAGE_CHILDREN);
-  Manager manager(store, campaign_id, config, work_dir, options);
-  CampaignOutcome outcome = manager.run();
+  LocalExecutor executor(work_dir, options.program, default_workers(config, options));
+  CampaignOutcome outcome = Manager(store, campaign_id, config, executor, options).run(0.25);
   update_critical_values(store, campaign_id);
   outcome.workers = default_workers(config, options);
   outcome.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   outcome.worker_cpu_seconds = cpu_seconds(RUSAGE_CHILDREN) - children_before;
   outcome.manager_cpu_seconds = cpu_seconds(RUSAGE_SELF) - self_before;
   return outcome;
+}
+
+CampaignOutcome run_campaign_with(Executor& executor, db::Store& store, std::int64_t campaign_id,
+                                  const CampaignConfig& config, const CampaignOptions& options, double poll_seconds) {
+  CampaignOutcome outcome = Manager(store, campaign_id, config, executor, options).run(poll_seconds);
+  if (!outcome.interrupted) update_critical_values(store, campaign_id);
+  return outcome;
+}
+
+bool sync_campaign(Executor& executor, db::Store& store, std::int64_t campaign_id, const CampaignConfig& config,
+                   const CampaignOptions& options) {
+  Manager manager(store, campaign_id, config, executor, options);
+  manager.requeue_lost();
+  const bool complete = manager.step(0);
+  update_critical_values(store, campaign_id);
+  return complete;
 }
 
 void update_critical_values(db::Store& store, std::int64_t campaign_id) {

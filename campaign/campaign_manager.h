@@ -38,6 +38,17 @@ std::int64_t plan_campaign(db::Store& store, const CampaignConfig& config);
 CampaignOutcome run_campaign(db::Store& store, std::int64_t campaign_id, const CampaignConfig& config,
                              const std::filesystem::path& work_dir, const CampaignOptions& options);
 
+// The same with any executor, polling it every poll_seconds (critical values at the end).
+class Executor;
+CampaignOutcome run_campaign_with(Executor& executor, db::Store& store, std::int64_t campaign_id,
+                                  const CampaignConfig& config, const CampaignOptions& options, double poll_seconds);
+
+// One round without waiting, for a detached campaign: records what has finished, refines
+// when nothing is left to run, submits what is queued and updates the critical values.
+// Returns whether the campaign is complete. Safe to repeat: nothing is recorded twice.
+bool sync_campaign(Executor& executor, db::Store& store, std::int64_t campaign_id, const CampaignConfig& config,
+                   const CampaignOptions& options);
+
 // Recomputes and stores the critical values from the state points.
 void update_critical_values(db::Store& store, std::int64_t campaign_id);
 

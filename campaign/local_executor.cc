@@ -66,18 +66,34 @@ RunCompletion completion_of(const RunTask& task, int wait_status, const fs::path
   _exit(127);
 }
 
+std::string host_name() {
+  char name[256] = {};
+  gethostname(name, sizeof(name) - 1);
+  return name;
+}
+
 }  // namespace
 
-LocalExecutor::LocalExecutor(fs::path work_dir, std::string program, int workers)
-    : work_dir_(std::move(work_dir)), program_(std::move(program)), workers_(std::max(1, workers)) {}
-
-LocalExecutor::~LocalExecutor() { stop_all(); }
-
-bool LocalExecutor::has_result(const std::string& hash) const {
+bool Executor::has_result(const std::string& hash) const {
   return fs::exists(run_dir(hash) / "out" / "summary.json");
 }
 
-pid_t LocalExecutor::start(const RunTask& task) {
+LocalExecutor::LocalExecutor(fs::path work_dir, std::string program, int workers)
+    : Executor(std::move(work_dir)), program_(std::move(program)), workers_(std::max(1, workers)),
+      host_(host_name()) {}
+
+LocalExecutor::~LocalExecutor() { stop(); }
+
+std::vector<StartedRun> LocalExecutor::start(const std::vector<RunTask>& queued) {
+  std::vector<StartedRun> started;
+  for (const RunTask& task : queued) {
+    if (!has_free_slot()) break;
+    if (const pid_t pid = start_one(task)) started.push_back({task.run_id, host_, pid});
+  }
+  return started;
+}
+
+pid_t LocalExecutor::start_one(const RunTask& task) {
   const fs::path dir = run_dir(task.hash);
   fs::create_directories(dir);
   const int lock_fd = open((dir / "lock").c_str(), O_RDWR | O_CREAT, 0644);
@@ -108,6 +124,10 @@ pid_t LocalExecutor::start(const RunTask& task) {
 
 std::vector<RunCompletion> LocalExecutor::wait(double timeout_seconds) {
   std::vector<RunCompletion> done;
+  if (children_.empty()) {  // e.g. every queued run still locked by an earlier manager's worker
+    std::this_thread::sleep_for(std::chrono::duration<double>(std::min(timeout_seconds, 0.2)));
+    return done;
+  }
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_seconds);
   while (!children_.empty()) {
     int status = 0;
@@ -125,7 +145,7 @@ std::vector<RunCompletion> LocalExecutor::wait(double timeout_seconds) {
   return done;
 }
 
-std::vector<RunCompletion> LocalExecutor::stop_all() {
+std::vector<RunCompletion> LocalExecutor::stop() {
   for (const auto& [pid, task] : children_) kill(pid, SIGTERM);
   std::vector<RunCompletion> done;
   while (!children_.empty()) {

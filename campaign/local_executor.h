@@ -13,54 +13,37 @@
 #include <sys/types.h>
 #include <vector>
 
+#include "campaign/executor.h"
+
 namespace flowarrest {
 
-struct RunTask {
-  std::int64_t run_id = 0;
-  std::string hash;
-  std::string spec_json;
-};
-
-struct RunCompletion {
-  enum class Kind {
-    kFinished,     // exit 0: out/ holds the result
-    kRunFailed,    // exit 1: the dynamics failed; out/ holds the record
-    kInterrupted,  // exit 3: stopped on request, checkpoint written
-    kCrashed,      // anything else (a signal, bad input, out of memory)
-  };
-  std::int64_t run_id = 0;
-  std::string hash;
-  Kind kind = Kind::kCrashed;
-  std::string reason;
-};
-
-class LocalExecutor {
+class LocalExecutor final : public Executor {
  public:
   LocalExecutor(std::filesystem::path work_dir, std::string program, int workers);
-  ~LocalExecutor();  // stops any worker still running (see stop_all)
+  ~LocalExecutor() override;  // stops any worker still running (see stop)
   LocalExecutor(const LocalExecutor&) = delete;
   LocalExecutor& operator=(const LocalExecutor&) = delete;
 
   int workers() const { return workers_; }
-  int running() const { return static_cast<int>(children_.size()); }
+  int running() const override { return static_cast<int>(children_.size()); }
   bool has_free_slot() const { return running() < workers_; }
 
-  std::filesystem::path run_dir(const std::string& hash) const { return work_dir_ / hash; }
-  // Whether out/ already holds a finished result (a manager may die between a worker's end
-  // and the database write).
-  bool has_result(const std::string& hash) const;
-
-  // Starts a worker and returns its pid; 0 when the run's previous worker still holds its lock.
-  pid_t start(const RunTask& task);
+  // Starts workers on the queued runs while slots are free, skipping a run whose previous
+  // worker still holds its lock.
+  std::vector<StartedRun> start(const std::vector<RunTask>& queued) override;
+  // Starts one worker and returns its pid; 0 when the run's previous worker still holds its lock.
+  pid_t start_one(const RunTask& task);
   // Reaps the workers that have ended, waiting up to timeout_seconds for the first one.
-  std::vector<RunCompletion> wait(double timeout_seconds);
+  std::vector<RunCompletion> wait(double timeout_seconds) override;
   // SIGTERM to every worker (each checkpoints and exits), then reaps them all.
-  std::vector<RunCompletion> stop_all();
+  std::vector<RunCompletion> stop() override;
+  // A process pool outlives no manager: every run left running is requeued.
+  bool adopts(std::int64_t, const std::string&, std::int64_t) const override { return false; }
 
  private:
-  std::filesystem::path work_dir_;
   std::string program_;
   int workers_;
+  std::string host_;
   std::map<pid_t, RunTask> children_;
 };
 

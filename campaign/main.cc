@@ -7,6 +7,7 @@
 #include "campaign/campaign_command.h"
 #include "campaign/report_command.h"
 #include "campaign/run_command.h"
+#include "campaign/worker_command.h"
 #include "engine/version.h"
 
 namespace {
@@ -39,6 +40,8 @@ int main(int argc, char** argv) {
   flowarrest::add_campaign_commands(app, campaign_options, query_options);
   flowarrest::ReportCommandOptions report_options;
   flowarrest::add_report_commands(app, report_options);
+  flowarrest::WorkerCommandOptions worker_options;
+  flowarrest::add_worker_command(app, worker_options);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -54,6 +57,7 @@ int main(int argc, char** argv) {
   }
   if (app.got_subcommand("run")) return flowarrest::run_command(run_options);
   if (app.got_subcommand("query")) return flowarrest::query_command(query_options);
+  if (app.got_subcommand("worker")) return flowarrest::worker_command(worker_options);
   if (CLI::App* report = app.get_subcommand("report"); report->parsed()) {
     if (report->got_subcommand("critical")) return flowarrest::report_critical(report_options);
     if (report->got_subcommand("figures")) return flowarrest::report_figures(report_options);
@@ -63,6 +67,7 @@ int main(int argc, char** argv) {
     if (campaign->got_subcommand("launch")) return flowarrest::campaign_launch(campaign_options);
     if (campaign->got_subcommand("resume")) return flowarrest::campaign_resume(campaign_options);
     if (campaign->got_subcommand("status")) return flowarrest::campaign_status(campaign_options);
+    if (campaign->got_subcommand("sync")) return flowarrest::campaign_sync(campaign_options);
   }
   return 2;
 }

@@ -94,11 +94,41 @@ void add_campaign_commands(CLI::App& app, CampaignCommandOptions& o, QueryComman
   for (CLI::App* sub : {resume, status}) {
     sub->add_option("--campaign", o.campaign, "Campaign name (needed when the database holds several)");
   }
+  CLI::App* sync = campaign->add_subcommand(
+      "sync", "For a Slurm campaign: record the tasks that have finished, submit what the next round needs, and "
+              "return (safe to repeat, or to run from cron)");
+  sync->add_option("--db", o.db_path, "Results database (SQLite) of a campaign launched with --executor slurm")
+      ->required();
+  sync->add_option("--campaign", o.campaign, "Campaign name (needed when the database holds several)");
+  sync->add_flag("--quiet,-q", o.quiet, "No progress output");
   for (CLI::App* sub : {launch, resume}) {
     sub->add_option("--workers", o.workers, "Worker processes (default: the config's, else one per core)")
         ->check(CLI::PositiveNumber);
     sub->add_flag("--quiet,-q", o.quiet, "No progress output");
+    sub->add_option("--poll", o.poll_seconds, "Slurm: seconds between polls of squeue")
+        ->default_str("10")
+        ->check(CLI::PositiveNumber);
   }
+  launch->add_option("--executor", o.executor, "local (a process pool on this machine) or slurm (job arrays)")
+      ->default_str("local")
+      ->check(CLI::IsMember({"local", "slurm"}));
+  launch->add_option("--partition", o.partition, "Slurm partition (default: the cluster's)");
+  launch->add_option("--time", o.time_limit,
+                     "Slurm time limit of each array task, as sbatch takes it (MM, HH:MM:SS, D-HH:MM:SS, ...); runs "
+                     "cut off by it resume from their checkpoints in the next round");
+  launch->add_option("--array-max", o.array_max, "Slurm: tasks of one array running at once (%K); 0: no limit")
+      ->check(CLI::NonNegativeNumber);
+  launch->add_option("--runs-per-task", o.runs_per_task, "Slurm: runs one array task does in turn")
+      ->default_str("1")
+      ->check(CLI::PositiveNumber);
+  launch->add_option("--term-before", o.term_before,
+                     "Slurm: seconds before the time limit at which a task is sent SIGTERM to checkpoint")
+      ->default_str("120")
+      ->check(CLI::NonNegativeNumber);
+  launch->add_option("--sbatch-arg", o.sbatch_args,
+                     "Slurm: an extra sbatch argument, as --sbatch-arg=--mem=2G (repeatable; passed as it is)");
+  launch->add_flag("--detach", o.detach,
+                   "Slurm: submit the first round and return; `campaign sync` collects and submits the rest");
 
   CLI::App* query = app.add_subcommand(
       "query", "List runs or state points of the results database, or run a read-only SQL query");

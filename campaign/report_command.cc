@@ -10,6 +10,7 @@
 
 #include "campaign/campaign_command.h"
 #include "campaign/input_errors.h"
+#include "campaign/internal/atomic_file.h"
 #include "db/store.h"
 #include "reports/bundle.h"
 #include "reports/critical_table.h"
@@ -19,29 +20,6 @@
 namespace flowarrest {
 
 namespace {
-
-// Writes through a temporary file next to the target and renames it, so a reader never sees a
-// partial file.
-void write_atomically(const std::string& path, const std::string& text) {
-  const std::string temp = fmt::format("{}.tmp.{}", path, ::getpid());
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.close();
-    if (!out) {
-      std::error_code ignored;
-      std::filesystem::remove(temp, ignored);
-      throw std::invalid_argument(fmt::format("{}: cannot write", path));
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(temp, path, ec);
-  if (ec) {
-    std::error_code ignored;
-    std::filesystem::remove(temp, ignored);
-    throw std::invalid_argument(fmt::format("{}: cannot write ({})", path, ec.message()));
-  }
-}
 
 // Opens the database read-only, finds the campaign and runs report(store, id), mapping the
 // reports' errors to exit statuses: nothing to report or an unwritable output is bad input
@@ -85,7 +63,7 @@ int report_critical(const ReportCommandOptions& o) {
       if (o.out.empty()) {
         std::cout << text;
       } else {
-        write_atomically(o.out, text);
+        internal::write_atomically(o.out, text);
       }
       return 0;
     });

@@ -1,0 +1,50 @@
+#include "campaign/worker_record.h"
+
+#include <array>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <utility>
+
+#include "campaign/internal/atomic_file.h"
+
+namespace flowarrest {
+
+namespace {
+
+constexpr std::array<std::pair<RunCompletion::Kind, const char*>, 4> kKinds{{
+    {RunCompletion::Kind::kFinished, "finished"},
+    {RunCompletion::Kind::kRunFailed, "run_failed"},
+    {RunCompletion::Kind::kInterrupted, "interrupted"},
+    {RunCompletion::Kind::kCrashed, "crashed"},
+}};
+
+}  // namespace
+
+void write_worker_record(const std::filesystem::path& run_dir, const WorkerRecord& record) {
+  const char* kind = "crashed";
+  for (const auto& [k, name] : kKinds) {
+    if (k == record.kind) kind = name;
+  }
+  const nlohmann::json j{{"task", record.task}, {"kind", kind}, {"reason", record.reason}};
+  internal::write_atomically((run_dir / "worker.json").string(), j.dump() + "\n");
+}
+
+std::optional<WorkerRecord> read_worker_record(const std::filesystem::path& run_dir) {
+  std::ifstream in(run_dir / "worker.json");
+  if (!in) return std::nullopt;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    WorkerRecord r;
+    r.task = j.at("task").get<std::string>();
+    r.reason = j.at("reason").get<std::string>();
+    const std::string kind = j.at("kind").get<std::string>();
+    for (const auto& [k, name] : kKinds) {
+      if (kind == name) r.kind = k;
+    }
+    return r;
+  } catch (const nlohmann::json::exception&) {
+    return std::nullopt;
+  }
+}
+
+}  // namespace flowarrest
