@@ -141,7 +141,7 @@ SlurmSettings slurm_settings(const CampaignCommandOptions& o, const CampaignConf
   s.runs_per_task = o.runs_per_task;
   s.sbatch_args = o.sbatch_args;
   s.signal_seconds = o.term_before;
-  s.program = self_program();
+  s.program = o.worker_program.empty() ? self_program() : std::filesystem::absolute(o.worker_program).string();
   s.job_name = "flowarrest-" + config.name;
   return s;
 }

@@ -20,6 +20,7 @@ struct CampaignCommandOptions {
   std::string partition, time_limit;
   int array_max = 0, runs_per_task = 1, term_before = 120;
   std::vector<std::string> sbatch_args;
+  std::string worker_program;  // empty: this binary
   double poll_seconds = 10;
   bool detach = false;
 };

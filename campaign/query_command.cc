@@ -127,6 +127,8 @@ void add_campaign_commands(CLI::App& app, CampaignCommandOptions& o, QueryComman
       ->check(CLI::NonNegativeNumber);
   launch->add_option("--sbatch-arg", o.sbatch_args,
                      "Slurm: an extra sbatch argument, as --sbatch-arg=--mem=2G (repeatable; passed as it is)");
+  launch->add_option("--worker-program", o.worker_program,
+                     "Slurm: the flowarrest binary the array tasks run, as the nodes see it (default: this one)");
   launch->add_flag("--detach", o.detach,
                    "Slurm: submit the first round and return; `campaign sync` collects and submits the rest");
 

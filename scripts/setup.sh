@@ -15,19 +15,34 @@ PACKAGES=(
   gnuplot-nox
 )
 
-install_missing_packages() {
-  local missing=()
-  for pkg in "${PACKAGES[@]}"; do
-    dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed" || missing+=("$pkg")
+# For the Slurm executor's tests: a private single-node cluster (scripts/slurm-cluster.sh).
+# Optional: when they cannot be installed, those tests are skipped with a message.
+SLURM_PACKAGES=(slurmctld slurmd slurm-client munge)
+
+missing_of() {  # missing_of PACKAGE...: those not installed
+  local pkg
+  for pkg in "$@"; do
+    dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed" || echo "$pkg"
   done
-  if [ ${#missing[@]} -eq 0 ]; then
-    return
-  fi
-  echo "==> installing missing packages: ${missing[*]}"
-  local sudo=""
+}
+
+apt_install() {  # apt_install PACKAGE...: installs those missing; fails when apt-get fails
+  local missing sudo=""
+  missing=$(missing_of "$@")
+  [ -z "$missing" ] && return 0
+  echo "==> installing missing packages:" $missing
   if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
-  $sudo apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+  # shellcheck disable=SC2086
+  $sudo apt-get update -qq &&
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends \
+      -o DPkg::Lock::Timeout=300 $missing
+}
+
+install_missing_packages() { apt_install "${PACKAGES[@]}"; }
+
+install_slurm_packages() {
+  apt_install "${SLURM_PACKAGES[@]}" ||
+    echo "==> warning: Slurm could not be installed; the slurm.* tests will be skipped" >&2
 }
 
 build_release() {

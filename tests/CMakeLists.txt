@@ -34,3 +34,28 @@ target_compile_definitions(flowarrest_tests PRIVATE
 add_dependencies(flowarrest_tests flowarrest)
 include(GoogleTest)
 gtest_discover_tests(flowarrest_tests DISCOVERY_TIMEOUT 60)
+
+# Campaigns through a real single-node Slurm cluster, started before these tests and stopped
+# by PID after them (scripts/slurm-cluster.sh). Without Slurm installed they are skipped with
+# a message (exit 77); scripts/test.sh installs it.
+set(FLOWARREST_SLURM_BASE ${CMAKE_BINARY_DIR}/slurm-cluster)
+set(FLOWARREST_SLURM_SCRATCH ${CMAKE_BINARY_DIR}/slurm-tests)
+add_test(NAME slurm.cluster_up
+         COMMAND sh -c "command -v slurmctld >/dev/null || { echo 'SKIP: Slurm is not installed'; exit 77; }; \
+                        '${PROJECT_SOURCE_DIR}/scripts/slurm-cluster.sh' down '${FLOWARREST_SLURM_BASE}'; \
+                        exec '${PROJECT_SOURCE_DIR}/scripts/slurm-cluster.sh' up '${FLOWARREST_SLURM_BASE}' 16917 16918")
+add_test(NAME slurm.cluster_down
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/slurm-cluster.sh down ${FLOWARREST_SLURM_BASE})
+set_tests_properties(slurm.cluster_up PROPERTIES FIXTURES_SETUP slurm_cluster SKIP_RETURN_CODE 77 RESOURCE_LOCK slurm)
+set_tests_properties(slurm.cluster_down PROPERTIES FIXTURES_CLEANUP slurm_cluster RESOURCE_LOCK slurm)
+foreach(case end-to-end detached time-limit failed-task)
+  add_test(NAME slurm.${case}
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/slurm/slurm_campaign_test.sh ${case} $<TARGET_FILE:flowarrest>
+                   ${FLOWARREST_SLURM_SCRATCH})
+  set_tests_properties(slurm.${case} PROPERTIES FIXTURES_REQUIRED slurm_cluster SKIP_RETURN_CODE 77
+                       RESOURCE_LOCK slurm TIMEOUT 600
+                       ENVIRONMENT SLURM_CONF=${FLOWARREST_SLURM_BASE}/etc/slurm.conf)
+endforeach()
+add_test(NAME slurm.bad-input
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/slurm/slurm_campaign_test.sh bad-input $<TARGET_FILE:flowarrest>
+                 ${FLOWARREST_SLURM_SCRATCH})

@@ -1,0 +1,143 @@
+#!/usr/bin/env bash
+# Campaigns through a real single-node Slurm cluster (started by the ctest fixture
+# slurm_cluster with scripts/slurm-cluster.sh). Usage: slurm_campaign_test.sh CASE FLOWARREST SCRATCH
+#   end-to-end   a small refining campaign as job arrays (2 runs a task, 1 task at a time) gives
+#                the same runs, results and critical values as the local executor
+#   detached     launch --detach, then campaign sync until done: the same again
+#   time-limit   a run longer than its task's time limit is cut (SIGTERM before the limit),
+#                resubmitted and resumed from its checkpoint, bit-identical to an uninterrupted run
+#   failed-task  array tasks that fail are recorded with the reason from their log, retried up
+#                to max_attempts, then the run is failed
+#   bad-input    command-line mistakes of the Slurm options: one line, exit 2 (no cluster needed)
+# Exit 77 (skipped) only when Slurm is not installed.
+set -uo pipefail
+CASE=$1 FA=$2 SCRATCH=$3
+export SLURM_CONF=${SLURM_CONF:-$SCRATCH/../slurm-cluster/etc/slurm.conf}
+
+fail() { echo "FAIL ($CASE): $*" >&2; exit 1; }
+need_cluster() {
+  command -v sbatch >/dev/null || { echo "SKIP: Slurm is not installed (scripts/test.sh installs slurmctld, slurmd, slurm-client and munge)"; exit 77; }
+  timeout 10 scontrol ping 2>/dev/null | grep -q UP || fail "the test cluster is not up (SLURM_CONF=$SLURM_CONF)"
+}
+
+DIR="$SCRATCH/$CASE"
+rm -rf "$DIR" && mkdir -p "$DIR" && cd "$DIR" || exit 1
+
+tiny_config() {  # tiny_config NAME MAX_ATTEMPTS: two state points, refined twice
+  cat <<JSON
+{"name": "$1", "base": {"start": {"kind": "random", "phi": 0.1}, "sample_every": 200},
+ "sweep": {"mu_s": [0.3], "stress_ratio": [0.1, 0.8], "pressure": [1e-4], "N": [120], "seeds": 2},
+ "duration_tc": 3000, "refinement": {"max_points": 2, "seeds": 1},
+ "executor": {"workers": 2, "max_attempts": ${2:-3}}}
+JSON
+}
+
+# Everything a campaign recorded, without the ids of the executor that ran it.
+results() {
+  "$FA" query --db "$1" --format csv | cut -d, -f2-8,10- || fail "query $1"
+  "$FA" report critical --db "$1" --format csv || fail "report critical $1"
+}
+
+same_as_local() {  # same_as_local CONFIG SLURM_DB
+  "$FA" campaign launch "$1" --db local.sqlite --quiet >local.out 2>&1 || fail "local campaign: $(tail -3 local.out)"
+  results local.sqlite >local.csv
+  results "$2" >slurm.csv
+  diff local.csv slurm.csv >diff.txt || fail "Slurm and local results differ: $(head -20 diff.txt)"
+  [ "$(wc -l <local.csv)" -ge 8 ] || fail "too few results: $(cat local.csv)"
+}
+
+case "$CASE" in
+  end-to-end)
+    need_cluster
+    tiny_config e2e >c.json
+    "$FA" campaign launch c.json --db s.sqlite --executor slurm --runs-per-task 2 --array-max 1 --poll 1 \
+      --quiet >launch.out 2>&1 || fail "launch: $(tail -5 launch.out)"
+    grep -q "runs done, 0 failed" launch.out || fail "launch output: $(cat launch.out)"
+    same_as_local c.json s.sqlite
+    grep -q ' %1$' s.sqlite.runs/slurm/arrays/*.sbatch 2>/dev/null && fail "throttle in the script"
+    ls s.sqlite.runs/slurm/logs/*.out >/dev/null || fail "no task logs"
+    [ -z "$(ls s.sqlite.runs/slurm/jobs)" ] || fail "job records left: $(ls s.sqlite.runs/slurm/jobs)"
+    # Each task ran 2 runs in turn.
+    log=$(ls s.sqlite.runs/slurm/logs/*.out | head -1)
+    [ "$(grep -c ': finished' "$log")" = 2 ] || fail "a task did not run 2 runs: $(cat "$log")"
+    ;;
+  detached)
+    need_cluster
+    tiny_config detached >c.json
+    "$FA" campaign launch c.json --db s.sqlite --executor slurm --detach >launch.out 2>&1 || fail "launch --detach: $(cat launch.out)"
+    grep -q "running in Slurm" launch.out || fail "launch --detach output: $(cat launch.out)"
+    "$FA" campaign status --db s.sqlite >status.out 2>&1 || fail "status: $(cat status.out)"
+    grep -q '^slurm: ' status.out || fail "status shows no Slurm counts: $(cat status.out)"
+    for _ in $(seq 120); do
+      "$FA" campaign sync --db s.sqlite --quiet >sync.out 2>&1 || fail "sync: $(cat sync.out)"
+      grep -q "runs done" sync.out && break
+      sleep 1
+    done
+    grep -q "runs done, 0 failed" sync.out || fail "not complete after 120 syncs: $(cat sync.out)"
+    # Once more changes nothing.
+    results s.sqlite >before.csv
+    "$FA" campaign sync --db s.sqlite --quiet >sync2.out 2>&1 || fail "a repeated sync: $(cat sync2.out)"
+    results s.sqlite >after.csv
+    cmp -s before.csv after.csv || fail "a repeated sync changed the results"
+    same_as_local c.json s.sqlite
+    ;;
+  time-limit)
+    need_cluster
+    # One flowing run of about 90 s; each task may run 60 s and is told to stop 20 s before that
+    # (Slurm sends the warning up to a minute early, so the cut comes between 0 and 40 s in).
+    cat >c.json <<'JSON'
+{"name": "long", "base": {"start": {"kind": "random", "phi": 0.1}, "sample_every": 500, "checkpoint_every_seconds": 5},
+ "sweep": {"mu_s": [0.3], "stress_ratio": [0.5], "pressure": [1e-4], "N": [120], "seeds": 1},
+ "duration_tc": 180000, "refinement": {"max_points": 0}, "executor": {"workers": 1}}
+JSON
+    "$FA" campaign launch c.json --db local.sqlite --quiet >local.out 2>&1 &
+    local_pid=$!
+    "$FA" campaign launch c.json --db s.sqlite --executor slurm --time 1 --term-before 20 --poll 2 --quiet \
+      >launch.out 2>&1 || fail "launch: $(tail -5 launch.out)"
+    wait $local_pid || fail "local run: $(cat local.out)"
+    cat s.sqlite.runs/slurm/logs/*.out >tasks.log
+    grep -q ': interrupted' tasks.log || fail "the run was never cut by its time limit: $(cat tasks.log)"
+    grep -q ': finished' tasks.log || fail "the run never finished: $(cat tasks.log)"
+    results local.sqlite >local.csv
+    results s.sqlite >slurm.csv
+    diff local.csv slurm.csv >diff.txt || fail "the resumed run differs from the uninterrupted one: $(cat diff.txt)"
+    ;;
+  failed-task)
+    need_cluster
+    tiny_config failing 2 >c.json
+    cat >broken-worker.sh <<'SH'
+#!/bin/sh
+echo "simulated failure: node lost its scratch disk" >&2
+exit 1
+SH
+    chmod +x broken-worker.sh
+    "$FA" campaign launch c.json --db s.sqlite --executor slurm --worker-program ./broken-worker.sh --poll 1 --quiet \
+      >launch.out 2>&1 || fail "launch: $(tail -5 launch.out)"
+    grep -q "0 runs done, 4 failed" launch.out || fail "launch output: $(cat launch.out)"
+    "$FA" query --db s.sqlite --sql "SELECT status, attempts, error FROM runs" --format csv >runs.csv || fail "query"
+    [ "$(grep -c '^failed,2,' runs.csv)" = 4 ] || fail "runs not failed after 2 attempts: $(cat runs.csv)"
+    grep -q 'ended FAILED (exit code 1:0) before the run finished; its log: simulated failure: node lost its scratch disk' \
+      runs.csv || fail "no reason from the task's log: $(cat runs.csv)"
+    ;;
+  bad-input)
+    tiny_config bad >c.json
+    check() {  # check EXPECTED_TEXT ARGS...: one line on stderr, exit 2, no database
+      local expected=$1; shift
+      "$FA" "$@" >out.txt 2>err.txt
+      local rc=$?
+      [ $rc = 2 ] || fail "'$*' exited $rc, not 2: $(cat err.txt)"
+      [ "$(wc -l <err.txt)" = 1 ] || fail "'$*': not one line: $(cat err.txt)"
+      grep -qF -- "$expected" err.txt || fail "'$*': '$(cat err.txt)' does not name $expected"
+    }
+    check "--time 'soon'" campaign launch c.json --db bad.sqlite --executor slurm --time soon
+    [ -e bad.sqlite ] && fail "a refused launch created the database"
+    check "--detach needs --executor slurm" campaign launch c.json --db bad.sqlite --detach
+    check "--executor" campaign launch c.json --db bad.sqlite --executor pbs
+    check "--runs-per-task" campaign launch c.json --db bad.sqlite --executor slurm --runs-per-task 0
+    "$FA" campaign launch c.json --db local.sqlite --quiet >/dev/null 2>&1 || fail "local campaign"
+    check "not a Slurm campaign" campaign sync --db local.sqlite
+    check "no such database" campaign sync --db missing.sqlite
+    ;;
+  *) fail "unknown case" ;;
+esac
+echo "PASS ($CASE)"
