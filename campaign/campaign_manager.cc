@@ -92,7 +92,7 @@ class Manager {
     int lost = 0;
     for (const db::RunRecord& run : store_.runs(id_, db::RunStatus::kRunning)) {
       if (executor_.adopts(run.id, run.worker_host, run.worker_pid)) continue;
-      store_.requeue(run.id, "interrupted: requeued after the manager stopped");
+      store_.requeue(run.id, db::Store::kRequeuedAfterManagerStopped);
       ++lost;
     }
     if (lost > 0) spdlog::info("requeued {} runs left running by an earlier manager", lost);
@@ -179,7 +179,8 @@ class Manager {
       case RunCompletion::Kind::kRunFailed:
         return ingest(c.run_id, c.hash);
       case RunCompletion::Kind::kInterrupted:
-        return store_.requeue(c.run_id, c.reason.empty() ? "interrupted: checkpoint written, resumes from it" : c.reason);
+        return store_.requeue(c.run_id, c.reason.empty() ? "interrupted: checkpoint written, resumes from it" : c.reason,
+                              db::Store::Attempt::kRefunded);
       case RunCompletion::Kind::kCrashed:
         return crashed(c.run_id, c.hash, c.reason);
     }

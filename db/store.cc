@@ -40,7 +40,7 @@ std::string to_string(RunStatus s) {
 namespace {
 
 constexpr const char* kNow = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')";
-constexpr const char* kInterrupted = "interrupted: requeued after the manager stopped";
+constexpr const char* kInterrupted = Store::kRequeuedAfterManagerStopped;
 
 }  // namespace
 
@@ -240,10 +240,13 @@ void Store::mark_failed(std::int64_t run_id, const std::string& error) {
   });
 }
 
-void Store::requeue(std::int64_t run_id, const std::string& reason) {
+void Store::requeue(std::int64_t run_id, const std::string& reason, Attempt attempt) {
   impl_->guarded([&] {
-    SQLite::Statement s(impl_->db, "UPDATE runs SET status = 'queued', error = ?"
-                                   " WHERE id = ? AND status <> 'done'");
+    SQLite::Statement s(impl_->db, attempt == Attempt::kRefunded
+                                       ? "UPDATE runs SET status = 'queued', error = ?, attempts = max(attempts - 1, 0)"
+                                         " WHERE id = ? AND status <> 'done'"
+                                       : "UPDATE runs SET status = 'queued', error = ?"
+                                         " WHERE id = ? AND status <> 'done'");
     s.bind(1, reason);
     s.bind(2, run_id);
     impl_->require_changed(s.exec(), run_id, "requeue");

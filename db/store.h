@@ -124,7 +124,12 @@ class Store {
   void mark_done(std::int64_t run_id, const ResultRecord& result,
                  const std::vector<TimeseriesPoint>& series);
   void mark_failed(std::int64_t run_id, const std::string& error);
-  void requeue(std::int64_t run_id, const std::string& reason);  // back to queued, keeps attempts
+  // Back to queued. A run that was stopped on request or by a time limit, with a checkpoint
+  // to continue from, gets its attempt back: only failures count towards max_attempts.
+  enum class Attempt { kCounts, kRefunded };
+  void requeue(std::int64_t run_id, const std::string& reason, Attempt attempt = Attempt::kCounts);
+  // The error a run left running by a manager that stopped gets when it is requeued.
+  static constexpr const char* kRequeuedAfterManagerStopped = "interrupted: requeued after the manager stopped";
   // Runs left "running" by a manager that died: back to queued (status lost is not kept;
   // the reason goes to error). Returns how many.
   int requeue_interrupted(std::int64_t campaign_id);

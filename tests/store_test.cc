@@ -264,9 +264,13 @@ TEST(Store, StatusTransitionsAndCounts) {
 
   store.mark_running(a, "node8", 99);
   EXPECT_EQ(store.run_by_hash("a")->attempts, 2);
+  store.requeue(a, "cut by its time limit", Store::Attempt::kRefunded);
+  EXPECT_EQ(store.run_by_hash("a")->attempts, 1) << "a run stopped with a checkpoint gets its attempt back";
+  store.mark_running(a, "node8", 99);
+  EXPECT_EQ(store.run_by_hash("a")->attempts, 2);
   store.mark_done(a, distinct_result("arrest"), {});
   EXPECT_EQ(store.run_by_hash("a")->status, RunStatus::kDone);
-  EXPECT_EQ(store.run_by_hash("a")->error, "retry 2 of 3") << "the reason of the earlier attempt is kept";
+  EXPECT_EQ(store.run_by_hash("a")->error, "cut by its time limit") << "the reason of the earlier attempt is kept";
   store.mark_running(b, "node8", 100);
 
   const StatusCounts counts = store.counts(campaign);

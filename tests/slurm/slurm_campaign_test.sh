@@ -101,6 +101,9 @@ JSON
     results local.sqlite >local.csv
     results s.sqlite >slurm.csv
     diff local.csv slurm.csv >diff.txt || fail "the resumed run differs from the uninterrupted one: $(cat diff.txt)"
+    # Cuts by the time limit are not failures: they use up none of the run's attempts.
+    attempts=$("$FA" query --db s.sqlite --sql "SELECT attempts FROM runs" --format csv | tail -1)
+    [ "$attempts" = 1 ] || fail "the cuts counted as attempts: $attempts"
     ;;
   failed-task)
     need_cluster
