@@ -120,16 +120,30 @@ int run_and_report(db::Store& store, std::int64_t id, const CampaignConfig& conf
   return report_outcome(store, id, config, o, run_campaign(store, id, config, campaign_work_dir(o.db_path), options));
 }
 
-// sbatch's forms of a time limit: M, M:S, H:M:S, D-H, D-H:M, D-H:M:S.
-bool is_slurm_time(const std::string& t) {
-  static const std::regex form(R"(\d+(:\d+){0,2}|\d+-\d+(:\d+){0,2})");
-  return std::regex_match(t, form);
+// A time limit in one of sbatch's forms (M, M:S, H:M:S, D-H, D-H:M, D-H:M:S), in seconds.
+std::optional<long> slurm_time_seconds(const std::string& t) {
+  static const std::regex form(R"((?:(\d+)-)?(\d+)(?::(\d+))?(?::(\d+))?)");
+  std::smatch m;
+  if (!std::regex_match(t, m, form)) return std::nullopt;
+  auto part = [&](int k) { return m[k].matched ? std::stol(m[k].str()) : 0L; };
+  if (m[1].matched) return ((part(1) * 24 + part(2)) * 60 + part(3)) * 60 + part(4);  // D-H[:M[:S]]
+  if (m[4].matched) return (part(2) * 60 + part(3)) * 60 + part(4);                    // H:M:S
+  return part(2) * 60 + part(3);                                                       // M[:S]
 }
 
 SlurmSettings slurm_settings(const CampaignCommandOptions& o, const CampaignConfig& config) {
-  if (!o.time_limit.empty() && !is_slurm_time(o.time_limit)) {
-    throw std::invalid_argument(fmt::format(
-        "campaign launch: --time '{}': not a Slurm time limit (MM, HH:MM:SS or D-HH:MM:SS)", o.time_limit));
+  if (!o.time_limit.empty()) {
+    const auto seconds = slurm_time_seconds(o.time_limit);
+    if (!seconds) {
+      throw std::invalid_argument(fmt::format(
+          "campaign launch: --time '{}': not a Slurm time limit (MM, HH:MM:SS or D-HH:MM:SS)", o.time_limit));
+    }
+    // A task warned at its start would be cut again and again before its run gets anywhere.
+    if (*seconds <= o.term_before) {
+      throw std::invalid_argument(fmt::format(
+          "campaign launch: --term-before {} s is not less than --time '{}' ({} s)", o.term_before, o.time_limit,
+          *seconds));
+    }
   }
   if (internal::run_program({"sbatch", "--version"}).exit_status == 127) {
     throw std::invalid_argument("campaign launch: --executor slurm: sbatch is not on PATH");

@@ -135,6 +135,7 @@ class Manager {
   void start_queued() {
     std::vector<RunTask> tasks;
     for (const db::RunRecord& run : queued()) {
+      if (tasks.size() >= executor_.free_slots()) break;
       if (executor_.has_result(run.hash)) {  // finished before the last manager could record it
         store_.mark_running(run.id, "", 0);
         ingest(run.id, run.hash);

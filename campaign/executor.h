@@ -4,6 +4,7 @@
 // process pool on this machine) and SlurmExecutor (job arrays on a cluster). Neither touches
 // the database; both leave each run's files in its directory under the campaign's work
 // directory: spec.json, out/ (the result) or out.partial/ (a checkpoint).
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -42,6 +43,8 @@ class Executor {
  public:
   virtual ~Executor() = default;
 
+  // How many more runs start() could take now.
+  virtual std::size_t free_slots() const = 0;
   // Takes as many of the queued runs as it can start now; returns those it took.
   virtual std::vector<StartedRun> start(const std::vector<RunTask>& queued) = 0;
   // Completions since the last call, waiting up to timeout_seconds for the first.

@@ -27,6 +27,7 @@ class LocalExecutor final : public Executor {
   int workers() const { return workers_; }
   int running() const override { return static_cast<int>(children_.size()); }
   bool has_free_slot() const { return running() < workers_; }
+  std::size_t free_slots() const override { return has_free_slot() ? static_cast<std::size_t>(workers_ - running()) : 0; }
 
   // Starts workers on the queued runs while slots are free, skipping a run whose previous
   // worker still holds its lock.

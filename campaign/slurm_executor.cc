@@ -178,18 +178,18 @@ std::int64_t SlurmExecutor::submit_array(const std::string& name, const std::vec
     lines += "\n";
   }
   internal::write_atomically(list.string(), lines);
+  // What sbatch could misparse in a directive (a path with spaces) goes on its command line.
   internal::write_atomically(
       script.string(),
       fmt::format("#!/bin/bash\n"
                   "# flowarrest array: task i runs the runs on line i + 1 of {0}\n"
-                  "#SBATCH --job-name={1}\n"
-                  "#SBATCH --output={2}/logs/%A_%a.out\n"
                   "#SBATCH --open-mode=append\n"
-                  "#SBATCH --signal=B:TERM@{3}\n"
-                  "exec {4} worker --work-dir {5} --tasks {6} --index \"$SLURM_ARRAY_TASK_ID\"\n",
-                  list.string(), settings_.job_name, slurm_dir().string(), settings_.signal_seconds,
-                  shell_quoted(settings_.program), shell_quoted(work_dir().string()), shell_quoted(list.string())));
-  std::vector<std::string> argv{"sbatch", "--parsable"};
+                  "#SBATCH --signal=B:TERM@{1}\n"
+                  "exec {2} worker --work-dir {3} --tasks {4} --index \"$SLURM_ARRAY_TASK_ID\"\n",
+                  list.string(), settings_.signal_seconds, shell_quoted(settings_.program),
+                  shell_quoted(work_dir().string()), shell_quoted(list.string())));
+  std::vector<std::string> argv{"sbatch", "--parsable", "--job-name=" + settings_.job_name,
+                                "--output=" + (slurm_dir() / "logs" / "%A_%a.out").string()};
   std::string array = fmt::format("--array=0-{}", tasks.size() - 1);
   if (settings_.array_max > 0) array += fmt::format("%{}", settings_.array_max);
   argv.push_back(array);

@@ -11,6 +11,7 @@
 // ended and in which task.
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -55,6 +56,7 @@ class SlurmExecutor final : public Executor {
   // Submits every queued run, runs_per_task to a task, in as many arrays as MaxArraySize
   // needs. Throws SlurmError with sbatch's message when it fails.
   std::vector<StartedRun> start(const std::vector<RunTask>& queued) override;
+  std::size_t free_slots() const override { return std::numeric_limits<std::size_t>::max(); }
   // Sleeps up to timeout_seconds (while anything is submitted), then polls squeue once.
   std::vector<RunCompletion> wait(double timeout_seconds) override;
   // Drops the records of the jobs whose every task has been collected.

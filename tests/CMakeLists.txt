@@ -36,13 +36,15 @@ include(GoogleTest)
 gtest_discover_tests(flowarrest_tests DISCOVERY_TIMEOUT 60)
 
 # Campaigns through a real single-node Slurm cluster, started before these tests and stopped
-# by PID after them (scripts/slurm-cluster.sh). Without Slurm installed they are skipped with
+# by PID after them (scripts/slurm-cluster.sh). Its MaxArraySize is 3, so that a round of
+# four tasks has to be split into two arrays. Without Slurm installed they are skipped with
 # a message (exit 77); scripts/test.sh installs it.
 set(FLOWARREST_SLURM_BASE ${CMAKE_BINARY_DIR}/slurm-cluster)
 set(FLOWARREST_SLURM_SCRATCH ${CMAKE_BINARY_DIR}/slurm-tests)
 add_test(NAME slurm.cluster_up
          COMMAND sh -c "command -v slurmctld >/dev/null || { echo 'SKIP: Slurm is not installed'; exit 77; }; \
                         '${PROJECT_SOURCE_DIR}/scripts/slurm-cluster.sh' down '${FLOWARREST_SLURM_BASE}'; \
+                        export SLURM_EXTRA_CONF=MaxArraySize=3; \
                         exec '${PROJECT_SOURCE_DIR}/scripts/slurm-cluster.sh' up '${FLOWARREST_SLURM_BASE}' 16917 16918")
 add_test(NAME slurm.cluster_down
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/slurm-cluster.sh down ${FLOWARREST_SLURM_BASE})

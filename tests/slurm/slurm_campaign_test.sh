@@ -3,7 +3,8 @@
 # slurm_cluster with scripts/slurm-cluster.sh). Usage: slurm_campaign_test.sh CASE FLOWARREST SCRATCH
 #   end-to-end   a small refining campaign as job arrays (2 runs a task, 1 task at a time) gives
 #                the same runs, results and critical values as the local executor
-#   detached     launch --detach, then campaign sync until done: the same again
+#   detached     launch --detach (split into arrays of at most MaxArraySize tasks), then
+#                campaign sync until done: the same again
 #   time-limit   a run longer than its task's time limit is cut (SIGTERM before the limit),
 #                resubmitted and resumed from its checkpoint, bit-identical to an uninterrupted run
 #   failed-task  array tasks that fail are recorded with the reason from their log, retried up
@@ -66,6 +67,8 @@ case "$CASE" in
     tiny_config detached >c.json
     "$FA" campaign launch c.json --db s.sqlite --executor slurm --detach >launch.out 2>&1 || fail "launch --detach: $(cat launch.out)"
     grep -q "running in Slurm" launch.out || fail "launch --detach output: $(cat launch.out)"
+    # Four tasks and a MaxArraySize of 3: two arrays.
+    grep -Eq "4 running in Slurm \(jobs [0-9]+, [0-9]+\)" launch.out || fail "not split into two arrays: $(cat launch.out)"
     "$FA" campaign status --db s.sqlite >status.out 2>&1 || fail "status: $(cat status.out)"
     grep -q '^slurm: ' status.out || fail "status shows no Slurm counts: $(cat status.out)"
     for _ in $(seq 120); do
@@ -133,6 +136,8 @@ SH
       grep -qF -- "$expected" err.txt || fail "'$*': '$(cat err.txt)' does not name $expected"
     }
     check "--time 'soon'" campaign launch c.json --db bad.sqlite --executor slurm --time soon
+    check "--term-before 120 s is not less than --time '2' (120 s)" campaign launch c.json --db bad.sqlite \
+      --executor slurm --time 2
     [ -e bad.sqlite ] && fail "a refused launch created the database"
     check "--detach needs --executor slurm" campaign launch c.json --db bad.sqlite --detach
     check "--executor" campaign launch c.json --db bad.sqlite --executor pbs
