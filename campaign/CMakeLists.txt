@@ -17,7 +17,7 @@ add_library(flowarrest_campaign
   campaign_command.cc
   campaign_config.cc
   campaign_manager.cc
-  internal/atomic_file.cc
+  internal/text_file.cc
   internal/subprocess.cc
   local_executor.cc
   query_command.cc

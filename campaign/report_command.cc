@@ -10,7 +10,7 @@
 
 #include "campaign/campaign_command.h"
 #include "campaign/input_errors.h"
-#include "campaign/internal/atomic_file.h"
+#include "campaign/internal/text_file.h"
 #include "db/store.h"
 #include "reports/bundle.h"
 #include "reports/critical_table.h"

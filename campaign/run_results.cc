@@ -1,5 +1,7 @@
 #include "campaign/run_results.h"
 
+#include "campaign/internal/text_file.h"
+
 #include <fmt/format.h>
 #include <fstream>
 #include <map>
@@ -14,11 +16,9 @@ using nlohmann::json;
 namespace {
 
 std::string read_file(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) throw RunResultError(fmt::format("{}: cannot open", path.string()));
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  auto text = internal::read_text(path);
+  if (!text) throw RunResultError(fmt::format("{}: cannot open", path.string()));
+  return std::move(*text);
 }
 
 json read_summary(const fs::path& run_dir) {

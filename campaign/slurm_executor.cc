@@ -11,7 +11,7 @@
 #include <sstream>
 #include <thread>
 
-#include "campaign/internal/atomic_file.h"
+#include "campaign/internal/text_file.h"
 #include "campaign/internal/subprocess.h"
 #include "campaign/worker_record.h"
 
@@ -21,13 +21,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // A word for a bash script, single-quoted.
 std::string shell_quoted(const std::string& word) {
@@ -97,7 +90,7 @@ void save_slurm_settings(const fs::path& work_dir, const SlurmSettings& s) {
 SlurmSettings load_slurm_settings(const fs::path& work_dir) {
   const fs::path path = settings_path(work_dir);
   try {
-    const json j = json::parse(read_text(path));
+    const json j = json::parse(internal::read_text(path).value_or(""));
     SlurmSettings s;
     s.partition = j.at("partition").get<std::string>();
     s.time_limit = j.at("time_limit").get<std::string>();
@@ -122,7 +115,7 @@ SlurmExecutor::SlurmExecutor(fs::path work_dir, SlurmSettings settings)
   for (const auto& entry : fs::directory_iterator(slurm_dir() / "jobs")) {
     if (entry.path().extension() != ".json") continue;
     try {
-      const json j = json::parse(read_text(entry.path()));
+      const json j = json::parse(internal::read_text(entry.path()).value_or(""));
       Job job;
       job.id = j.at("job_id").get<std::int64_t>();
       job.tasks = j.at("tasks").get<std::vector<std::vector<std::string>>>();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "campaign/input_errors.h"
+#include "campaign/internal/text_file.h"
 #include "campaign/local_executor.h"
 #include "campaign/worker_record.h"
 
@@ -62,11 +64,7 @@ std::string this_task() {
 }
 
 std::string read_spec(const fs::path& dir) {
-  std::ifstream in(dir / "spec.json");
-  if (!in) return "";
-  std::ostringstream s;
-  s << in.rdbuf();
-  std::string text = s.str();
+  std::string text = internal::read_text(dir / "spec.json").value_or("");
   while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.pop_back();
   return text;
 }

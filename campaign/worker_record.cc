@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <utility>
 
-#include "campaign/internal/atomic_file.h"
+#include "campaign/internal/text_file.h"
 
 namespace flowarrest {
 

@@ -1,8 +1,9 @@
-#include "campaign/internal/atomic_file.h"
+#include "campaign/internal/text_file.h"
 
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <system_error>
 #include <unistd.h>
@@ -28,6 +29,14 @@ void write_atomically(const std::string& path, const std::string& text) {
     std::filesystem::remove(temp, ignored);
     throw std::invalid_argument(fmt::format("{}: cannot write ({})", path, ec.message()));
   }
+}
+
+std::optional<std::string> read_text(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 }  // namespace flowarrest::internal
