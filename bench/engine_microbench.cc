@@ -69,30 +69,29 @@ void BM_ContactLaw(benchmark::State& state) {
 }
 BENCHMARK(BM_ContactLaw);
 
-// The whole batched force call (select, gather, law, apply); items are particles.
-void BM_ContactForces(benchmark::State& state) {
+// One force call, virial tallied, on the replicated packing; items are particles.
+template <class ForceCallOf>
+void force_call_benchmark(benchmark::State& state, ForceCallOf&& compute) {
   SystemState s = replicated_packing(static_cast<int>(state.range(0)));
   NeighborList list(0.2);
   list.build(s.particles, s.box);
   const ContactParams contact;
   const ForceCall call{&contact, 0.045, true, Mat3::Zero()};
-  ContactForces forces;
   ContactTally tally;
-  for (auto _ : state) forces.compute(s.particles, s.box, list, call, &tally, TallyLevel::kVirial);
+  for (auto _ : state) compute(s.particles, s.box, list, call, &tally);
   state.SetItemsProcessed(state.iterations() * static_cast<long>(s.particles.size()));
+}
+
+// The batched force call (collect, law, apply over the contact candidates).
+void BM_ContactForces(benchmark::State& state) {
+  ContactForces forces;
+  force_call_benchmark(state, [&](auto&&... args) { forces.compute(args..., TallyLevel::kVirial); });
 }
 BENCHMARK(BM_ContactForces)->Arg(1)->Arg(2)->Arg(4);
 
 // The plain loop kept as the oracle, for the batched loop's gain.
 void BM_ReferenceContactForces(benchmark::State& state) {
-  SystemState s = replicated_packing(static_cast<int>(state.range(0)));
-  NeighborList list(0.2);
-  list.build(s.particles, s.box);
-  const ContactParams contact;
-  const ForceCall call{&contact, 0.045, true, Mat3::Zero()};
-  ContactTally tally;
-  for (auto _ : state) reference_contact_forces(s.particles, s.box, list, call, &tally);
-  state.SetItemsProcessed(state.iterations() * static_cast<long>(s.particles.size()));
+  force_call_benchmark(state, [](auto&&... args) { reference_contact_forces(args..., TallyLevel::kVirial); });
 }
 BENCHMARK(BM_ReferenceContactForces)->Arg(1)->Arg(2)->Arg(4);
 
