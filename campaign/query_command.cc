@@ -126,7 +126,8 @@ void add_campaign_commands(CLI::App& app, CampaignCommandOptions& o, QueryComman
       ->default_str("120")
       ->check(CLI::NonNegativeNumber);
   launch->add_option("--sbatch-arg", o.sbatch_args,
-                     "Slurm: an extra sbatch argument, as --sbatch-arg=--mem=2G (repeatable; passed as it is)");
+                     "Slurm: an extra sbatch argument, as --sbatch-arg=--mem=2G (repeatable; passed as it is)")
+      ->allow_extra_args(false);
   launch->add_option("--worker-program", o.worker_program,
                      "Slurm: the flowarrest binary the array tasks run, as the nodes see it (default: this one)");
   launch->add_flag("--detach", o.detach,

@@ -52,12 +52,15 @@ case "$CASE" in
     need_cluster
     tiny_config e2e >c.json
     "$FA" campaign launch c.json --db s.sqlite --executor slurm --runs-per-task 2 --array-max 1 --poll 1 \
-      --quiet >launch.out 2>&1 || fail "launch: $(tail -5 launch.out)"
+      --sbatch-arg=--comment=e2e-marker --quiet >launch.out 2>&1 || fail "launch: $(tail -5 launch.out)"
     grep -q "runs done, 0 failed" launch.out || fail "launch output: $(cat launch.out)"
     same_as_local c.json s.sqlite
     grep -q ' %1$' s.sqlite.runs/slurm/arrays/*.sbatch 2>/dev/null && fail "throttle in the script"
     ls s.sqlite.runs/slurm/logs/*.out >/dev/null || fail "no task logs"
     [ -z "$(ls s.sqlite.runs/slurm/jobs)" ] || fail "job records left: $(ls s.sqlite.runs/slurm/jobs)"
+    # The extra sbatch argument reached Slurm.
+    job=$(basename "$(ls s.sqlite.runs/slurm/logs/*.out | head -1)" | cut -d_ -f1)
+    scontrol -o show job "$job" | grep -q 'Comment=e2e-marker' || fail "--sbatch-arg not passed: $(scontrol -o show job "$job")"
     # Each task ran 2 runs in turn.
     log=$(ls s.sqlite.runs/slurm/logs/*.out | head -1)
     [ "$(grep -c ': finished' "$log")" = 2 ] || fail "a task did not run 2 runs: $(cat "$log")"
