@@ -85,8 +85,10 @@ void add_campaign_commands(CLI::App& app, CampaignCommandOptions& o, QueryComman
       "launch", "Plan and run a campaign (JSON config, documented in README.md); relaunching reuses every run already done");
   launch->add_option("CONFIG", o.config_path, "Campaign config (JSON)")->required();
   CLI::App* resume = campaign->add_subcommand(
-      "resume", "Continue a stopped or killed campaign exactly where it stopped; running runs restart from their checkpoints");
-  CLI::App* status = campaign->add_subcommand("status", "Counts per status, the bracket per mu_s and an ETA");
+      "resume", "Continue a stopped or killed campaign exactly where it stopped; running runs restart from their checkpoints "
+                "(a Slurm campaign with the Slurm settings of its launch, collecting the tasks still in Slurm)");
+  CLI::App* status = campaign->add_subcommand(
+      "status", "Counts per status (and a Slurm campaign's array tasks pending and running), the bracket per mu_s and an ETA");
   for (CLI::App* sub : {launch, resume, status}) {
     sub->add_option("--db", o.db_path, "Results database (SQLite); run directories go next to it in DB.runs/")
         ->required();
