@@ -49,6 +49,10 @@ RunCompletion completion_of(const RunTask& task, int wait_status, const fs::path
                               pid_t manager) {
   prctl(PR_SET_PDEATHSIG, SIGTERM);
   if (getppid() != manager) _exit(3);  // the manager died before prctl took effect
+  // A process group of its own: Ctrl-C on a terminal signals the manager's group, and the
+  // manager then stops each worker with one SIGTERM. A worker in that group too would get
+  // two signals, and the second ends a run before its checkpoint is written.
+  setpgid(0, 0);
   (void)lock_fd;                         // inherited: the lock lives as long as this process
   const std::string log = (dir / "log.txt").string();
   const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);

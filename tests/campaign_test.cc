@@ -160,6 +160,31 @@ TEST_F(CampaignProcess, AManagerKilledMidCampaignResumesWithoutLossOrDuplicates)
   expect_every_run_done_once();
 }
 
+// Ctrl-C on a terminal sends SIGINT to the manager's whole process group: every worker must
+// still get exactly one stop request, write its checkpoint and be requeued, not killed.
+TEST_F(CampaignProcess, InterruptingTheManagersProcessGroupCheckpointsEveryWorker) {
+  json config = tiny_campaign("kill");
+  config["duration_tc"] = 8000;  // runs of a few seconds: still running when interrupted
+  testing::write_text(dir_ / "c.json", config.dump());
+  const auto r = testing::run_shell(
+      // The manager leads a process group of its own, as a terminal's foreground job does.
+      "setsid -w sh -c " + testing::shell_quote("echo $$ > manager.pid; exec " + launch()) + " & waiter=$!; " +
+          wait_for("[ -s manager.pid ]") + "manager=$(cat manager.pid); " +
+          wait_for(std::string("[ $(pgrep -P $manager -f ") + kWorker + " | wc -l) = 2 ]") +
+          "sleep 0.5; kill -INT -$manager; wait $waiter; echo \"manager exit $?\"",
+      dir_);
+  EXPECT_NE(r.out.find("manager exit 3"), std::string::npos) << r.out << r.err;
+  {
+    db::Store store = db::Store::open(db(), db::Store::Mode::kReadOnly);
+    const auto stopped = store.query("SELECT count(*) FROM runs WHERE status = 'queued' AND error LIKE 'interrupted: checkpoint%'");
+    EXPECT_EQ(stopped.rows.at(0).at(0), "2") << "both running workers checkpointed";
+    EXPECT_EQ(store.query("SELECT count(*) FROM runs WHERE error LIKE '%signal%'").rows.at(0).at(0), "0");
+  }
+  const auto resumed = testing::run_shell(testing::flowarrest_command({"campaign", "resume", "--db", db(), "--quiet"}), dir_);
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  expect_every_run_done_once();
+}
+
 TEST_F(CampaignProcess, BadDatabasesAndNamesAreRefused) {
   testing::write_text(dir_ / "not.sqlite", "this is not a database");
   auto r = testing::run_shell(
