@@ -106,6 +106,7 @@ class Manager {
     if (executor_.running() == 0 && queued().empty()) {
       if (refine() == 0) return true;
     }
+    if (options_.stop_requested && options_.stop_requested->load()) return false;  // start nothing new
     start_queued();
     progress_.update(store_.counts(id_), finished_here_);
     return false;

@@ -139,7 +139,14 @@ std::vector<RunCompletion> LocalExecutor::wait(double timeout_seconds) {
     if (pid > 0) {
       auto it = children_.find(pid);
       if (it == children_.end()) continue;
-      done.push_back(completion_of(it->second, status, run_dir(it->second.hash) / "log.txt"));
+      RunCompletion c = completion_of(it->second, status, run_dir(it->second.hash) / "log.txt");
+      // Our own stop request reached a worker still starting, before its handler was set:
+      // nothing was lost, so it is an interruption, not a crash.
+      if (stopping_ && WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM) {
+        c.kind = RunCompletion::Kind::kInterrupted;
+        c.reason = "interrupted: stopped while starting; restarts from its last checkpoint";
+      }
+      done.push_back(std::move(c));
       children_.erase(it);
       continue;
     }
@@ -150,6 +157,7 @@ std::vector<RunCompletion> LocalExecutor::wait(double timeout_seconds) {
 }
 
 std::vector<RunCompletion> LocalExecutor::stop() {
+  stopping_ = true;
   for (const auto& [pid, task] : children_) kill(pid, SIGTERM);
   std::vector<RunCompletion> done;
   while (!children_.empty()) {

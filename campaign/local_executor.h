@@ -46,6 +46,7 @@ class LocalExecutor final : public Executor {
   int workers_;
   std::string host_;
   std::map<pid_t, RunTask> children_;
+  bool stopping_ = false;  // stop() has sent its SIGTERMs
 };
 
 }  // namespace flowarrest
