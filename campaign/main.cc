@@ -62,6 +62,7 @@ int main(int argc, char** argv) {
     if (report->got_subcommand("critical")) return flowarrest::report_critical(report_options);
     if (report->got_subcommand("figures")) return flowarrest::report_figures(report_options);
     if (report->got_subcommand("all")) return flowarrest::report_all(report_options);
+    if (report->got_subcommand("compare")) return flowarrest::report_compare(report_options);
   }
   if (CLI::App* campaign = app.get_subcommand("campaign"); campaign->parsed()) {
     if (campaign->got_subcommand("launch")) return flowarrest::campaign_launch(campaign_options);

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 #include <system_error>
 #include <unistd.h>
@@ -15,23 +16,24 @@
 #include "reports/bundle.h"
 #include "reports/critical_table.h"
 #include "reports/figures.h"
+#include "reports/flow_scaling.h"
+#include "reports/reference_comparison.h"
 #include "reports/gnuplot.h"
 
 namespace flowarrest {
 
 namespace {
 
-// Opens the database read-only, finds the campaign and runs report(store, id), mapping the
-// reports' errors to exit statuses: nothing to report or an unwritable output is bad input
-// (2), a missing or failing gnuplot is a failure (1).
+// Opens the database read-only and runs report(store), mapping the reports' errors to exit
+// statuses: nothing to report or an unwritable output is bad input (2), a missing or failing
+// gnuplot is a failure (1).
 template <class Report>
-int with_campaign(const ReportCommandOptions& o, const Report& report) {
+int with_store(const ReportCommandOptions& o, const Report& report) {
   return exit_status_of([&] {
     if (!std::filesystem::exists(o.db_path)) throw db::StoreError(fmt::format("{}: no such database", o.db_path));
     const db::Store store = db::Store::open(o.db_path, db::Store::Mode::kReadOnly);
-    const std::int64_t id = resolve_campaign(store, o.db_path, o.campaign);
     try {
-      return report(store, id);
+      return report(store);
     } catch (const reports::ReportDataError& e) {
       std::cerr << "error: " << e.what() << "\n";
       return 2;
@@ -45,6 +47,44 @@ int with_campaign(const ReportCommandOptions& o, const Report& report) {
   });
 }
 
+// with_store for the campaign --campaign names (or the database's only one).
+template <class Report>
+int with_campaign(const ReportCommandOptions& o, const Report& report) {
+  return with_store(o, [&](const db::Store& store) { return report(store, resolve_campaign(store, o.db_path, o.campaign)); });
+}
+
+void write_or_print(const ReportCommandOptions& o, const std::string& text) {
+  if (o.out.empty()) {
+    std::cout << text;
+  } else {
+    internal::write_atomically(o.out, text);
+  }
+}
+
+reports::CriticalTable critical_table_of(const db::Store& store, std::int64_t id, const std::string& name) {
+  const auto records = store.critical_values(id);
+  if (records.empty()) {
+    throw reports::ReportDataError((name.empty() ? "" : "campaign '" + name + "': ") +
+                                   "no critical values yet: run or resume the campaign");
+  }
+  return reports::build_critical_table(records);
+}
+
+// Several campaigns in one table, a campaign column first (md or csv).
+int report_critical_of_campaigns(const ReportCommandOptions& o) {
+  if (o.format != "md" && o.format != "csv") {
+    throw std::invalid_argument("--format: several campaigns are tabled as md or csv (got \"" + o.format + "\")");
+  }
+  return with_store(o, [&](const db::Store& store) {
+    std::vector<reports::LabelledTable> tables;
+    for (const auto& name : o.campaigns) {
+      tables.push_back({name, critical_table_of(store, resolve_campaign(store, o.db_path, name), name)});
+    }
+    write_or_print(o, o.format == "csv" ? reports::render_csv(tables) : reports::render_markdown(tables));
+    return 0;
+  });
+}
+
 void print_figure_notes(const reports::FiguresSummary& summary) {
   for (const auto& s : summary.skipped) std::cout << "skipped " << s.name << ": " << s.reason << "\n";
   for (const auto& note : summary.notes) std::cout << "note: " << note << "\n";
@@ -54,17 +94,29 @@ void print_figure_notes(const reports::FiguresSummary& summary) {
 
 int report_critical(const ReportCommandOptions& o) {
   return exit_status_of([&] {
+    if (o.campaigns.size() > 1) return report_critical_of_campaigns(o);
     // The format is checked before the database is touched.
     const reports::ReportFormat format = reports::parse_report_format(o.format);
+    ReportCommandOptions one = o;
+    one.campaign = o.campaigns.empty() ? "" : o.campaigns.front();
+    return with_campaign(one, [&](const db::Store& store, std::int64_t id) {
+      write_or_print(o, reports::render(critical_table_of(store, id, ""), format));
+      return 0;
+    });
+  });
+}
+
+int report_compare(const ReportCommandOptions& o) {
+  return exit_status_of([&] {
+    // The format and the reference are checked before the database is touched.
+    if (o.format != "md" && o.format != "csv") throw std::invalid_argument("--format: must be md or csv (got \"" + o.format + "\")");
+    const reports::ReferenceSet reference = reports::read_reference_values(o.reference);
     return with_campaign(o, [&](const db::Store& store, std::int64_t id) {
-      const auto records = store.critical_values(id);
-      if (records.empty()) throw reports::ReportDataError("no critical values yet: run or resume the campaign");
-      const std::string text = reports::render(reports::build_critical_table(records), format);
-      if (o.out.empty()) {
-        std::cout << text;
-      } else {
-        internal::write_atomically(o.out, text);
-      }
+      const reports::CriticalTable critical = critical_table_of(store, id, "");
+      const auto scalings = reports::flow_scalings(reports::measured_points(store.state_points(id)), critical);
+      const auto rows = reports::compare_with_reference(reference, critical, scalings);
+      write_or_print(o, o.format == "csv" ? reports::render_comparison_csv(rows)
+                                          : reports::render_comparison_markdown(reference, rows));
       return 0;
     });
   });
@@ -80,12 +132,17 @@ int report_figures(const ReportCommandOptions& o) {
 }
 
 int report_all(const ReportCommandOptions& o) {
-  return with_campaign(o, [&](const db::Store& store, std::int64_t id) {
-    const reports::BundleSummary summary = reports::write_bundle(store, id, o.db_path, o.figures_out);
+  return exit_status_of([&] {
+    std::optional<reports::ReferenceSet> reference;
+    if (!o.reference.empty()) reference = reports::read_reference_values(o.reference);
+    return with_campaign(o, [&](const db::Store& store, std::int64_t id) {
+      const reports::BundleSummary summary =
+          reports::write_bundle(store, id, o.db_path, o.figures_out, reference ? &*reference : nullptr);
     std::cout << fmt::format("{}: {} files; open {}\n", o.figures_out, summary.files.size(),
                              (std::filesystem::path(o.figures_out) / "README.md").string());
-    print_figure_notes(summary.figures);
-    return 0;
+      print_figure_notes(summary.figures);
+      return 0;
+    });
   });
 }
 
@@ -95,9 +152,21 @@ void add_report_commands(CLI::App& app, ReportCommandOptions& o) {
   CLI::App* critical = report->add_subcommand(
       "critical", "The critical-value table: one row per (mu_s, p_a, N), values with errors, bounds when unbracketed");
   critical->add_option("--db", o.db_path, "Results database (SQLite), opened read-only")->required();
-  critical->add_option("--campaign", o.campaign, "Campaign name (needed when the database holds several)");
+  critical->add_option("--campaign", o.campaigns,
+                       "Campaign name (needed when the database holds several); repeat it to table several "
+                       "campaigns together, a campaign column first (md or csv), e.g. for a sensitivity study")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   critical->add_option("--format", o.format, "md (Markdown), csv or tex (LaTeX tabular)")->default_str("md");
   critical->add_option("--out", o.out, "Write the table to this file (atomically) instead of standard output");
+  CLI::App* compare = report->add_subcommand(
+      "compare", "The critical values and flowing-state exponents against published ones (e.g. "
+                 "configs/paper_values.json), with a verdict each: agrees when the error bars overlap");
+  compare->add_option("--db", o.db_path, "Results database (SQLite), opened read-only")->required();
+  compare->add_option("--campaign", o.campaign, "Campaign name (needed when the database holds several)");
+  compare->add_option("--reference", o.reference, "Published values (JSON, documented in README.md)")->required();
+  compare->add_option("--format", o.format, "md (Markdown) or csv")->default_str("md");
+  compare->add_option("--out", o.out, "Write the table to this file (atomically) instead of standard output");
   CLI::App* figures = report->add_subcommand(
       "figures",
       "The figures (gnuplot, PNG and SVG): phase_diagram, phase_collapse, flow_rheology, contact_structure, "
@@ -107,10 +176,12 @@ void add_report_commands(CLI::App& app, ReportCommandOptions& o) {
   figures->add_option("--out", o.figures_out, "Directory for the figures (created when missing)")->required();
   CLI::App* all = report->add_subcommand(
       "all", "The whole report in one directory: README.md with the parameters, tables and figures; "
-             "critical.md|csv|tex, flow_scaling.md|csv, figures/");
+             "critical.md|csv|tex, flow_scaling.md|csv, figures/, and with --reference comparison.md|csv");
   all->add_option("--db", o.db_path, "Results database (SQLite), opened read-only")->required();
   all->add_option("--campaign", o.campaign, "Campaign name (needed when the database holds several)");
   all->add_option("--out", o.figures_out, "Directory of the report, e.g. reports/NAME (replaced as a whole)")->required();
+  all->add_option("--reference", o.reference,
+                  "Published values to compare with (JSON, e.g. configs/paper_values.json): adds comparison.md|csv");
 }
 
 }  // namespace flowarrest

@@ -3,15 +3,18 @@
 // report bundle of a campaign (reports/), from the database opened read-only.
 #include <CLI/CLI.hpp>
 #include <string>
+#include <vector>
 
 namespace flowarrest {
 
 struct ReportCommandOptions {
   std::string db_path;
   std::string campaign;  // may be omitted when the database holds one campaign
+  std::vector<std::string> campaigns;  // report critical: one or more (--campaign repeated)
   std::string format = "md";
   std::string out;       // empty: stdout
   std::string figures_out;  // report figures and report all: the directory
+  std::string reference;    // report compare and report all: published values (reference_values.h)
 };
 
 void add_report_commands(CLI::App& app, ReportCommandOptions& options);
@@ -22,6 +25,9 @@ int report_critical(const ReportCommandOptions& o);
 // Exit status: 0 done, 2 bad input (missing database, unknown campaign, nothing to plot,
 // unwritable --out), 1 when gnuplot is missing or fails.
 int report_figures(const ReportCommandOptions& o);
+// The campaign's values against published ones (reports/reference_comparison.h), with a
+// verdict each. Exit status as report_critical; a bad reference file is bad input (2).
+int report_compare(const ReportCommandOptions& o);
 // Writes the bundle (reports/bundle.h) into --out and prints where it is and what was skipped.
 // Exit status as report_figures.
 int report_all(const ReportCommandOptions& o);

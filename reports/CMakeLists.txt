@@ -6,6 +6,8 @@ add_library(flowarrest_reports
   flow_scaling.cc
   gnuplot.cc
   line_fit.cc
+  reference_comparison.cc
+  reference_values.cc
   table_text.cc
   internal/arrest_time_figure.cc
   internal/contact_figures.cc

@@ -10,6 +10,7 @@
 
 #include "reports/critical_table.h"
 #include "reports/flow_scaling.h"
+#include "reports/reference_comparison.h"
 
 namespace flowarrest::reports {
 
@@ -121,7 +122,7 @@ void swap_into_place(const fs::path& staging, const fs::path& out_dir) {
 }  // namespace
 
 BundleSummary write_bundle(const db::Store& store, std::int64_t campaign_id, const std::string& database_label,
-                           const fs::path& out_dir_given) {
+                           const fs::path& out_dir_given, const ReferenceSet* reference) {
   const fs::path out_dir = out_dir_given.filename().empty() ? out_dir_given.parent_path() : out_dir_given;
   const std::string campaign = campaign_name(store, campaign_id);
   check_replaceable(out_dir);
@@ -135,18 +136,19 @@ BundleSummary write_bundle(const db::Store& store, std::int64_t campaign_id, con
     const auto records = store.critical_values(campaign_id);
     const CriticalTable critical = build_critical_table(records);
     const auto points = store.state_points(campaign_id);
-    std::vector<db::StatePoint> done;
-    for (const auto& sp : points) {
-      if (sp.done > 0) done.push_back(sp);
-    }
-    const auto scalings = flow_scalings(done, critical);
-    const std::pair<const char*, std::string> tables[] = {
+    const auto scalings = flow_scalings(measured_points(points), critical);
+    std::vector<std::pair<const char*, std::string>> tables = {
         {"critical.md", render_markdown(critical)},
         {"critical.csv", render_csv(critical)},
         {"critical.tex", render_latex(critical)},
         {"flow_scaling.md", render_flow_scaling_markdown(scalings)},
         {"flow_scaling.csv", render_flow_scaling_csv(scalings)},
     };
+    const auto comparison = reference ? compare_with_reference(*reference, critical, scalings) : std::vector<Comparison>{};
+    if (reference) {
+      tables.emplace_back("comparison.md", render_comparison_markdown(*reference, comparison));
+      tables.emplace_back("comparison.csv", render_comparison_csv(comparison));
+    }
     for (const auto& [name, text] : tables) {
       write_file(staging / name, text);
       summary.files.emplace_back(name);
@@ -159,6 +161,10 @@ BundleSummary write_bundle(const db::Store& store, std::int64_t campaign_id, con
               "value = midpoint, error = half the gap combined with the standard errors; an unbracketed value shows "
               "its bound. Also as [CSV](critical.csv) and [LaTeX](critical.tex).\n\n";
     readme += records.empty() ? "No critical values yet: run or resume the campaign.\n\n" : render_markdown(critical) + "\n";
+    if (reference) {
+      readme += "## Against the reference\n\nEach value beside its published counterpart, with a verdict. Also as "
+                "[CSV](comparison.csv).\n\n" + render_comparison_markdown(*reference, comparison) + "\n";
+    }
     readme += "## Scaling of the flowing states\n\nLeast-squares power laws on log-log axes over each boundary's "
               "flowing state points (errors: the slope's standard error). Also as [CSV](flow_scaling.csv).\n\n";
     readme += scalings.empty() ? "No boundaries with critical values yet.\n\n" : render_flow_scaling_markdown(scalings) + "\n";

@@ -4,6 +4,8 @@
 //                          with its caption (or why it was not drawn)
 //   critical.md|csv|tex    the critical-value table (critical_table.h)
 //   flow_scaling.md|csv    the flowing states' scaling laws (flow_scaling.h)
+//   comparison.md|csv      with a reference: the values against published ones, a verdict each
+//                          (reference_comparison.h)
 //   figures/NAME.png|svg   the figures (figures.h)
 // The bundle is built in a sibling staging directory and then swapped into place, so out_dir
 // holds either the previous bundle or the whole new one, never a mixture. A marker file
@@ -16,6 +18,7 @@
 
 #include "db/store.h"
 #include "reports/figures.h"
+#include "reports/reference_values.h"
 
 namespace flowarrest::reports {
 
@@ -28,6 +31,6 @@ struct BundleSummary {
 // ReportDataError when the campaign has nothing to report, GnuplotError when gnuplot is
 // missing or fails, std::filesystem::filesystem_error when out_dir cannot be written.
 BundleSummary write_bundle(const db::Store& store, std::int64_t campaign_id, const std::string& database_label,
-                           const std::filesystem::path& out_dir);
+                           const std::filesystem::path& out_dir, const ReferenceSet* reference = nullptr);
 
 }  // namespace flowarrest::reports

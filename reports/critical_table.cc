@@ -150,8 +150,10 @@ DisplayTable display_table(const CriticalTable& table) {
   return t;
 }
 
-std::string render_markdown(const CriticalTable& table) {
-  const DisplayTable t = display_table(table);
+namespace {
+
+// The first `right_aligned` columns are numbers, aligned right.
+std::string markdown_of(const DisplayTable& t, std::size_t right_aligned) {
   auto line = [](const std::vector<std::string>& cells) {
     std::string s = "|";
     for (const auto& c : cells) {
@@ -162,9 +164,47 @@ std::string render_markdown(const CriticalTable& table) {
     return s + "\n";
   };
   std::string out = line(t.columns) + "|";
-  for (std::size_t k = 0; k < t.columns.size(); ++k) out += k < 3 ? "---:|" : "---|";
+  for (std::size_t k = 0; k < t.columns.size(); ++k) out += k < right_aligned ? "---:|" : "---|";
   out += "\n";
   for (const auto& row : t.rows) out += line(row);
+  return out;
+}
+
+}  // namespace
+
+std::string render_markdown(const CriticalTable& table) { return markdown_of(display_table(table), 3); }
+
+std::string render_markdown(const std::vector<LabelledTable>& tables) {
+  DisplayTable all;
+  for (const auto& [label, table] : tables) {
+    DisplayTable t = display_table(table);
+    if (all.columns.empty()) {
+      all.columns = t.columns;
+      all.columns.insert(all.columns.begin(), "campaign");
+    }
+    for (auto& row : t.rows) {
+      row.insert(row.begin(), label);
+      all.rows.push_back(std::move(row));
+    }
+  }
+  if (all.columns.empty()) all = display_table({});
+  // The campaign column is text; the three after it are numbers.
+  std::string out = markdown_of(all, 4);
+  return out.replace(out.find("---:|"), 5, "---|");
+}
+
+std::string render_csv(const std::vector<LabelledTable>& tables) {
+  std::string out;
+  for (const auto& [label, table] : tables) {
+    const std::string csv = render_csv(table);
+    const auto header_end = csv.find('\n') + 1;
+    if (out.empty()) out = "campaign," + csv.substr(0, header_end);
+    for (std::size_t at = header_end; at < csv.size();) {
+      const auto end = csv.find('\n', at) + 1;
+      out += csv_field(label) + "," + csv.substr(at, end - at);
+      at = end;
+    }
+  }
   return out;
 }
 

@@ -65,6 +65,16 @@ struct DisplayTable {
 DisplayTable display_table(const CriticalTable& table);
 
 std::string render_markdown(const CriticalTable& table);
+// Several campaigns' tables as one, each row led by its campaign's name: a sensitivity study
+// (the same boundaries with one parameter changed) then reads down a column.
+struct LabelledTable {
+  std::string label;
+  CriticalTable table;
+};
+std::string render_markdown(const std::vector<LabelledTable>& tables);
+// A leading campaign column before render_csv's columns.
+std::string render_csv(const std::vector<LabelledTable>& tables);
+
 // Columns mu_s,p_a,N, then per quantity Q: Q,Q_err,Q_bound (value and error at full
 // precision; an unbracketed value leaves Q and Q_err empty and fills Q_bound), then
 // state_points,runs,bracket_low,bracket_high.

@@ -65,9 +65,7 @@ FiguresSummary write_figures(const db::Store& store, std::int64_t campaign_id, c
   }
   internal::FigureInput in{.store = store, .campaign_id = campaign_id, .campaign = campaign, .points = {},
                            .records = {}, .critical = {}, .scalings = {}};
-  for (const auto& sp : all_points) {
-    if (sp.done > 0) in.points.push_back(sp);
-  }
+  in.points = measured_points(all_points);
   if (in.points.empty()) throw ReportDataError(fmt::format("campaign '{}' has no done runs: nothing to plot", campaign));
   in.records = store.critical_values(campaign_id);
   in.critical = build_critical_table(in.records);

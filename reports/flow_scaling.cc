@@ -68,6 +68,14 @@ FlowScaling scaling_of(const CriticalRow& row, const std::vector<db::StatePoint>
 
 }  // namespace
 
+std::vector<db::StatePoint> measured_points(const std::vector<db::StatePoint>& points) {
+  std::vector<db::StatePoint> done;
+  for (const auto& sp : points) {
+    if (sp.done > 0) done.push_back(sp);
+  }
+  return done;
+}
+
 std::vector<FlowScaling> flow_scalings(const std::vector<db::StatePoint>& points, const CriticalTable& critical) {
   std::vector<FlowScaling> out;
   for (const auto& row : critical.rows) out.push_back(scaling_of(row, points));

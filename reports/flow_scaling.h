@@ -40,6 +40,9 @@ struct ScalingLaw {
 };
 extern const std::vector<ScalingLaw> kScalingLaws;
 
+// The state points with at least one done run: those the tables and figures measure.
+std::vector<db::StatePoint> measured_points(const std::vector<db::StatePoint>& points);
+
 // One entry per boundary of the critical table (sorted the same way), from the campaign's
 // state points.
 std::vector<FlowScaling> flow_scalings(const std::vector<db::StatePoint>& points, const CriticalTable& critical);

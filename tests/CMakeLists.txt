@@ -16,6 +16,7 @@ add_executable(flowarrest_tests
   neighbor_list_test.cc
   outcome_test.cc
   random_start_test.cc
+  reference_comparison_test.cc
   refinement_test.cc
   report_figures_test.cc
   report_test.cc

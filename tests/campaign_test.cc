@@ -168,8 +168,9 @@ TEST_F(CampaignProcess, InterruptingTheManagersProcessGroupCheckpointsEveryWorke
   testing::write_text(dir_ / "c.json", config.dump());
   const auto r = testing::run_shell(
       // The manager leads a process group of its own, as a terminal's foreground job does.
-      "setsid -w sh -c " + testing::shell_quote("echo $$ > manager.pid; exec " + launch()) + " & waiter=$!; " +
-          wait_for("[ -s manager.pid ]") + "manager=$(cat manager.pid); " +
+      "pidfile=" + testing::shell_quote((dir_ / "manager.pid").string()) + "; " +
+          "setsid -w sh -c " + testing::shell_quote("echo $$ > \"$0\"; exec " + launch()) + " \"$pidfile\" & waiter=$!; " +
+          wait_for("[ -s \"$pidfile\" ]") + "manager=$(cat \"$pidfile\"); " +
           wait_for(std::string("[ $(pgrep -P $manager -f ") + kWorker + " | wc -l) = 2 ]") +
           "sleep 0.5; kill -INT -$manager; wait $waiter; echo \"manager exit $?\"",
       dir_);

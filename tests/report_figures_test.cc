@@ -308,6 +308,26 @@ TEST_F(ReportFigures, CliReportAllWritesTheBundle) {
   EXPECT_NE(r.out.find((out / "README.md").string()), std::string::npos) << r.out;
   EXPECT_NE(read_text(out / "README.md").find("From `" + db_ + "`"), std::string::npos);
   expect_valid_figure(out / "figures", "phase_diagram");
+  EXPECT_FALSE(fs::exists(out / "comparison.md")) << "no reference, no comparison";
+}
+
+TEST_F(ReportFigures, CliReportAllWithAReferenceAddsTheComparison) {
+  testing::write_text(dir_ / "ref.json", R"({"source": "a paper", "values": [
+      {"quantity": "mu_c", "mu_s": 0.1, "stated": "0.3 ± 0.01"}, {"quantity": "xi", "mu_s": 0.7, "stated": "4.0"}]})");
+  const fs::path out = dir_ / "reports" / "compared";
+  const auto r = run_shell(flowarrest_command({"report", "all", "--db", db_, "--campaign", "sweep", "--reference",
+                                               (dir_ / "ref.json").string(), "--out", out.string()}),
+                           dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string comparison = read_text(out / "comparison.md");
+  EXPECT_NE(comparison.find("Reference: a paper."), std::string::npos) << comparison;
+  EXPECT_NE(comparison.find("| mu_c | 0.1 | 0.0001 | 1000 | 0.3 ± 0.01 |"), std::string::npos) << comparison;
+  EXPECT_NE(comparison.find("| xi | 0.7 | - | - | 4.0 (± 0.05, its rounding) |  | not measured: no boundary"),
+            std::string::npos) << comparison;
+  const std::string readme = read_text(out / "README.md");
+  EXPECT_NE(readme.find("## Against the reference"), std::string::npos);
+  EXPECT_NE(readme.find(comparison), std::string::npos) << "the README shows the comparison as written";
+  EXPECT_NE(read_text(out / "comparison.csv").find("quantity,mu_s,p_a,N,reference,"), std::string::npos);
 }
 
 TEST_F(ReportFigures, CliReportAllBadInputsGiveOneLineAndStatusTwo) {

@@ -238,6 +238,43 @@ TEST_F(Report, CliWritesOutFileAndPrintsNothing) {
   }
 }
 
+TEST_F(Report, SeveralCampaignsShareOneTableWithACampaignColumn) {
+  {
+    Store store = Store::open(db_);
+    const auto other = store.create_or_get_campaign("light cell", "{}");
+    store.replace_critical_values(other, {CriticalValueRecord{0.1, 1e-4, 1000, "mu_c", 0.371, 0.02, "", ""}});
+  }
+  const auto r = run_shell(
+      flowarrest_command({"report", "critical", "--db", db_, "--campaign", "sweep", "--campaign", "light cell"}), dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto lines = lines_of(r.out);
+  ASSERT_EQ(lines.size(), 2u + 2u + 1u) << r.out;  // heading, rule, two rows of sweep, one of the other
+  EXPECT_EQ(lines[0].rfind("| campaign | mu_s | p_a | N | mu_c |", 0), 0u) << lines[0];
+  EXPECT_EQ(lines[1].rfind("|---|---:|---:|---:|---|", 0), 0u) << lines[1];
+  EXPECT_EQ(lines[2].rfind("| sweep | 0.1 | 0.0001 | 1000 | 0.342 ± 0.012 |", 0), 0u) << lines[2];
+  EXPECT_EQ(lines[4].rfind("| light cell | 0.1 | 0.0001 | 1000 | 0.371 ± 0.020 |", 0), 0u) << lines[4];
+  const auto csv = run_shell(flowarrest_command({"report", "critical", "--db", db_, "--campaign", "sweep", "--campaign",
+                                                 "light cell", "--format", "csv"}),
+                             dir_);
+  ASSERT_EQ(csv.status, 0) << csv.err;
+  const auto csv_lines = lines_of(csv.out);
+  ASSERT_EQ(csv_lines.size(), 4u);
+  EXPECT_EQ(csv_lines[0].rfind("campaign,mu_s,p_a,N,mu_c,mu_c_err,", 0), 0u);
+  EXPECT_EQ(csv_lines[3].rfind("light cell,0.10000000000000001,0.0001,1000,0.371,", 0), 0u) << csv_lines[3];
+  // Every campaign must have values, and LaTeX is one campaign's table only.
+  for (const auto& [args, fragment] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"--campaign", "sweep", "--campaign", "empty"}, "campaign 'empty': no critical values yet"},
+           {{"--campaign", "sweep", "--campaign", "light cell", "--format", "tex"}, "--format"},
+           {{"--campaign", "sweep", "--campaign", "nope"}, "no campaign named 'nope'"}}) {
+    std::string command = flowarrest_command({"report", "critical", "--db", db_});
+    for (const auto& a : args) command += " " + testing::shell_quote(a);
+    const auto bad = run_shell(command, dir_);
+    EXPECT_EQ(bad.status, 2) << command;
+    EXPECT_EQ(lines_of(bad.err).size(), 1u) << bad.err;
+    EXPECT_NE(bad.err.find(fragment), std::string::npos) << bad.err;
+  }
+}
+
 TEST_F(Report, CliBadInputsGiveOneLineAndStatusTwo) {
   struct Case {
     std::vector<std::string> args;
