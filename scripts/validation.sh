@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# Physics validation (README.md, "Validation"): installs what is missing, builds, runs the
+# validation campaigns and the LAMMPS cross-check, and writes their reports under
+# reports/validation/. Hours of work on a workstation, so it is not part of the test suite.
+#
+#   scripts/validation.sh [STEP ...]
+#
+# Steps, in this order by default:
+#   main         configs/validation.json: five mu_s, tau_a/p_a from 0 to 0.6 refined, 3 seeds
+#   sensitivity  configs/sensitivity/*.json at mu_s = 0.3: contact_velocity, cell mass,
+#                p_a and N, each against the same baseline
+#   lammps       bench/lammps_crosscheck.sh: the same stress-controlled runs in LAMMPS
+#   report       the reports, from the database as it stands
+#
+# Every campaign goes into one database (default out/validation/validation.sqlite; set
+# VALIDATION_DB to move it), so a run shared by two campaigns is run once, and a step that is
+# stopped (Ctrl-C) continues where it stopped when it is run again.
+set -euo pipefail
+
+usage() { sed -n '2,17p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+steps=("$@")
+[ ${#steps[@]} -eq 0 ] && steps=(main sensitivity lammps report)
+for step in "${steps[@]}"; do
+  case "$step" in
+    main | sensitivity | lammps | report) ;;
+    -h | --help) usage; exit 0 ;;
+    *) echo "error: unknown step '$step' (main, sensitivity, lammps, report; see --help)" >&2; exit 2 ;;
+  esac
+done
+
+source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
+FLOWARREST="$BUILD_DIR/campaign/flowarrest"
+DB="${VALIDATION_DB:-$ROOT_DIR/out/validation/validation.sqlite}"
+REPORTS="$ROOT_DIR/reports/validation"
+SENSITIVITY=(baseline contact-velocity-peculiar cell-mass-light pressure system-size)
+
+launch() {  # launch CONFIG: plans the campaign, or continues it with every done run reused
+  echo "==> flowarrest campaign launch ${1#"$ROOT_DIR"/} --db $DB"
+  "$FLOWARREST" campaign launch "$1" --db "$DB"
+}
+
+step_main() { launch "$ROOT_DIR/configs/validation.json"; }
+
+step_sensitivity() {
+  local study
+  for study in "${SENSITIVITY[@]}"; do launch "$ROOT_DIR/configs/sensitivity/$study.json"; done
+}
+
+step_lammps() {
+  apt_install lammps
+  "$ROOT_DIR/bench/lammps_crosscheck.sh" --flowarrest "$FLOWARREST" --out "$REPORTS/lammps_crosscheck.md"
+}
+
+critical() {  # critical OUT CAMPAIGN...: the critical values of one or more campaigns, one table
+  local out=$1 args=() name
+  shift
+  for name in "$@"; do args+=(--campaign "$name"); done
+  "$FLOWARREST" report critical --db "$DB" "${args[@]}" --out "$out"
+  echo "$out"
+}
+
+step_report() {
+  mkdir -p "$REPORTS/sensitivity"
+  "$FLOWARREST" report all --db "$DB" --campaign validation --reference "$ROOT_DIR/configs/paper_values.json" \
+    --out "$REPORTS/main"
+  critical "$REPORTS/sensitivity/contact_velocity.md" sensitivity-baseline sensitivity-contact-velocity-peculiar
+  critical "$REPORTS/sensitivity/cell_mass.md" sensitivity-baseline sensitivity-cell-mass-light
+  critical "$REPORTS/sensitivity/pressure.md" sensitivity-pressure
+  critical "$REPORTS/sensitivity/system_size.md" sensitivity-system-size
+}
+
+mkdir -p "$(dirname "$DB")"
+for step in "${steps[@]}"; do "step_$step"; done
