@@ -31,5 +31,6 @@ add_library(flowarrest_campaign
 )
 target_link_libraries(flowarrest_campaign PUBLIC flowarrest_campaign_core flowarrest_reports CLI11::CLI11 spdlog::spdlog)
 
-add_executable(flowarrest main.cc run_command.cc progress.cc)
+add_executable(flowarrest main.cc run_command.cc progress.cc start_command.cc analyze_lammps_command.cc
+  judgement_text.cc)
 target_link_libraries(flowarrest PRIVATE flowarrest_campaign flowarrest_engine CLI11::CLI11 spdlog::spdlog)

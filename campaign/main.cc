@@ -4,9 +4,11 @@
 #include <string>
 #include <vector>
 
+#include "campaign/analyze_lammps_command.h"
 #include "campaign/campaign_command.h"
 #include "campaign/report_command.h"
 #include "campaign/run_command.h"
+#include "campaign/start_command.h"
 #include "campaign/worker_command.h"
 #include "engine/version.h"
 
@@ -35,6 +37,10 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   flowarrest::RunCommandOptions run_options;
   flowarrest::add_run_command(app, run_options);
+  flowarrest::StartCommandOptions start_options;
+  flowarrest::add_start_command(app, start_options);
+  flowarrest::AnalyzeLammpsOptions analyze_options;
+  flowarrest::add_analyze_lammps_command(app, analyze_options);
   flowarrest::CampaignCommandOptions campaign_options;
   flowarrest::QueryCommandOptions query_options;
   flowarrest::add_campaign_commands(app, campaign_options, query_options);
@@ -56,6 +62,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (app.got_subcommand("run")) return flowarrest::run_command(run_options);
+  if (app.got_subcommand("start")) return flowarrest::start_command(start_options);
+  if (app.got_subcommand("analyze-lammps")) return flowarrest::analyze_lammps_command(analyze_options);
   if (app.got_subcommand("query")) return flowarrest::query_command(query_options);
   if (app.got_subcommand("worker")) return flowarrest::worker_command(worker_options);
   if (CLI::App* report = app.get_subcommand("report"); report->parsed()) {

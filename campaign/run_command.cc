@@ -9,6 +9,7 @@
 #include <spdlog/spdlog.h>
 
 #include "campaign/demo_config.h"
+#include "campaign/judgement_text.h"
 #include "campaign/progress.h"
 #include "engine/checkpoint.h"
 #include "engine/lammps_data.h"
@@ -18,6 +19,15 @@
 #include "engine/run_config.h"
 
 namespace flowarrest {
+
+std::string config_or_demo_name(const std::string& path) {
+  return path.empty() ? "configs/demo.json (embedded)" : path;
+}
+
+RunConfig load_config_or_demo(const std::string& path) {
+  if (path.empty()) return parse_run_config(kDemoConfig, config_or_demo_name(path));
+  return load_run_config(path);
+}
 
 void add_run_command(CLI::App& app, RunCommandOptions& o) {
   CLI::App* run = app.add_subcommand(
@@ -54,7 +64,7 @@ std::string resumed_config_path(const RunCommandOptions& o) {
 
 std::string config_name(const RunCommandOptions& o) {
   if (!o.resume_dir.empty()) return resumed_config_path(o);
-  return o.config_path.empty() ? "configs/demo.json (embedded)" : o.config_path;
+  return config_or_demo_name(o.config_path);
 }
 
 // Whether a path exists; an OutputError naming it when that cannot be told.
@@ -76,8 +86,7 @@ RunConfig load(const RunCommandOptions& o) {
     }
     return load_run_config(resumed_config_path(o));
   }
-  if (o.config_path.empty()) return parse_run_config(kDemoConfig, config_name(o));
-  return load_run_config(o.config_path);
+  return load_config_or_demo(o.config_path);
 }
 
 // SIGTERM (Slurm's warning before a time limit) or SIGINT ask the run to checkpoint and stop;
@@ -87,18 +96,6 @@ std::atomic<bool> g_stop_requested{false};
 extern "C" void request_stop(int signal) {
   g_stop_requested.store(true);
   std::signal(signal, SIG_DFL);
-}
-
-void print_steady_state(const RunResult& r, double tc) {
-  const SteadyState& st = r.steady;
-  std::cout << fmt::format("outcome: {}", to_string(r.outcome));
-  if (r.outcome == Outcome::kArrest) std::cout << fmt::format(" at t = {:.6g} t_c", r.arrest_time / tc);
-  std::cout << fmt::format("\n  steady state over t = {:.6g} .. {:.6g} t_c ({} samples, {} blocks):\n",
-                           st.t_from / tc, st.t_to / tc, st.samples, st.blocks);
-  for (const char* name : {"phi", "mu", "p", "tau", "Z", "ac", "gdot", "I"}) {
-    const MeanWithError& m = st[name];
-    std::cout << fmt::format("    {:<4} = {:.6g} +- {:.2g}\n", name, m.mean, m.error);
-  }
 }
 
 void print_summary(const RunResult& r, const std::string& out_dir, double tc) {
@@ -113,7 +110,7 @@ void print_summary(const RunResult& r, const std::string& out_dir, double tc) {
       s.shear_stress, s.stress_ratio, s.inertial_number,
       s.kinetic_translational + s.kinetic_rotational, s.kinetic_rotational, s.flips,
       s.neighbor_builds);
-  if (r.has_outcome) print_steady_state(r, tc);
+  if (r.has_outcome) std::cout << judgement_text({r.outcome, r.arrest_time, r.steady}, tc);
   std::cout << fmt::format("results in {}/\n", out_dir);
 }
 

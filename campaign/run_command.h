@@ -3,6 +3,8 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "engine/run_config.h"
+
 namespace flowarrest {
 
 struct RunCommandOptions {
@@ -13,6 +15,11 @@ struct RunCommandOptions {
   bool quiet = false;
   bool print_config = false;
 };
+
+// The run config at `path`, or the embedded default (configs/demo.json) when it is empty;
+// and the name error messages give it. Throws ConfigError.
+RunConfig load_config_or_demo(const std::string& path);
+std::string config_or_demo_name(const std::string& path);
 
 void add_run_command(CLI::App& app, RunCommandOptions& options);
 // Returns the process exit status: 0 done, 1 the run failed, 2 bad input, 3 interrupted by

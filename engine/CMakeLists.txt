@@ -8,6 +8,7 @@ add_library(flowarrest_engine
   internal/lammps_text.cc
   lammps_data.cc
   lammps_dump.cc
+  lammps_log.cc
   neighbor_list.cc
   outcome.cc
   observables.cc
@@ -16,8 +17,10 @@ add_library(flowarrest_engine
   reference_contact_forces.cc
   run.cc
   run_config.cc
+  run_judge.cc
   simulation.cc
   steady_state.cc
+  thermo_samples.cc
 )
 # The batched contact loop vectorises only when sqrt need not set errno and a division may be
 # computed where its result is then discarded. Neither changes any result: nothing reads errno

@@ -43,9 +43,11 @@ SystemState parse_lammps_data(std::istream& in, const std::string& name_for_erro
 
 // Writes an atom_style sphere data file with "Atoms # sphere" (density = mass over the
 // sphere's volume) and a Velocities section, numbers in %.17g. Reading it back reproduces
-// positions, velocities, radii, ids and types exactly and masses to round-off; the box
-// lengths are exact when lo is zero and otherwise to round-off, because the file stores
-// lo and hi rather than lengths.
+// positions, velocities, radii, ids and types exactly, and masses exactly when they were set
+// from a density (Particles::add, a LAMMPS file: a rounded product m = fl(V rho) comes back
+// from fl(V fl(m / V)), which the round-trip test checks), else to round-off; the box
+// lengths are exact when lo is zero and otherwise to round-off, because the file stores lo
+// and hi rather than lengths.
 void write_lammps_data(std::ostream& out, const Particles& p, const TriclinicBox& box);
 
 }  // namespace flowarrest

@@ -14,6 +14,7 @@
 #include "engine/lammps_data.h"
 #include "engine/lammps_dump.h"
 #include "engine/random_start.h"
+#include "engine/run_judge.h"
 #include "engine/version.h"
 
 namespace flowarrest {
@@ -86,26 +87,6 @@ json sample_json(const Sample& s) {
           {"neighbor_builds", s.neighbor_builds}};
 }
 
-json steady_json(const SteadyState& s, double tc) {
-  json values;
-  for (std::size_t k = 0; k < kSteadyObservables.size(); ++k) {
-    values[kSteadyObservables[k]] = {{"mean", s.values[k].mean}, {"error", s.values[k].error}};
-  }
-  return {{"window_tc", {s.t_from / tc, s.t_to / tc}},
-          {"samples", s.samples},
-          {"blocks", s.blocks},
-          {"means", values}};
-}
-
-// Why the dynamics cannot go on, or nothing.
-std::optional<std::string> dynamics_failure(const Sample& s) {
-  const double probe = s.kinetic_translational + s.kinetic_rotational + s.pressure + s.xy +
-                       s.volume + s.strain_rate;
-  if (!std::isfinite(probe)) return "the dynamics diverged (non-finite energy, stress or cell)";
-  if (s.phi >= 1) return fmt::format("the cell collapsed (phi = {:.4g})", s.phi);
-  return std::nullopt;
-}
-
 std::ofstream open_output(const fs::path& path, std::ios::openmode mode = std::ios::trunc) {
   std::ofstream out(path, std::ios::out | mode);
   if (!out) throw OutputError(fmt::format("{}: cannot open for writing", path.string()));
@@ -167,9 +148,9 @@ class RunRecorder {
       : config_(config),
         options_(options),
         dir_(dir),
-        stress_(std::get_if<StressControlled>(&config.protocol)),
-        tc_(collision_time(config.contact)),
-        detector_(config.outcome, tc_) {}
+        tc_(collision_time(config.contact)) {
+    if (std::holds_alternative<StressControlled>(config.protocol)) judge_.emplace(config);
+  }
 
   void open_fresh() {
     series_ = open_output(dir_ / "timeseries.csv", std::ios::trunc);
@@ -183,10 +164,7 @@ class RunRecorder {
     write_sample_row(series_, s);
     if (options_.on_sample) options_.on_sample(s, config_.steps);
     if (auto failure = dynamics_failure(s)) return failure;
-    if (stress_) {
-      detector_.add(s.time, inertial_number(s.strain_rate, stress_->pressure));
-      steady_.add(s);
-    }
+    if (judge_) judge_->add(s);
     return std::nullopt;
   }
   void maybe_dump(const Simulation& sim) {
@@ -194,8 +172,7 @@ class RunRecorder {
       write_lammps_dump(dump_, sim.step_count(), sim.particles(), sim.box());
     }
   }
-  bool arrested() const { return stress_ && detector_.arrest_confirmed(); }
-  bool stop_early() const { return arrested() && config_.outcome.stop_at_arrest; }
+  bool stop_early() const { return judge_ && judge_->stop_early(); }
 
   // The outputs so far are flushed, then the state that continues them is written. Valid
   // after any step: the tally level of a step changes only observables, never the trajectory,
@@ -210,8 +187,8 @@ class RunRecorder {
     w.put<std::uint64_t>(file_size(dir_ / "timeseries.csv"));
     w.put<std::uint64_t>(dump_.is_open() ? file_size(dir_ / "dump.lammpstrj") : 0);
     sim.save(w);
-    detector_.save(w);
-    steady_.save(w);
+    if (judge_) judge_->save(w);
+    else save_unjudged(w);
     internal::put_sample(w, last_);
     write_checkpoint_file(dir_ / "checkpoint.bin", w.bytes());
     has_checkpoint_ = true;
@@ -236,8 +213,8 @@ class RunRecorder {
       const auto series_size = r.get<std::uint64_t>();
       const auto dump_size = r.get<std::uint64_t>();
       sim.restore(r);
-      detector_.restore(r);
-      steady_.restore(r);
+      if (judge_) judge_->restore(r);
+      else restore_unjudged(r);
       last_ = internal::get_sample(r);
       if (!r.at_end()) throw internal::TruncatedData("trailing data");
       reopen_truncated(dir_ / "timeseries.csv", series_size, series_);
@@ -250,16 +227,12 @@ class RunRecorder {
 
   void finish(RunResult& r) {
     r.final = last_;
-    if (!stress_) return;
+    if (!judge_) return;
+    const Judgement j = judge_->judge(last_.time, !r.failure.empty());
     r.has_outcome = true;
-    r.outcome = r.failure.empty() ? detector_.classify() : Outcome::kFailed;
-    const double t_end = last_.time;
-    double from = config_.flow_window_from * t_end;
-    if (r.outcome == Outcome::kArrest) {
-      r.arrest_time = detector_.arrest_time();
-      from = r.arrest_time;
-    }
-    r.steady = steady_.average(from, t_end, config_.blocks);
+    r.outcome = j.outcome;
+    r.arrest_time = j.arrest_time;
+    r.steady = j.steady;
   }
   void close() {
     flush_outputs();
@@ -270,6 +243,17 @@ class RunRecorder {
   double tc() const { return tc_; }
 
  private:
+  // A run without an outcome keeps an empty judge's state in its checkpoint: one layout for
+  // every protocol, the one checkpoints have always had.
+  void save_unjudged(internal::BinaryWriter& w) const {
+    OutcomeDetector(config_.outcome, tc_).save(w);
+    SteadyStateRecorder().save(w);
+  }
+  void restore_unjudged(internal::BinaryReader& r) const {
+    OutcomeDetector(config_.outcome, tc_).restore(r);
+    SteadyStateRecorder().restore(r);
+  }
+
   // The resolved config as the checkpoint's key: a checkpoint only resumes its own run.
   static std::string config_identity(const RunConfig& c) { return to_json(c).dump(); }
   static std::uint64_t file_size(const fs::path& p) {
@@ -301,10 +285,8 @@ class RunRecorder {
   const RunConfig& config_;
   const RunOptions& options_;
   fs::path dir_;
-  const StressControlled* stress_;
   double tc_;
-  OutcomeDetector detector_;
-  SteadyStateRecorder steady_;
+  std::optional<RunJudge> judge_;  // stress control only
   std::ofstream series_, dump_;
   Sample last_;
   bool has_checkpoint_ = false;
@@ -350,9 +332,7 @@ json summary_json(const RunConfig& config, const Simulation& sim, const RunResul
              static_cast<double>(sim.memory_bytes()) / static_cast<double>(sim.particles().size())}};
   if (!r.failure.empty()) j["failure"] = r.failure;
   if (r.has_outcome) {
-    j["outcome"] = to_string(r.outcome);
-    j["t_arrest_tc"] = r.arrest_time >= 0 ? json(r.arrest_time / tc) : json(nullptr);
-    j["steady_state"] = steady_json(r.steady, tc);
+    j.update(judgement_json({r.outcome, r.arrest_time, r.steady}, tc));
   }
   return j;
 }
@@ -381,26 +361,32 @@ void check_initial_forces(const Simulation& sim, const std::string& path) {
 
 }  // namespace
 
-Simulation make_simulation(const RunConfig& config) {
+SystemState initial_state(const RunConfig& config) {
   return std::visit(
       [&](const auto& start) {
         using T = std::decay_t<decltype(start)>;
         if constexpr (std::is_same_v<T, RandomStartSpec>) {
           RandomStart s = make_random_start(start);
-          return Simulation(std::move(s.particles), s.box, simulation_params(config));
+          return SystemState{std::move(s.particles), s.box};
         } else {
           SystemState s = read_lammps_data(start.path);
           if (s.particles.size() < 2) {
             throw DataFileError(fmt::format("{}: atoms: need at least 2 atoms, got {}", start.path,
                                             s.particles.size()));
           }
-          Simulation sim(std::move(s.particles), s.box, simulation_params(config));
-          check_initial_forces(sim, start.path);
-          return sim;
+          return s;
         }
       },
       config.start);
 }
+
+Simulation make_simulation(const RunConfig& config, SystemState state) {
+  Simulation sim(std::move(state.particles), state.box, simulation_params(config));
+  if (const auto* file = std::get_if<DataFileStart>(&config.start)) check_initial_forces(sim, file->path);
+  return sim;
+}
+
+Simulation make_simulation(const RunConfig& config) { return make_simulation(config, initial_state(config)); }
 
 fs::path partial_directory(const fs::path& out_dir) {
   fs::path partial = out_dir;

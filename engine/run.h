@@ -21,6 +21,7 @@
 #include <functional>
 #include <stdexcept>
 
+#include "engine/lammps_data.h"
 #include "engine/observables.h"
 #include "engine/outcome.h"
 #include "engine/run_config.h"
@@ -73,9 +74,15 @@ struct RunResult {
   SteadyState steady;           // means over the arrested plateau or the flowing window
 };
 
-// Builds the initial simulation a config describes. Throws ConfigError, DataFileError (also
-// for a data file whose initial forces are not finite: coincident or deeply overlapping
-// atoms), PlacementError or CellTooSmallError for bad input.
+// The particles and cell a config starts from, before any step: the seeded random start or
+// the data file's contents. Throws DataFileError (also for fewer than 2 atoms) or
+// PlacementError for bad input.
+SystemState initial_state(const RunConfig& config);
+
+// Builds the simulation a config describes from its initial state (initial_state(config)).
+// Throws, besides initial_state's errors, DataFileError for a data file whose initial forces
+// are not finite (coincident or deeply overlapping atoms), and CellTooSmallError.
+Simulation make_simulation(const RunConfig& config, SystemState state);
 Simulation make_simulation(const RunConfig& config);
 
 RunResult run_to_directory(const RunConfig& config, const std::filesystem::path& out_dir,

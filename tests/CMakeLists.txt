@@ -1,4 +1,5 @@
 add_executable(flowarrest_tests
+  analyze_lammps_cli_test.cc
   box_test.cc
   campaign_test.cc
   checkpoint_test.cc
@@ -12,6 +13,7 @@ add_executable(flowarrest_tests
   fabric_test.cc
   flow_scaling_test.cc
   lammps_io_test.cc
+  lammps_log_test.cc
   lammps_parity_test.cc
   neighbor_list_test.cc
   outcome_test.cc
@@ -21,12 +23,15 @@ add_executable(flowarrest_tests
   report_figures_test.cc
   report_test.cc
   run_config_test.cc
+  run_judge_test.cc
   shear_test.cc
+  start_cli_test.cc
   steady_state_test.cc
   store_disk_test.cc
   store_test.cc
   stress_control_test.cc
   stress_runs_test.cc
+  thermo_samples_test.cc
 )
 target_link_libraries(flowarrest_tests PRIVATE flowarrest_campaign flowarrest_engine flowarrest_db flowarrest_reports SQLiteCpp GTest::gtest_main)
 target_compile_definitions(flowarrest_tests PRIVATE

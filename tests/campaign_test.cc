@@ -11,6 +11,7 @@
 #include "campaign/run_identity.h"
 #include "db/store.h"
 #include "engine/run_config.h"
+#include "reports/reference_values.h"
 #include "tests/cli_support.h"
 #include "tests/test_support.h"
 
@@ -218,20 +219,25 @@ namespace {
 
 // Every shipped config stays valid as the rules evolve.
 TEST(ShippedConfigs, AllParse) {
-  int campaigns = 0, runs = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(testing::source_path("configs"))) {
+  int campaigns = 0, runs = 0, references = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(testing::source_path("configs"))) {
+    if (!entry.is_regular_file()) continue;
     const std::string path = entry.path().string();
-    const std::string text = testing::read_text(entry.path());
-    if (nlohmann::json::parse(text).contains("sweep")) {
+    const nlohmann::json doc = nlohmann::json::parse(testing::read_text(entry.path()));
+    if (doc.contains("sweep")) {
       EXPECT_NO_THROW(load_campaign_config(path)) << path;
       ++campaigns;
+    } else if (doc.contains("values")) {
+      EXPECT_NO_THROW(reports::read_reference_values(path)) << path;
+      ++references;
     } else {
       EXPECT_NO_THROW(load_run_config(path)) << path;
       ++runs;
     }
   }
-  EXPECT_GE(campaigns, 3);  // quick, standard, paper
+  EXPECT_GE(campaigns, 3 + 5);  // quick, standard, paper, validation..., sensitivity/*
   EXPECT_GE(runs, 4);
+  EXPECT_EQ(references, 1);  // paper_values
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #pragma once
 // Running the real `flowarrest` binary from tests.
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <cstdlib>
@@ -8,6 +9,7 @@
 #include <initializer_list>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace flowarrest::testing {
 
@@ -50,6 +52,21 @@ inline CliResult run_shell(const std::string& command, const std::filesystem::pa
   result.out = read_text(out);
   result.err = read_text(err);
   return result;
+}
+
+// Status 2 and a single "error: ..." line on stderr that contains every fragment: how every
+// command reports bad input.
+inline void expect_usage_error(const CliResult& r, std::initializer_list<std::string> fragments = {}) {
+  EXPECT_EQ(r.status, 2) << r.err;
+  std::vector<std::string> lines;
+  std::istringstream err(r.err);
+  for (std::string line; std::getline(err, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 1u) << "stderr:\n" << r.err;
+  EXPECT_EQ(lines[0].rfind("error: ", 0), 0u) << lines[0];
+  for (const std::string& fragment : fragments) {
+    EXPECT_NE(lines[0].find(fragment), std::string::npos)
+        << "'" << fragment << "' missing from: " << lines[0];
+  }
 }
 
 }  // namespace flowarrest::testing

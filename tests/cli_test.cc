@@ -25,6 +25,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 using testing::CliResult;
+using testing::expect_usage_error;
 using testing::read_text;
 using testing::write_text;
 
@@ -79,18 +80,6 @@ class CliTest : public ::testing::Test {
 
   fs::path dir_;
 };
-
-// Status 2 and a single "error: ..." line on stderr that contains every fragment.
-void expect_usage_error(const CliResult& r, std::initializer_list<std::string> fragments = {}) {
-  EXPECT_EQ(r.status, 2) << r.err;
-  const std::vector<std::string> lines = lines_of(r.err);
-  ASSERT_EQ(lines.size(), 1u) << "stderr:\n" << r.err;
-  EXPECT_EQ(lines[0].rfind("error: ", 0), 0u) << lines[0];
-  for (const std::string& fragment : fragments) {
-    EXPECT_NE(lines[0].find(fragment), std::string::npos)
-        << "'" << fragment << "' missing from: " << lines[0];
-  }
-}
 
 void expect_no_output_directory(const fs::path& dir) {
   EXPECT_FALSE(fs::exists(dir)) << dir;

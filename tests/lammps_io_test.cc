@@ -522,9 +522,9 @@ TEST(LammpsData, WriteReadRoundTrip) {
     EXPECT_EQ(q.wx, p.wx);
     EXPECT_EQ(q.wy, p.wy);
     EXPECT_EQ(q.wz, p.wz);
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      EXPECT_NEAR(q.mass[i], p.mass[i], 4e-16 * p.mass[i]) << "particle " << i;
-    }
+    // Masses set from a density come back to the last bit (a start written and read back is
+    // the same start).
+    EXPECT_EQ(q.mass, p.mass);
     expect_box_near(s.box, box);
     if (box.lo() == Vec3::Zero()) {
       EXPECT_EQ(s.box, box);
