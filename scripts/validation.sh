@@ -47,7 +47,7 @@ step_sensitivity() {
 }
 
 step_lammps() {
-  apt_install lammps
+  apt_install lammps jq
   "$ROOT_DIR/bench/lammps_crosscheck.sh" --flowarrest "$FLOWARREST" --out "$REPORTS/lammps_crosscheck.md"
 }
 
