@@ -146,6 +146,16 @@ int report_all(const ReportCommandOptions& o) {
   });
 }
 
+namespace {
+
+// --db and --campaign, as every report of one campaign takes them.
+void add_database_options(CLI::App& report, ReportCommandOptions& o) {
+  report.add_option("--db", o.db_path, "Results database (SQLite), opened read-only")->required();
+  report.add_option("--campaign", o.campaign, "Campaign name (needed when the database holds several)");
+}
+
+}  // namespace
+
 void add_report_commands(CLI::App& app, ReportCommandOptions& o) {
   CLI::App* report = app.add_subcommand("report", "Tables and figures from the results database");
   report->require_subcommand(1);
@@ -162,8 +172,7 @@ void add_report_commands(CLI::App& app, ReportCommandOptions& o) {
   CLI::App* compare = report->add_subcommand(
       "compare", "The critical values and flowing-state exponents against published ones (e.g. "
                  "configs/paper_values.json), with a verdict each: agrees when the error bars overlap");
-  compare->add_option("--db", o.db_path, "Results database (SQLite), opened read-only")->required();
-  compare->add_option("--campaign", o.campaign, "Campaign name (needed when the database holds several)");
+  add_database_options(*compare, o);
   compare->add_option("--reference", o.reference, "Published values (JSON, documented in README.md)")->required();
   compare->add_option("--format", o.format, "md (Markdown) or csv")->default_str("md");
   compare->add_option("--out", o.out, "Write the table to this file (atomically) instead of standard output");
@@ -171,14 +180,12 @@ void add_report_commands(CLI::App& app, ReportCommandOptions& o) {
       "figures",
       "The figures (gnuplot, PNG and SVG): phase_diagram, phase_collapse, flow_rheology, contact_structure, "
       "critical_values, timeseries, arrest_time");
-  figures->add_option("--db", o.db_path, "Results database (SQLite), opened read-only")->required();
-  figures->add_option("--campaign", o.campaign, "Campaign name (needed when the database holds several)");
+  add_database_options(*figures, o);
   figures->add_option("--out", o.figures_out, "Directory for the figures (created when missing)")->required();
   CLI::App* all = report->add_subcommand(
       "all", "The whole report in one directory: README.md with the parameters, tables and figures; "
              "critical.md|csv|tex, flow_scaling.md|csv, figures/, and with --reference comparison.md|csv");
-  all->add_option("--db", o.db_path, "Results database (SQLite), opened read-only")->required();
-  all->add_option("--campaign", o.campaign, "Campaign name (needed when the database holds several)");
+  add_database_options(*all, o);
   all->add_option("--out", o.figures_out, "Directory of the report, e.g. reports/NAME (replaced as a whole)")->required();
   all->add_option("--reference", o.reference,
                   "Published values to compare with (JSON, e.g. configs/paper_values.json): adds comparison.md|csv");

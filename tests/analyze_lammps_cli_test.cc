@@ -31,19 +31,9 @@ long line_of(const std::string& text, const std::string& fragment) {
   return at == std::string::npos ? -1 : 1 + std::count(text.begin(), text.begin() + at, '\n');
 }
 
-class AnalyzeLammpsCliTest : public ::testing::Test {
+class AnalyzeLammpsCliTest : public testing::CliScratchTest {
  protected:
-  AnalyzeLammpsCliTest() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = std::string("analyze_cli_") + info->test_suite_name() + "_" + info->name();
-    std::replace(name.begin(), name.end(), '/', '_');
-    dir_ = testing::scratch_dir(name);
-  }
-  ~AnalyzeLammpsCliTest() override { fs::remove_all(dir_); }
-
-  CliResult run_cli(std::initializer_list<std::string> args) const {
-    return testing::run_shell(testing::flowarrest_command(args), dir_);
-  }
+  AnalyzeLammpsCliTest() : CliScratchTest("analyze_cli") {}
   // The fixture's config with `changes` merged in, written into the scratch directory.
   std::string config_with(const json& changes) const {
     json config = json::parse(read_text(kConfig));
@@ -60,8 +50,6 @@ class AnalyzeLammpsCliTest : public ::testing::Test {
     write_text(dir_ / "edited.log", text);
     return (dir_ / "edited.log").string();
   }
-
-  fs::path dir_;
 };
 
 TEST_F(AnalyzeLammpsCliTest, HelpNamesTheColumnsAndOptions) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +11,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "tests/test_support.h"
 
 namespace flowarrest::testing {
 
@@ -68,5 +71,29 @@ inline void expect_usage_error(const CliResult& r, std::initializer_list<std::st
         << "'" << fragment << "' missing from: " << lines[0];
   }
 }
+
+// A fixture with a scratch directory of its own, named after the test and removed after it,
+// in which the real binary runs.
+class CliScratchTest : public ::testing::Test {
+ protected:
+  explicit CliScratchTest(const std::string& prefix) {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    std::string name = prefix + "_" + info->test_suite_name() + "_" + info->name();
+    std::replace(name.begin(), name.end(), '/', '_');
+    dir_ = scratch_dir(name);
+  }
+  ~CliScratchTest() override { std::filesystem::remove_all(dir_); }
+
+  // Runs the real binary with `args`, stdin empty.
+  CliResult run_cli(std::initializer_list<std::string> args) const {
+    return run_shell(flowarrest_command(args), dir_);
+  }
+  std::filesystem::path write_config(const std::string& name, const std::string& text) const {
+    write_text(dir_ / name, text);
+    return dir_ / name;
+  }
+
+  std::filesystem::path dir_;
+};
 
 }  // namespace flowarrest::testing

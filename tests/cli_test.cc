@@ -59,26 +59,9 @@ const json kSmallRun = {{"N", 50},
                         {"dump_every", 100}};
 
 // Each test gets its own scratch directory, which also holds the captured stdout and stderr.
-class CliTest : public ::testing::Test {
+class CliTest : public testing::CliScratchTest {
  protected:
-  CliTest() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = std::string("cli_") + info->test_suite_name() + "_" + info->name();
-    std::replace(name.begin(), name.end(), '/', '_');
-    dir_ = testing::scratch_dir(name);
-  }
-
-  // Runs the real binary with `args`, stdin empty.
-  CliResult run_cli(std::initializer_list<std::string> args) const {
-    return testing::run_shell(testing::flowarrest_command(args), dir_);
-  }
-
-  fs::path write_config(const std::string& name, const std::string& text) const {
-    write_text(dir_ / name, text);
-    return dir_ / name;
-  }
-
-  fs::path dir_;
+  CliTest() : CliScratchTest("cli") {}
 };
 
 void expect_no_output_directory(const fs::path& dir) {

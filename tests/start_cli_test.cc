@@ -43,25 +43,9 @@ json random_run() {
   return j;
 }
 
-class StartCliTest : public ::testing::Test {
+class StartCliTest : public testing::CliScratchTest {
  protected:
-  StartCliTest() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = std::string("start_cli_") + info->test_suite_name() + "_" + info->name();
-    std::replace(name.begin(), name.end(), '/', '_');
-    dir_ = testing::scratch_dir(name);
-  }
-  ~StartCliTest() override { fs::remove_all(dir_); }
-
-  CliResult run_cli(std::initializer_list<std::string> args) const {
-    return testing::run_shell(testing::flowarrest_command(args), dir_);
-  }
-  fs::path write_config(const std::string& name, const std::string& text) const {
-    write_text(dir_ / name, text);
-    return dir_ / name;
-  }
-
-  fs::path dir_;
+  StartCliTest() : CliScratchTest("start_cli") {}
 };
 
 TEST_F(StartCliTest, HelpListsEveryOption) {
