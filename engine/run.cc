@@ -413,7 +413,10 @@ RunResult advance(const RunConfig& config, const RunOptions& options, Simulation
     try {
       sim.step(sample);
     } catch (const CellTooSmallError& e) {
-      failure = fmt::format("at step {}: {}", step, e.what());
+      // The usual cause is a packing blown apart by a shear stress it cannot sustain in
+      // steady flow; its density at the failure tells that apart from a cell set up too small.
+      failure = fmt::format("at step {}: {}; phi = {:.3g} then", step, e.what(),
+                            sim.particles().solid_volume() / sim.box().volume());
       break;
     } catch (const DivergedError& e) {
       failure = fmt::format("at step {}: {}", step, e.what());

@@ -100,7 +100,7 @@ namespace flowarrest {
 namespace {
 
 // A run whose dynamics fail stops early, names the reason, and its directory says "failed".
-void expect_recorded_failure(const RunConfig& config, const std::string& name, const std::string& reason) {
+RunResult expect_recorded_failure(const RunConfig& config, const std::string& name, const std::string& reason) {
   const auto dir = testing::scratch_dir(name);
   const RunResult r = run_to_directory(config, dir / "run");
   EXPECT_EQ(r.outcome, Outcome::kFailed);
@@ -111,6 +111,7 @@ void expect_recorded_failure(const RunConfig& config, const std::string& name, c
   EXPECT_NE(summary.find("\"outcome\": \"failed\""), std::string::npos);
   EXPECT_NE(summary.find(reason), std::string::npos);
   std::filesystem::remove_all(dir);
+  return r;
 }
 
 // Twelve spheres compress into a cell thinner than twice the interaction range.
@@ -119,6 +120,20 @@ TEST(StressRuns, ACellTooThinFailsWithTheReason) {
       "protocol": {"kind": "stress", "pressure": 1e-4}, "duration_tc": 2000, "sample_every": 100})",
                                             "thin.json");
   expect_recorded_failure(config, "stress_thin", "cell too small");
+}
+
+// A shear stress beyond what frictionless spheres sustain in steady flow (tau_a/p_a = 1)
+// blows the packing apart until the sheared cell is too thin: the failure says how dilute the
+// packing had become, which tells it from a cell set up too small.
+TEST(StressRuns, APackingBlownApartFailsSayingHowDiluteItWas) {
+  const RunConfig config = parse_run_config(R"({"N": 200, "start": {"kind": "random", "phi": 0.1},
+      "contact": {"mu_s": 0.0}, "protocol": {"kind": "stress", "pressure": 1e-4, "stress_ratio": 1.0},
+      "duration_tc": 4000, "sample_every": 100})",
+                                            "blown.json");
+  const RunResult r = expect_recorded_failure(config, "stress_blown", "cell too small");
+  const auto at = r.failure.find("; phi = ");
+  ASSERT_NE(at, std::string::npos) << r.failure;
+  EXPECT_LT(std::stod(r.failure.substr(at + 8)), 0.01) << r.failure;
 }
 
 // A cell far too light for its time step (below what configs accept) diverges within a few
