@@ -7,8 +7,8 @@
 #
 # Steps, in this order by default:
 #   main         configs/validation.json: five mu_s, tau_a/p_a from 0 to 0.6 refined, 3 seeds
-#   sensitivity  configs/sensitivity/*.json at mu_s = 0.3: contact_velocity, cell mass,
-#                p_a and N, each against the same baseline
+#   sensitivity  configs/sensitivity/*.json: at mu_s = 0.3 contact_velocity, cell mass, p_a
+#                and N, each against the same baseline; at mu_s = 0 the run length
 #   lammps       bench/lammps_crosscheck.sh: the same stress-controlled runs in LAMMPS
 #   report       the reports, from the database as it stands
 #
@@ -32,7 +32,8 @@ source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 FLOWARREST="$BUILD_DIR/campaign/flowarrest"
 DB="${VALIDATION_DB:-$ROOT_DIR/out/validation/validation.sqlite}"
 REPORTS="$ROOT_DIR/reports/validation"
-SENSITIVITY=(baseline contact-velocity-peculiar cell-mass-light pressure system-size)
+SENSITIVITY=(baseline contact-velocity-peculiar cell-mass-light pressure system-size frictionless-short
+  frictionless-long)
 
 launch() {  # launch CONFIG: plans the campaign, or continues it with every done run reused
   echo "==> flowarrest campaign launch ${1#"$ROOT_DIR"/} --db $DB"
@@ -67,6 +68,7 @@ step_report() {
   critical "$REPORTS/sensitivity/cell_mass.md" sensitivity-baseline sensitivity-cell-mass-light
   critical "$REPORTS/sensitivity/pressure.md" sensitivity-pressure
   critical "$REPORTS/sensitivity/system_size.md" sensitivity-system-size
+  critical "$REPORTS/sensitivity/run_length.md" sensitivity-frictionless-short sensitivity-frictionless-long
 }
 
 mkdir -p "$(dirname "$DB")"
