@@ -188,7 +188,9 @@ class Manager {
     }
   }
 
-  // New state points inside each bracket; the number of runs added.
+  // New state points inside each bracket; the number of state points added. They count
+  // even when every run of them is already done (shared with another campaign in the
+  // database): refinement must then go on to the next point, not end the campaign.
   int refine() {
     campaign::RefinementSettings settings;
     settings.tolerance = config_.refinement.tolerance;
@@ -207,8 +209,9 @@ class Manager {
           db::RunCoordinates at = group.front().at;
           at.stress_ratio = ratio;
           at.seed = seed;
-          added += static_cast<int>(add_run(store_, id_, config_, at));
+          add_run(store_, id_, config_, at);
         }
+        ++added;
       }
     }
     return added;

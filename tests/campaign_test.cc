@@ -66,6 +66,32 @@ TEST(CampaignPlan, RelaunchAndExtensionReuseRuns) {
   fs::remove_all(dir);
 }
 
+// A second campaign over the same sweep finds every run of the first one's refinement already
+// done: it must still refine as far as the first did, point after point, and run nothing.
+TEST(CampaignPlan, RefinementGoesOnThroughRunsAnotherCampaignDid) {
+  const fs::path dir = testing::scratch_dir("campaign_shared_refinement");
+  json config = tiny_campaign("first");
+  config["duration_tc"] = 3000;
+  config["refinement"] = {{"max_points", 2}, {"seeds", 1}};
+  testing::write_text(dir / "first.json", config.dump());
+  config["name"] = "second";
+  testing::write_text(dir / "second.json", config.dump());
+  const std::string db_path = (dir / "r.sqlite").string();
+  for (const char* name : {"first", "second"}) {
+    const auto r = testing::run_shell(
+        testing::flowarrest_command({"campaign", "launch", (dir / (std::string(name) + ".json")).string(), "--db",
+                                     db_path, "--quiet"}),
+        dir);
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
+  db::Store store = db::Store::open(db_path, db::Store::Mode::kReadOnly);
+  const auto points_of = [&](const char* name) { return store.state_points(*store.find_campaign(name)).size(); };
+  EXPECT_EQ(points_of("first"), 2u + 2u) << "the grid and two refined points";
+  EXPECT_EQ(points_of("second"), points_of("first"));
+  EXPECT_EQ(store.query("SELECT count(*) FROM runs").rows.at(0).at(0), "6") << "the second campaign ran nothing";
+  fs::remove_all(dir);
+}
+
 struct BadCampaign {
   const char* name;
   std::function<void(json&)> damage;
