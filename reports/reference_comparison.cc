@@ -26,18 +26,18 @@ void measure(Comparison& c, const CriticalRow& row, const std::vector<FlowScalin
       if (s.mu_s != row.mu_s || s.pressure != row.pressure || s.n != row.n) continue;
       const PowerLawFit& fit = (s.*law->series).fit;
       c.measured_display = display(fit);
+      c.why_not_measured = fit.fit ? "fitted on 2 points, without an error to judge by" : fit.why_not;
       // Two points give an exponent without an error estimate: nothing to judge against.
-      if (fit.fit && fit.fit->points < 3) c.measured_display += ", too few points to judge";
       if (fit.fit && fit.fit->points >= 3) {
         c.measured = fit.fit->exponent;
         c.measured_error = fit.fit->exponent_error;
       }
     }
-    if (c.measured_display.empty()) c.measured_display = "not fitted";
+    if (c.measured_display.empty()) c.measured_display = c.why_not_measured = "not fitted";
     return;
   }
   const CriticalCell& value = cell(row, c.reference.quantity);
-  c.measured_display = display(value);
+  c.measured_display = c.why_not_measured = display(value);
   if (value.value) {
     c.measured = *value.value;
     c.measured_error = value.error;
@@ -60,7 +60,7 @@ std::string reference_display(const ReferenceValue& r) {
 
 std::string verdict_display(const Comparison& c) {
   if (c.verdict == Verdict::kNotMeasured) {
-    return c.pressure ? "not measured: " + c.measured_display : "not measured: no boundary at this mu_s";
+    return c.pressure ? "not measured: " + c.why_not_measured : "not measured: no boundary at this mu_s";
   }
   return fmt::format("{} ({:.2f} of the error bars)", to_string(c.verdict), c.gap_in_error_bars);
 }

@@ -28,6 +28,7 @@ struct Comparison {
   std::optional<std::int64_t> n;
   std::optional<double> measured, measured_error;
   std::string measured_display;  // as the critical or scaling table shows it
+  std::string why_not_measured;  // when not measured: the bound or the reason
   Verdict verdict = Verdict::kNotMeasured;
   double gap_in_error_bars = 0;  // |difference| / (measured error + reference error)
 };

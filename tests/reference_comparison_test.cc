@@ -146,6 +146,7 @@ TEST(ReferenceComparison, ExponentsComeFromTheFlowingStateFitsWithThreePointsOrM
   EXPECT_EQ(rows[0].verdict, Verdict::kDiffers) << "0.2 apart, bars 0.1 + 0.05";
   EXPECT_DOUBLE_EQ(*rows[0].measured, 3.6);
   EXPECT_EQ(rows[1].verdict, Verdict::kNotMeasured) << "two points give no error to judge with";
+  EXPECT_EQ(rows[1].why_not_measured, "fitted on 2 points, without an error to judge by");
 }
 
 class ReportCompare : public ::testing::Test {
