@@ -72,6 +72,17 @@ inline void expect_usage_error(const CliResult& r, std::initializer_list<std::st
   }
 }
 
+// A config a command must refuse, with the data file it names (written as bad.data when not
+// empty) and the fragments its one-line error must hold.
+struct BadConfig {
+  std::string name;
+  std::string config;
+  std::string data_file;
+  std::vector<std::string> fragments;
+};
+inline void PrintTo(const BadConfig& b, std::ostream* os) { *os << b.name; }
+inline std::string bad_config_name(const ::testing::TestParamInfo<BadConfig>& info) { return info.param.name; }
+
 // A fixture with a scratch directory of its own, named after the test and removed after it,
 // in which the real binary runs.
 class CliScratchTest : public ::testing::Test {
@@ -91,6 +102,18 @@ class CliScratchTest : public ::testing::Test {
   std::filesystem::path write_config(const std::string& name, const std::string& text) const {
     write_text(dir_ / name, text);
     return dir_ / name;
+  }
+
+  // Runs `flowarrest COMMAND bad.json --out OUT` and expects exit status 2 and one line naming
+  // the config and every fragment of `bad`.
+  void expect_refused(const BadConfig& bad, const std::string& command, const std::filesystem::path& out) const {
+    const std::filesystem::path config = write_config("bad.json", bad.config);
+    if (!bad.data_file.empty()) write_text(dir_ / "bad.data", bad.data_file);
+    const CliResult r = run_cli({command, config.string(), "--out", out.string()});
+    expect_usage_error(r, {config.string()});
+    for (const std::string& fragment : bad.fragments) {
+      EXPECT_NE(r.err.find(fragment), std::string::npos) << "'" << fragment << "' missing from: " << r.err;
+    }
   }
 
   std::filesystem::path dir_;

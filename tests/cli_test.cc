@@ -191,15 +191,6 @@ TEST_F(CliTest, ForceReplacesAnExistingOutputDirectory) {
 
 // A bad input: the config text, an optional data file it points to, and what the one error
 // line must mention besides the config file's name.
-struct BadInput {
-  std::string name;
-  std::string config;
-  std::string data_file;  // written as bad.data when not empty
-  std::vector<std::string> fragments;
-};
-
-void PrintTo(const BadInput& b, std::ostream* os) { *os << b.name; }
-
 // Six columns where atom_style sphere needs 7 or 10, on line 11.
 constexpr const char* kMalformedDataFile =
     "LAMMPS data file\n"
@@ -222,7 +213,7 @@ constexpr const char* kCoincidentAtomsDataFile =
     "1 1 1.0 1.9 1.0 1.0 1.0\n"
     "2 1 1.0 1.9 1.0 1.0 1.0\n";
 
-const BadInput kBadInputs[] = {
+const testing::BadConfig kBadInputs[] = {
     {"MalformedJson", "{\n  \"N\": 50,\n", "", {"malformed JSON"}},
     {"UnknownField", R"({"N": 50, "sample_evry": 10})", "", {"field 'sample_evry'"}},
     {"NegativeMuS", R"({"N": 50, "contact": {"mu_s": -0.3}})", "", {"field 'contact.mu_s'"}},
@@ -236,26 +227,15 @@ const BadInput kBadInputs[] = {
      kCoincidentAtomsDataFile, {"field 'start.path'", "bad.data", "atom 1", "coincides"}},
 };
 
-class CliBadInputTest : public CliTest, public ::testing::WithParamInterface<BadInput> {};
+class CliBadInputTest : public CliTest, public ::testing::WithParamInterface<testing::BadConfig> {};
 
 TEST_P(CliBadInputTest, ExitsTwoWithOneLineAndNoOutput) {
-  const BadInput& bad = GetParam();
-  const fs::path config = write_config("bad.json", bad.config);
-  if (!bad.data_file.empty()) write_text(dir_ / "bad.data", bad.data_file);
   const fs::path out = dir_ / "run";
-  const CliResult r = run_cli({"run", config.string(), "--out", out.string()});
-  expect_usage_error(r, {config.string()});
-  for (const std::string& fragment : bad.fragments) {
-    EXPECT_NE(r.err.find(fragment), std::string::npos)
-        << "'" << fragment << "' missing from: " << r.err;
-  }
+  expect_refused(GetParam(), "run", out);
   expect_no_output_directory(out);
 }
 
-INSTANTIATE_TEST_SUITE_P(CliBadInputs, CliBadInputTest, ::testing::ValuesIn(kBadInputs),
-                         [](const ::testing::TestParamInfo<BadInput>& info) {
-                           return info.param.name;
-                         });
+INSTANTIATE_TEST_SUITE_P(CliBadInputs, CliBadInputTest, ::testing::ValuesIn(kBadInputs), testing::bad_config_name);
 
 TEST_F(CliTest, MissingConfigFileIsNamed) {
   const fs::path missing = dir_ / "none.json";

@@ -148,16 +148,7 @@ TEST_F(StartCliTest, AnUnwritableOutIsOneLineAndLeavesNothing) {
   EXPECT_EQ(names, (std::vector<std::string>{"cli.stderr", "cli.stdout", "file", "random.json"}));
 }
 
-struct BadStart {
-  std::string name;
-  std::string config;
-  std::string data_file;  // written as bad.data when not empty
-  std::vector<std::string> fragments;
-};
-
-void PrintTo(const BadStart& b, std::ostream* os) { *os << b.name; }
-
-const BadStart kBadStarts[] = {
+const testing::BadConfig kBadStarts[] = {
     {"MalformedJson", "{\n  \"N\": 50,\n", "", {"malformed JSON"}},
     {"UnknownField", R"({"N": 50, "sede": 3})", "", {"field 'sede'"}},
     {"UnplaceablePhi", R"({"N": 2000, "start": {"kind": "random", "phi": 0.5}})", "",
@@ -172,23 +163,15 @@ const BadStart kBadStarts[] = {
      {"initial state"}},
 };
 
-class BadStartTest : public StartCliTest, public ::testing::WithParamInterface<BadStart> {};
+class BadStartTest : public StartCliTest, public ::testing::WithParamInterface<testing::BadConfig> {};
 
 TEST_P(BadStartTest, ExitsTwoWithOneLineNamingConfigAndField) {
-  const BadStart& bad = GetParam();
-  const fs::path config = write_config("bad.json", bad.config);
-  if (!bad.data_file.empty()) write_text(dir_ / "bad.data", bad.data_file);
   const fs::path out = dir_ / "start.data";
-  const CliResult r = run_cli({"start", config.string(), "--out", out.string()});
-  expect_usage_error(r, {config.string()});
-  for (const std::string& fragment : bad.fragments) {
-    EXPECT_NE(r.err.find(fragment), std::string::npos) << "'" << fragment << "' missing from: " << r.err;
-  }
+  expect_refused(GetParam(), "start", out);
   EXPECT_FALSE(fs::exists(out));
 }
 
-INSTANTIATE_TEST_SUITE_P(StartBadInputs, BadStartTest, ::testing::ValuesIn(kBadStarts),
-                         [](const ::testing::TestParamInfo<BadStart>& info) { return info.param.name; });
+INSTANTIATE_TEST_SUITE_P(StartBadInputs, BadStartTest, ::testing::ValuesIn(kBadStarts), testing::bad_config_name);
 
 }  // namespace
 }  // namespace flowarrest
