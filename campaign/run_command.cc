@@ -29,6 +29,14 @@ RunConfig load_config_or_demo(const std::string& path) {
   return load_run_config(path);
 }
 
+std::optional<std::string> start_error_message(const std::exception& e, const std::string& config_name) {
+  // Only the start's data file is read: name the config field that points to it as well.
+  if (dynamic_cast<const DataFileError*>(&e)) return config_name + ": field 'start.path': " + e.what();
+  if (dynamic_cast<const PlacementError*>(&e)) return config_name + ": field 'start.phi': " + e.what();
+  if (dynamic_cast<const CellTooSmallError*>(&e)) return config_name + ": initial state: " + e.what();
+  return std::nullopt;
+}
+
 void add_run_command(CLI::App& app, RunCommandOptions& o) {
   CLI::App* run = app.add_subcommand(
       "run",
@@ -169,14 +177,11 @@ int run_command(const RunCommandOptions& o) {
     return 0;
   } catch (const ConfigError& e) {
     std::cerr << "error: " << e.what() << "\n";
-  } catch (const DataFileError& e) {
-    // Only the start's data file is read: name the config field that points to it as well.
-    std::cerr << "error: " << config_name(o) << ": field 'start.path': " << e.what() << "\n";
-  } catch (const PlacementError& e) {
-    std::cerr << "error: " << config_name(o) << ": field 'start.phi': " << e.what() << "\n";
-  } catch (const CellTooSmallError& e) {
-    std::cerr << "error: " << config_name(o) << ": initial state: " << e.what() << "\n";
   } catch (const std::exception& e) {
+    if (const auto message = start_error_message(e, config_name(o))) {
+      std::cerr << "error: " << *message << "\n";
+      return 2;
+    }
     // Output and checkpoint errors, and anything unexpected (a std::filesystem or allocation
     // error, say): bad input before the run starts, a failed run after.
     if (started) {

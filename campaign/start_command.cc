@@ -72,14 +72,8 @@ int start_command(const StartCommandOptions& o) {
     return write_start(o);
   } catch (const ConfigError& e) {
     std::cerr << "error: " << e.what() << "\n";
-  } catch (const DataFileError& e) {
-    std::cerr << "error: " << config << ": field 'start.path': " << e.what() << "\n";
-  } catch (const PlacementError& e) {
-    std::cerr << "error: " << config << ": field 'start.phi': " << e.what() << "\n";
-  } catch (const CellTooSmallError& e) {
-    std::cerr << "error: " << config << ": initial state: " << e.what() << "\n";
   } catch (const std::exception& e) {
-    std::cerr << "error: " << config << ": " << e.what() << "\n";
+    std::cerr << "error: " << start_error_message(e, config).value_or(config + ": " + e.what()) << "\n";
   }
   return 2;
 }
