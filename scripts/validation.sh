@@ -32,8 +32,8 @@ source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 FLOWARREST="$BUILD_DIR/campaign/flowarrest"
 DB="${VALIDATION_DB:-$ROOT_DIR/out/validation/validation.sqlite}"
 REPORTS="$ROOT_DIR/reports/validation"
-SENSITIVITY=(baseline contact-velocity-peculiar cell-mass-light pressure system-size frictionless-short
-  frictionless-long)
+SENSITIVITY=(baseline contact-velocity-peculiar cell-mass-light pressure frictionless-short frictionless-long
+  system-size)
 
 launch() {  # launch CONFIG: plans the campaign, or continues it with every done run reused
   echo "==> flowarrest campaign launch ${1#"$ROOT_DIR"/} --db $DB"
