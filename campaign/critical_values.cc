@@ -44,6 +44,7 @@ struct Boundary {
   std::vector<const db::StatePoint*> decided;  // arrest, flow or mixed
   std::vector<const db::StatePoint*> mixed;
   std::size_t pending = 0;
+  std::size_t failed = 0;  // state points whose runs all failed
 
   bool bracketed() const { return arrested && flowing; }
 };
@@ -58,6 +59,9 @@ Boundary sort_boundary(const std::vector<db::StatePoint>& group) {
       if (!boundary.flowing || mu_of(point) < mu_of(*boundary.flowing)) boundary.flowing = &point;
     } else if (point.outcome == "mixed") {
       boundary.mixed.push_back(&point);
+    } else if (point.outcome == "failed") {
+      ++boundary.failed;  // no physical outcome, on either side of the boundary
+      continue;
     } else {
       ++boundary.pending;
       continue;
@@ -112,10 +116,11 @@ using Records = std::vector<db::CriticalValueRecord>;
 void add_counts(const Boundary& boundary, Records& out) {
   double runs = 0;
   for (const auto* point : boundary.decided) runs += point->done;
-  const std::string pending =
-      boundary.pending ? count_of(boundary.pending, "pending state point") + " not counted" : "";
-  out.push_back(with_value(boundary.at, "state_points", static_cast<double>(boundary.decided.size()), 0, pending));
-  out.push_back(with_value(boundary.at, "runs", runs, 0, pending));
+  const std::string left_out =
+      joined({boundary.pending ? count_of(boundary.pending, "pending state point") + " not counted" : "",
+              boundary.failed ? count_of(boundary.failed, "state point") + " whose runs all failed not counted" : ""});
+  out.push_back(with_value(boundary.at, "state_points", static_cast<double>(boundary.decided.size()), 0, left_out));
+  out.push_back(with_value(boundary.at, "runs", runs, 0, left_out));
 }
 
 struct BracketedQuantity {

@@ -5,7 +5,8 @@
 //
 // Per boundary (mu_s, pressure, n), estimate_critical_values emits these records, in this order:
 //   state_points   how many state points entered the estimate (outcome arrest, flow or mixed);
-//                  the note counts pending points, which are left out
+//                  the note counts pending points and points whose runs all failed, which are
+//                  left out
 //   runs           how many done runs those state points hold
 //   mu_c, phi_c, Z_c, ac_c
 //                  bracketed by the arrested state point with the largest measured mu and the

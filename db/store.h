@@ -71,9 +71,11 @@ struct TimeseriesPoint {
 struct StatePoint {
   RunCoordinates at;  // seed unused
   int runs = 0, done = 0, arrested = 0, flowing = 0, undecided = 0, failed = 0;
-  std::string outcome;  // arrest | flow | mixed | pending (not every run done)
-  // Over the done runs: mean of the run means, and the standard error of that mean
-  // (combining the runs' own errors and their scatter).
+  // arrest | flow (every run) | failed (every run: no physical outcome) | mixed (otherwise) |
+  // pending (not every run done).
+  std::string outcome;
+  // Over the done runs that did not fail: mean of the run means, and the standard error of
+  // that mean (combining the runs' own errors and their scatter).
   std::vector<Measured> measured;  // in kMeasuredNames order
   std::optional<double> mean_t_arrest_tc;
 };

@@ -58,15 +58,20 @@ std::string parameters_section(const std::string& config_text) {
 }
 
 std::string runs_section(const db::StatusCounts& c, const std::vector<db::StatePoint>& points) {
-  int arrest = 0, flow = 0, mixed = 0, other = 0;
+  std::map<std::string, int> outcomes;  // arrest, flow, mixed, failed, pending
+  int failed_runs = 0;
   for (const auto& sp : points) {
-    (sp.outcome == "arrest" ? arrest : sp.outcome == "flow" ? flow : sp.outcome == "mixed" ? mixed : other) += 1;
+    ++outcomes[sp.outcome];
+    failed_runs += sp.failed;
   }
+  // Two kinds of failure: a run whose process kept failing (status), and a run that finished
+  // without a physical outcome (a packing blown apart), which the state points leave out.
   return fmt::format(
-      "## Runs\n\n{} runs: {} done, {} failed, {} queued, {} running. {} state points: {} arrested, {} flowing, "
-      "{} mixed, {} pending or undecided.\n\n",
-      c.queued + c.running + c.done + c.failed + c.lost, c.done, c.failed, c.queued, c.running + c.lost, points.size(),
-      arrest, flow, mixed, other);
+      "## Runs\n\n{} runs: {} done ({} of them without a physical outcome, left out of the state points), "
+      "{} failed to run, {} queued, {} running. {} state points: {} arrested, {} flowing, {} mixed, {} whose "
+      "runs all failed, {} pending.\n\n",
+      c.queued + c.running + c.done + c.failed + c.lost, c.done, failed_runs, c.failed, c.queued, c.running + c.lost,
+      points.size(), outcomes["arrest"], outcomes["flow"], outcomes["mixed"], outcomes["failed"], outcomes["pending"]);
 }
 
 std::string figures_section(const FiguresSummary& summary) {

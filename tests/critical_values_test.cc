@@ -201,6 +201,20 @@ TEST(CriticalValues, PendingPointsAreLeftOut) {
   EXPECT_EQ(record(records, "state_points").note, "2 pending state points not counted");
 }
 
+// A blown-apart packing reads phi ~ 1e-6: were its point a side, phi_c would be halved.
+TEST(CriticalValues, PointsWhoseRunsAllFailedAreNoSideAndAreCounted) {
+  db::StatePoint blown_apart = state_point(0.35, "failed", {0.6, 0.1, 1e-6, 0, 0, 0, 0, 0});
+  blown_apart.flowing = 0;
+  blown_apart.failed = 3;
+  const std::vector<db::StatePoint> points{arrested_at(0.2), blown_apart, flowing_at(0.5)};
+  const auto records = estimate_critical_values(points);
+  EXPECT_NEAR(*record(records, "mu_c").value, (0.2 + 0.51) / 2, 1e-12);
+  EXPECT_NEAR(*record(records, "phi_c").value, (0.59 + 0.58) / 2, 1e-12);
+  EXPECT_EQ(*record(records, "state_points").value, 2);
+  EXPECT_EQ(*record(records, "runs").value, 6);
+  EXPECT_EQ(record(records, "runs").note, "1 state point whose runs all failed not counted");
+}
+
 TEST(CriticalValues, EachBoundaryIsEstimatedOnItsOwn) {
   const std::vector<db::StatePoint> points{arrested_at(0.05, 0.0), flowing_at(0.15, 0.0), arrested_at(0.3),
                                            flowing_at(0.4)};

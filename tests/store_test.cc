@@ -103,8 +103,8 @@ TEST(Store, CreatesTheSchemaAndReopensWithoutChangingIt) {
     Store store = Store::open(path);
     EXPECT_EQ(store.campaign_names(), std::vector<std::string>{"sweep"});
   }
-  EXPECT_EQ(Store::schema_version(), 1);
-  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1");
+  EXPECT_EQ(Store::schema_version(), 2);
+  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2");
   EXPECT_EQ(query_one(path, "PRAGMA journal_mode"), "wal");
   EXPECT_EQ(query_one(path, "SELECT count(*) FROM sqlite_master WHERE type = 'view'"), "2");
 }
@@ -122,6 +122,28 @@ TEST(Store, ResultsTableHasAColumnPairPerMeasuredName) {
   }
 }
 
+TEST(Store, MigratesAVersion1DatabaseToStatePointsWithoutFailedRuns) {
+  const std::string path = scratch_file("version1");
+  {
+    Store store = Store::open(path);
+    const auto campaign = store.create_or_get_campaign("sweep", "{}");
+    finish(store, store.add_run(campaign, "a", "{}", at(0.3, 0.6, 1)).first, uniform_result("failed", 1e-6, 0.0));
+    finish(store, store.add_run(campaign, "b", "{}", at(0.3, 0.6, 2)).first, uniform_result("failed", 1e-6, 0.0));
+  }
+  {  // Back to version 1 as far as the log and the view go: a view version 1 never had.
+    SQLite::Database raw(path, SQLite::OPEN_READWRITE);
+    raw.exec("DELETE FROM schema_migrations WHERE version = 2");
+    raw.exec("DROP VIEW state_points");
+    raw.exec("CREATE VIEW state_points AS SELECT 'version 1' AS outcome");
+  }
+  expect_store_error([&] { Store::open(path, Store::Mode::kReadOnly); }, path,
+                     "schema version 1 is older than this build's 2; open it once for writing to migrate it");
+  Store::open(path);
+  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2");
+  EXPECT_EQ(query_one(path, "SELECT outcome || ' ' || failed || ' ' || ifnull(phi, 'none') FROM state_points"),
+            "failed 2 none");
+}
+
 TEST(Store, RefusesANewerSchemaVersion) {
   const std::string path = scratch_file("newer");
   Store::open(path);
@@ -129,7 +151,7 @@ TEST(Store, RefusesANewerSchemaVersion) {
     SQLite::Database raw(path, SQLite::OPEN_READWRITE);
     raw.exec("INSERT INTO schema_migrations (version, description) VALUES (7, 'from the future')");
   }
-  const std::string expected = "schema version 7 is newer than this build's 1";
+  const std::string expected = "schema version 7 is newer than this build's 2";
   expect_store_error([&] { Store::open(path); }, path, expected);
   expect_store_error([&] { Store::open(path, Store::Mode::kReadOnly); }, path, expected);
 }
@@ -409,9 +431,14 @@ TEST(Store, StatePointsAggregateTheirSeeds) {
   // 0.5: two flowing seeds.
   finish(store, run(0.5), uniform_result("flow", 2.0, 0.0));
   finish(store, run(0.5), uniform_result("flow", 2.0, 0.0));
+  // 0.6: both seeds failed (blown apart).  0.7: one flowing seed, one failed.
+  finish(store, run(0.6), uniform_result("failed", 1e-6, 0.0));
+  finish(store, run(0.6), uniform_result("failed", 1e-6, 0.0));
+  finish(store, run(0.7), uniform_result("flow", 4.0, 0.5));
+  finish(store, run(0.7), uniform_result("failed", 1e-6, 0.0));
 
   const std::vector<StatePoint> points = store.state_points(campaign);
-  ASSERT_EQ(points.size(), 5u);
+  ASSERT_EQ(points.size(), 7u);
 
   const StatePoint& arrest = point_at(points, 0.1);
   EXPECT_EQ(arrest.outcome, "arrest");
@@ -452,6 +479,19 @@ TEST(Store, StatePointsAggregateTheirSeeds) {
   EXPECT_EQ(flow.flowing, 2);
   EXPECT_DOUBLE_EQ(flow.measured[0].error, 0.0);
 
+  // A failed run describes no state: it enters no mean, and a failed seed keeps its point from
+  // being flow.
+  const StatePoint& failed = point_at(points, 0.6);
+  EXPECT_EQ(failed.outcome, "failed");
+  EXPECT_EQ(failed.failed, 2);
+  EXPECT_TRUE(std::isnan(failed.measured[0].mean));
+  const StatePoint& flow_and_failed = point_at(points, 0.7);
+  EXPECT_EQ(flow_and_failed.outcome, "mixed");
+  EXPECT_EQ(flow_and_failed.flowing, 1);
+  EXPECT_EQ(flow_and_failed.failed, 1);
+  EXPECT_DOUBLE_EQ(flow_and_failed.measured[0].mean, 4.0);
+  EXPECT_DOUBLE_EQ(flow_and_failed.measured[0].error, 0.5);
+
   // The state_points view agrees.
   const Store reader = Store::open(path, Store::Mode::kReadOnly);
   const auto view = reader.query(
@@ -463,7 +503,9 @@ TEST(Store, StatePointsAggregateTheirSeeds) {
       {"0.2", "mixed", "2", "2", "1", "1", "0", "1.5", "50"},
       {"0.3", "mixed", "2", "2", "1", "0", "1", "1", "70"},
       {"0.4", "pending", "2", "1", "0", "1", "0", "5", ""},
-      {"0.5", "flow", "2", "2", "0", "2", "0", "2", ""}};
+      {"0.5", "flow", "2", "2", "0", "2", "0", "2", ""},
+      {"0.6", "failed", "2", "2", "0", "0", "0", "", ""},
+      {"0.7", "mixed", "2", "2", "0", "1", "0", "4", ""}};
   EXPECT_EQ(view.rows, expected);
 }
 

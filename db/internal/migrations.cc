@@ -158,11 +158,65 @@ FROM critical_values cv
 JOIN campaigns c ON c.id = cv.campaign_id;
 )sql";
 
+
+// A failed run (its packing blown apart, say) describes no steady state: a state point's means
+// leave it out, and a point whose runs all failed is 'failed'. Version 1 averaged such runs in
+// and called an all-failed point 'mixed'. A failed seed among others still makes a point mixed.
+constexpr std::string_view kVersion2 = R"sql(
+DROP VIEW state_points;
+CREATE VIEW state_points AS
+SELECT
+  cr.campaign_id,
+  c.name AS campaign,
+  r.mu_s, r.stress_ratio, r.pressure, r.n,
+  count(*) AS runs,
+  count(*) FILTER (WHERE r.status = 'done') AS done,
+  count(*) FILTER (WHERE r.status = 'done' AND res.outcome = 'arrest') AS arrested,
+  count(*) FILTER (WHERE r.status = 'done' AND res.outcome = 'flow') AS flowing,
+  count(*) FILTER (WHERE r.status = 'done' AND res.outcome = 'undecided') AS undecided,
+  count(*) FILTER (WHERE r.status = 'done' AND res.outcome = 'failed') AS failed,
+  CASE
+    WHEN count(*) FILTER (WHERE r.status = 'done') < count(*) THEN 'pending'
+    WHEN count(*) FILTER (WHERE res.outcome = 'failed') = count(*) THEN 'failed'
+    WHEN count(*) FILTER (WHERE res.outcome = 'arrest') = count(*) THEN 'arrest'
+    WHEN count(*) FILTER (WHERE res.outcome = 'flow') = count(*) THEN 'flow'
+    ELSE 'mixed'
+  END AS outcome,
+  avg(res.t_arrest_tc) FILTER (WHERE r.status = 'done' AND res.outcome = 'arrest')
+    AS mean_t_arrest_tc,
+  avg(res.phi) FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS phi,
+  avg(res.mu)  FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS mu,
+  avg(res.p)   FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS p,
+  avg(res.tau) FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS tau,
+  avg(res.Z)   FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS Z,
+  avg(res.ac)  FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS ac,
+  avg(res.gdot) FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS gdot,
+  avg(res.I)   FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS I,
+  avg(res.sxx) FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS sxx,
+  avg(res.syy) FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS syy,
+  avg(res.szz) FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS szz,
+  avg(res.sxy) FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS sxy,
+  avg(res.sxz) FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS sxz,
+  avg(res.syz) FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS syz,
+  avg(res.Axx) FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS Axx,
+  avg(res.Ayy) FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS Ayy,
+  avg(res.Azz) FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS Azz,
+  avg(res.Axy) FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS Axy,
+  avg(res.Axz) FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS Axz,
+  avg(res.Ayz) FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS Ayz
+FROM campaign_runs cr
+JOIN campaigns c ON c.id = cr.campaign_id
+JOIN runs r ON r.id = cr.run_id
+LEFT JOIN results res ON res.run_id = r.id
+GROUP BY cr.campaign_id, r.mu_s, r.stress_ratio, r.pressure, r.n;
+)sql";
+
 }  // namespace
 
 const std::vector<Migration>& migrations() {
   static const std::vector<Migration> all = {
       {1, "campaigns, runs, results, time series, critical values", kVersion1},
+      {2, "state points leave failed runs out", kVersion2},
   };
   return all;
 }

@@ -8,12 +8,19 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+// A point whose runs all failed has no physical outcome at all, which is not the paper's
+// "mixed" (some seeds arrested, some flowed). One failed seed among others still keeps a point
+// from being arrest or flow: every seed must agree (DESIGN.md section 4).
 std::string point_outcome(const StatePoint& p) {
   if (p.done < p.runs) return "pending";
+  if (p.failed == p.runs) return "failed";
   if (p.arrested == p.runs) return "arrest";
   if (p.flowing == p.runs) return "flow";
   return "mixed";
 }
+
+// A failed run's numbers describe no steady state (a packing blown apart reads phi ~ 1e-6).
+bool measures_a_state(const PointRun& run) { return run.done && run.outcome != "failed"; }
 
 void count_outcome(StatePoint& p, const std::string& outcome) {
   if (outcome == "arrest") ++p.arrested;
@@ -39,7 +46,7 @@ std::vector<Measured> combine_measured(const std::vector<PointRun>& runs) {
   for (std::size_t i = 0; i < kMeasuredNames.size(); ++i) {
     std::vector<Measured> per_run;
     for (const PointRun& run : runs) {
-      if (run.done && i < run.measured.size()) per_run.push_back(run.measured[i]);
+      if (measures_a_state(run) && i < run.measured.size()) per_run.push_back(run.measured[i]);
     }
     combined.push_back(combine_run_means(per_run));
   }
