@@ -60,6 +60,23 @@ Mat3 kinetic_stress_volume(const Particles& p) {
   return k;
 }
 
+Mat3 rotational_kinetic_tensor(const Particles& p) {
+  double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double inertia = kInertiaFactor * p.mass[i] * p.radius[i] * p.radius[i];
+    const double wx = p.wx[i], wy = p.wy[i], wz = p.wz[i];
+    xx += inertia * wx * wx;
+    xy += inertia * wx * wy;
+    xz += inertia * wx * wz;
+    yy += inertia * wy * wy;
+    yz += inertia * wy * wz;
+    zz += inertia * wz * wz;
+  }
+  Mat3 k;
+  k << xx, xy, xz, xy, yy, yz, xz, yz, zz;
+  return k;
+}
+
 double strain_rate_magnitude(const Mat3& l) {
   const Mat3 d = (l + l.transpose()) / 2;
   return std::sqrt(d.cwiseProduct(d).sum() / 2);

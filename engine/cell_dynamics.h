@@ -22,6 +22,9 @@ Mat3 upper_triangular_exp(const Mat3& a);
 
 // sum_i m_i v_i v_i: the kinetic stress times the volume.
 Mat3 kinetic_stress_volume(const Particles& p);
+// sum_i I_i w_i w_i^T: the rotational counterpart, which LAMMPS's temp/sphere adds to the
+// kinetic tensor.
+Mat3 rotational_kinetic_tensor(const Particles& p);
 
 
 // sqrt(D : D / 2) with D the symmetric part of L: the paper's strain rate (half the

@@ -30,6 +30,11 @@ enum class DriveStress {
   // MTK term (2K/3N) 1 stays. These equations are not Hamiltonian: the extended energy is not
   // conserved, even without damping and friction.
   kContact,
+  // LAMMPS fix nph/sphere's: its pressure takes the kinetic tensor of compute temp/sphere,
+  // which adds the spins' sum I w w to m v v, and its MTK term counts the rotational kinetic
+  // energy in K. A spin carries no momentum, so this is not a stress; it is here so that a run
+  // can match the paper's LAMMPS runs. Not Hamiltonian either.
+  kContactKineticAndRotational,
 };
 
 // Constant applied pressure p_a and shear stress tau_a = stress_ratio p_a: the paper's

@@ -124,7 +124,9 @@ StressControlled parse_stress_control(JsonObjectReader& r) {
                                  {{"volume+shear", CellDof::kVolumeAndShear}, {"all", CellDof::kAll}});
   s.drive_stress = r.choice<DriveStress>(
       "drive_stress", "contact+kinetic",
-      {{"contact+kinetic", DriveStress::kContactAndKinetic}, {"contact", DriveStress::kContact}});
+      {{"contact+kinetic", DriveStress::kContactAndKinetic},
+       {"contact", DriveStress::kContact},
+       {"contact+kinetic+rotational", DriveStress::kContactKineticAndRotational}});
   s.cell_mass = r.number("cell_mass", s.cell_mass);
   r.require(s.pressure > 0, "pressure", "must be positive");
   r.require(s.pressure <= 1, "pressure", "must be <= 1 (in units of k_n/d; a larger pressure squeezes overlaps to the order of the diameter)");

@@ -45,7 +45,15 @@ std::string protocol_name(const Protocol& p) {
 
 std::string to_string(CellDof d) { return d == CellDof::kAll ? "all" : "volume+shear"; }
 std::string to_string(DriveStress d) {
-  return d == DriveStress::kContact ? "contact" : "contact+kinetic";
+  switch (d) {
+    case DriveStress::kContact:
+      return "contact";
+    case DriveStress::kContactKineticAndRotational:
+      return "contact+kinetic+rotational";
+    case DriveStress::kContactAndKinetic:
+      break;
+  }
+  return "contact+kinetic";
 }
 
 Simulation::Simulation(Particles particles, TriclinicBox box, SimulationParams params)
@@ -93,15 +101,15 @@ void Simulation::kick_cell() {
   if (!s) return;
   const double n = static_cast<double>(p_.size());
   Mat3 force = (tally_.virial + tally_.virial.transpose()) / 2 - box_.volume() * applied_stress(*s);
-  // The MTK term (2K/3N) 1 belongs to the equations of motion in both modes; only the kinetic
-  // stress sum_i m v v is left out of a contact-only drive.
-  if (!kinetic_) kinetic_ = kinetic_stress_volume(p_);
+  // The MTK term (2K/3N) 1 belongs to the equations of motion in every mode; only the kinetic
+  // stress is left out of a contact-only drive.
+  if (!kinetic_) kinetic_ = barostat_kinetic_tensor(*s);
   const Mat3& kinetic = *kinetic_;
   const Mat3 mtk = kinetic.trace() / (3 * n) * Mat3::Identity();
-  if (s->drive_stress == DriveStress::kContactAndKinetic) {
-    force += kinetic + mtk;
-  } else {
+  if (s->drive_stress == DriveStress::kContact) {
     force += mtk;
+  } else {
+    force += kinetic + mtk;
   }
   cell_rate_ += 0.5 * params_.dt / cell_mass() * project_onto_cell_dof(force, s->cell_dof);
   if (!cell_rate_.allFinite()) {
@@ -109,6 +117,13 @@ void Simulation::kick_cell() {
         "the dynamics diverged: the cell's rate became non-finite (is cell_mass too small or the "
         "time step too long?)");
   }
+}
+
+// sum m v v, and in LAMMPS's mode the spins' sum I w w too (see DriveStress).
+Mat3 Simulation::barostat_kinetic_tensor(const StressControlled& s) const {
+  Mat3 k = kinetic_stress_volume(p_);
+  if (s.drive_stress == DriveStress::kContactKineticAndRotational) k += rotational_kinetic_tensor(p_);
+  return k;
 }
 
 // The streaming terms dv/dt = -A v: A = L (SLLOD) under rate control, and
@@ -165,8 +180,9 @@ void Simulation::kick_particles(HalfKick order) {
   }
   // The cell kick after the outgoing half needs sum m v v of these velocities; summed here in
   // order (a sum that vectorised would round differently from kinetic_stress_volume).
-  if (order == HalfKick::kKickThenScale && std::holds_alternative<StressControlled>(params_.protocol)) {
-    kinetic_ = kinetic_stress_volume(p_);
+  const auto* stress = std::get_if<StressControlled>(&params_.protocol);
+  if (order == HalfKick::kKickThenScale && stress) {
+    kinetic_ = barostat_kinetic_tensor(*stress);
   } else {
     kinetic_.reset();
   }

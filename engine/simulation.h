@@ -89,6 +89,7 @@ class Simulation {
 
  private:
   void kick_cell();
+  Mat3 barostat_kinetic_tensor(const StressControlled& s) const;
   // Half a step of the particles' velocity equations at fixed forces: the streaming term
   // dv/dt = -A v (an exact scaling) and the force kick, scaling first on the way into the
   // step and last on the way out, in one pass over the particles.

@@ -321,6 +321,13 @@ TEST(RunConfig, StressProtocolAndOutcomeRoundTrip) {
   EXPECT_EQ(to_json(again), to_json(c));
 }
 
+TEST(RunConfig, LammpsDriveStressRoundTrips) {
+  const RunConfig c = parse(R"({"protocol": {"kind": "stress", "drive_stress": "contact+kinetic+rotational"}})");
+  EXPECT_EQ(std::get<StressControlled>(c.protocol).drive_stress, DriveStress::kContactKineticAndRotational);
+  EXPECT_EQ(to_json(c)["protocol"]["drive_stress"], "contact+kinetic+rotational");
+  EXPECT_EQ(to_json(parse(to_json(c).dump())), to_json(c));
+}
+
 TEST(RunConfig, SampleIntervalBounds) {
   // A short run samples at its end by default, and its resolved config parses again.
   const RunConfig short_run = parse(R"({"steps": 30})");

@@ -189,6 +189,46 @@ TEST(StressControl, ContactDriveKeepsTheMtkTerm) {
   EXPECT_GT(lf(0, 0), 5 * lf(1, 1)) << "the full drive adds the kinetic stress";
 }
 
+TEST(CellDynamics, RotationalKineticTensorIsTheSpinsSumOfIww) {
+  Particles p;
+  p.add(1, 1, 0.5, kUnitDensity, 2, 2, 2);
+  p.add(2, 1, 0.25, kUnitDensity, 7, 7, 7);
+  p.wx = {1.0, 0.0};
+  p.wy = {2.0, 4.0};
+  p.wz = {0.0, -1.0};
+  const double i1 = kInertiaFactor * p.mass[0] * 0.25, i2 = kInertiaFactor * p.mass[1] * 0.0625;
+  const Mat3 k = rotational_kinetic_tensor(p);
+  EXPECT_DOUBLE_EQ(k(0, 0), i1);
+  EXPECT_DOUBLE_EQ(k(0, 1), 2 * i1);
+  EXPECT_DOUBLE_EQ(k(1, 0), 2 * i1);
+  EXPECT_DOUBLE_EQ(k(1, 1), 4 * i1 + 16 * i2);
+  EXPECT_DOUBLE_EQ(k(1, 2), -4 * i2);
+  EXPECT_DOUBLE_EQ(k(2, 2), i2);
+  EXPECT_EQ(k(0, 2), 0.0);
+}
+
+// LAMMPS's barostat counts the spins: sum I w w in the drive and their energy in the MTK term.
+// One particle spinning about z, none moving: under LAMMPS's drive the zz rate is driven by
+// I w^2 (1 + 1/(3N)) and xx, yy by I w^2 / (3N) alone, a ratio of 1 / (3N + 1) = 1/7 for N = 2;
+// the drive of m v v alone leaves the cell at rest.
+TEST(StressControl, LammpsDriveCountsTheSpins) {
+  auto spinning = [](DriveStress drive) {
+    Simulation sim = two_free_particles(drive);
+    sim.mutable_particles().vx = {0.0, 0.0};
+    sim.mutable_particles().wz = {3.0, 0.0};
+    return sim;
+  };
+  Simulation lammps = spinning(DriveStress::kContactKineticAndRotational);
+  Simulation full = spinning(DriveStress::kContactAndKinetic);
+  lammps.step();
+  full.step();
+  const Mat3 l = lammps.velocity_gradient();
+  EXPECT_GT(l(0, 0), 0);
+  EXPECT_EQ(l(0, 0), l(1, 1));
+  EXPECT_NEAR(l(0, 0) / l(2, 2), 1.0 / 7.0, 1e-12);
+  EXPECT_EQ(full.velocity_gradient(), Mat3::Zero());
+}
+
 // Compaction under shear: the applied shear work is integrated exactly over each cell move,
 // so the extended energy stays second-order accurate while the volume shrinks.
 TEST(StressControl, ExtendedEnergyIsConservedToSecondOrderUnderCompaction) {
