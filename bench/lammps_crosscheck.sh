@@ -13,7 +13,8 @@ and steady states. For each seed:
   1. `flowarrest start` writes the seed's random dilute start (the validation campaign's:
      N spheres at phi 0.1, at rest) as a LAMMPS data file;
   2. for each stress ratio, flowarrest runs from that file with contact_velocity "peculiar"
-     (what stock LAMMPS does under a barostat), and LAMMPS runs bench/lammps/in.crosscheck
+     (what stock LAMMPS does under a barostat) and the --drive-stress given (by default
+     LAMMPS's own), and LAMMPS runs bench/lammps/in.crosscheck
      from the same file (fix nph/sphere x y z couple xyz + xy xz yz, nreset 1, pchain 0,
      ptemp 1, flip yes; pair gran/hooke/history), with flowarrest's contact parameters,
      time step, skin and cell mass;
@@ -47,6 +48,10 @@ Options:
                         configs/validation.json, 500)
   --thermo-every S      LAMMPS's steps between thermo rows (default 100, 2 t_c: the strain
                         rate is a finite difference over this interval)
+  --drive-stress MODE   flowarrest's protocol.drive_stress (default
+                        "contact+kinetic+rotational": LAMMPS fix nph/sphere's pressure, whose
+                        kinetic tensor adds the spins' sum I w w; "contact+kinetic" is
+                        flowarrest's default, "contact" the contact stress alone)
   --jobs J              runs at a time (default 1)
   --lmp PATH            LAMMPS executable (default $LMP, else lmp)
   --flowarrest PATH     flowarrest executable (default $FLOWARREST, else
@@ -72,6 +77,7 @@ DURATION=
 SAMPLE_EVERY=
 THERMO_EVERY=100
 JOBS=1
+DRIVE_STRESS=contact+kinetic+rotational
 LMP_BIN="${LMP:-lmp}"
 FA_BIN="${FLOWARREST:-$ROOT/build/campaign/flowarrest}"
 DATA_DIR="$HERE/data/crosscheck"
@@ -93,6 +99,7 @@ while [[ $# -gt 0 ]]; do
     --sample-every) need_value "$@"; SAMPLE_EVERY="$2"; shift 2 ;;
     --thermo-every) need_value "$@"; THERMO_EVERY="$2"; shift 2 ;;
     --jobs) need_value "$@"; JOBS="$2"; shift 2 ;;
+    --drive-stress) need_value "$@"; DRIVE_STRESS="$2"; shift 2 ;;
     --lmp) need_value "$@"; LMP_BIN="$2"; shift 2 ;;
     --flowarrest) need_value "$@"; FA_BIN="$2"; shift 2 ;;
     --data-dir) need_value "$@"; DATA_DIR="$2"; shift 2 ;;
@@ -126,6 +133,10 @@ awk -v x="$DURATION" 'BEGIN{exit !(x > 0)}' || die "--duration must be > 0"
 for r in $RATIOS; do is_number "$r" || die "--ratios: '$r' is not a non-negative number"; done
 [[ -n "${SEEDS// /}" ]] || die "--seeds is empty"
 for s in $SEEDS; do is_uint "$s" && (( s >= 1 )) || die "--seeds: '$s' is not an integer >= 1"; done
+case "$DRIVE_STRESS" in
+  contact+kinetic+rotational | contact+kinetic | contact) ;;
+  *) die "--drive-stress must be contact+kinetic+rotational, contact+kinetic or contact (got '$DRIVE_STRESS')" ;;
+esac
 for v in SAMPLE_EVERY THERMO_EVERY JOBS; do
   is_uint "${!v}" && (( ${!v} >= 1 )) || die "--$(tr 'A-Z_' 'a-z-' <<<"$v") must be an integer >= 1 (got '${!v}')"
 done
@@ -151,6 +162,8 @@ FA_VERSION=$("$FA_BIN" --version)
 LMP_VERSION=$("$LMP_BIN" -h 2>/dev/null | sed -n 's/^Large-scale Atomic\/Molecular Massively Parallel Simulator - //p' | head -n 1)
 LMP_VERSION=${LMP_VERSION:-$("$LMP_BIN" -h 2>/dev/null | head -n 3 | tr '\n' ' ')}
 
+FA_RUN="flowarrest-$DRIVE_STRESS"  # the flowarrest run's config (.json), output and cache key
+
 # ---- per-run inputs -------------------------------------------------------------------
 seed_dir() { echo "$DATA_DIR/N$N-phi$START_PHI/seed$1"; }
 run_dir() { echo "$(seed_dir "$1")/p$PRESSURE-mu$MU_S-ratio$2-t$DURATION"; }
@@ -171,7 +184,10 @@ EOF
   echo "$key" > "$dir/start.key"
 }
 
-# The flowarrest config of one run; the LAMMPS run takes its parameters from it too.
+# The flowarrest config of one run (flowarrest.json, flowarrest's default drive stress): the
+# LAMMPS run takes its parameters from it, and its log is judged under it. The flowarrest run
+# itself uses a copy with --drive-stress, with its own output and key, so that the modes are
+# cached side by side.
 write_config() {  # write_config seed ratio
   local dir; dir=$(run_dir "$1" "$2")
   mkdir -p "$dir"
@@ -185,6 +201,7 @@ write_config() {  # write_config seed ratio
   "sample_every": $SAMPLE_EVERY
 }
 EOF
+  jq --arg d "$DRIVE_STRESS" '.protocol.drive_stress = $d' "$dir/flowarrest.json" > "$dir/$FA_RUN.json"
 }
 
 # LAMMPS -var arguments from the resolved flowarrest config (every default filled in), so
@@ -214,23 +231,23 @@ cached() {  # cached keyfile key output...
 
 run_flowarrest() {  # run_flowarrest seed ratio
   local dir; dir=$(run_dir "$1" "$2")
-  local key; key="flowarrest $FA_VERSION config=$(md5_of "$dir/flowarrest.json") start=$(md5_of "$(seed_dir "$1")/start.data")"
-  if cached "$dir/flowarrest.key" "$key" "$dir/flowarrest/summary.json"; then
+  local key; key="flowarrest $FA_VERSION config=$(md5_of "$dir/$FA_RUN.json") start=$(md5_of "$(seed_dir "$1")/start.data")"
+  if cached "$dir/$FA_RUN.key" "$key" "$dir/$FA_RUN/summary.json"; then
     echo "  seed $1 ratio $2: flowarrest cached"
     return
   fi
-  rm -f "$dir/flowarrest.key"
+  rm -f "$dir/$FA_RUN.key"
   local t0; t0=$(now)
   # Status 1 is a run whose dynamics failed: still a result (its summary says why).
   local status=0
-  (cd "$dir" && "$FA_BIN" run flowarrest.json --out flowarrest --force --quiet > flowarrest.out 2>&1) || status=$?
-  if [[ "$status" != 0 && "$status" != 1 ]] || [[ ! -f "$dir/flowarrest/summary.json" ]]; then
+  (cd "$dir" && "$FA_BIN" run "$FA_RUN.json" --out "$FA_RUN" --force --quiet > "$FA_RUN.out" 2>&1) || status=$?
+  if [[ "$status" != 0 && "$status" != 1 ]] || [[ ! -f "$dir/$FA_RUN/summary.json" ]]; then
     echo "lammps_crosscheck: flowarrest failed (status $status) in $dir:" >&2
-    tail -n 5 "$dir/flowarrest.out" >&2
+    tail -n 5 "$dir/$FA_RUN.out" >&2
     return 1
   fi
-  echo "$key" > "$dir/flowarrest.key"
-  echo "  seed $1 ratio $2: flowarrest $(jq -r .outcome "$dir/flowarrest/summary.json") in $(elapsed "$t0" "$(now)") s"
+  echo "$key" > "$dir/$FA_RUN.key"
+  echo "  seed $1 ratio $2: flowarrest $(jq -r .outcome "$dir/$FA_RUN/summary.json") in $(elapsed "$t0" "$(now)") s"
 }
 
 run_lammps() {  # run_lammps seed ratio
@@ -260,7 +277,7 @@ analyze_lammps() {  # analyze_lammps seed ratio
     die "analyze-lammps failed in $dir (see above)"
 }
 
-echo "lammps_crosscheck: N = $N, p_a = $PRESSURE, mu_s = $MU_S, tau_a/p_a in [$RATIOS], seeds [$SEEDS], $DURATION t_c"
+echo "lammps_crosscheck: N = $N, p_a = $PRESSURE, mu_s = $MU_S, tau_a/p_a in [$RATIOS], seeds [$SEEDS], $DURATION t_c, drive_stress $DRIVE_STRESS"
 echo "  $FA_VERSION ($FA_BIN); LAMMPS $LMP_VERSION ($LMP_BIN)"
 echo "  runs under $DATA_DIR; load average: $(cut -d ' ' -f 1-3 /proc/loadavg 2>/dev/null || echo unknown)"
 
@@ -297,7 +314,7 @@ run_line() {  # run_line seed ratio code
   local dir; dir=$(run_dir "$1" "$2")
   local json wall
   if [[ "$3" == flowarrest ]]; then
-    json="$dir/flowarrest/summary.json"
+    json="$dir/$FA_RUN/summary.json"
     wall=$(jq -r '.wall_seconds' "$json")
   else
     json="$dir/lammps.json"
@@ -392,8 +409,16 @@ REPORT=$(awk -v ratios="$RATIOS" -v nseeds="$(wc -w <<<"$SEEDS")" '
     }
   }' <<<"$RUNS")
 
+drive_stress_words() {
+  case "$DRIVE_STRESS" in
+    contact+kinetic+rotational) echo "LAMMPS's barostat pressure, whose kinetic tensor from compute temp/sphere adds the spins' sum I w w to m v v" ;;
+    contact+kinetic) echo "flowarrest's default: the contact stress and the kinetic stress m v v" ;;
+    contact) echo "the contact stress alone" ;;
+  esac
+}
+
 first_dir=$(run_dir "$(awk '{print $1}' <<<"$SEEDS")" "$(awk '{print $1}' <<<"$RATIOS")")
-STEPS=$(cd "$first_dir" && "$FA_BIN" run flowarrest.json --print-config | jq -r .steps)
+STEPS=$(cd "$first_dir" && "$FA_BIN" run "$FA_RUN.json" --print-config | jq -r .steps)
 DOC=$(cat <<EOF
 # flowarrest vs LAMMPS: the stress-controlled protocol
 
@@ -403,8 +428,8 @@ $LMP_VERSION.
 N = $N spheres, p_a = $PRESSURE, mu_s = $MU_S, tau_a/p_a = $RATIOS, seeds $SEEDS, $DURATION t_c
 ($STEPS steps). Each seed's random dilute start (phi = $START_PHI, at
 rest; the validation campaign's) is written once by \`flowarrest start\` as a LAMMPS data file,
-and both codes run from that file: flowarrest with \`contact_velocity: "peculiar"\`, sampled
-every $SAMPLE_EVERY steps; LAMMPS with \`bench/lammps/in.crosscheck\` (fix nph/sphere, x y z
+and both codes run from that file: flowarrest with \`contact_velocity: "peculiar"\` and
+\`drive_stress: "$DRIVE_STRESS"\` ($(drive_stress_words)), sampled every $SAMPLE_EVERY steps; LAMMPS with \`bench/lammps/in.crosscheck\` (fix nph/sphere, x y z
 couple xyz with xy xz yz free, nreset 1, pchain 0, ptemp 1, flip yes; pair gran/hooke/history),
 thermo every $THERMO_EVERY steps. The LAMMPS log is judged by \`flowarrest analyze-lammps\`
 with the flowarrest run's own config: the same outcome detector and steady-state averaging
