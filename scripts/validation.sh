@@ -6,7 +6,9 @@
 #   scripts/validation.sh [STEP ...]
 #
 # Steps, in this order by default:
-#   main         configs/validation.json: five mu_s, tau_a/p_a from 0 to 0.6 refined, 3 seeds
+#   main         configs/validation.json: five mu_s, tau_a/p_a from 0 to 0.6 refined, 3 seeds;
+#                then configs/flowing-states.json: its mu_s = 0 and 0.3 grids again (shared
+#                runs, run once) with tau_a/p_a 0.45, 0.5 and 0.55 added for the flow fits
 #   sensitivity  configs/sensitivity/*.json: at mu_s = 0.3 contact_velocity, cell mass, p_a
 #                and N, each against the same baseline; at mu_s = 0 the run length
 #   lammps       bench/lammps_crosscheck.sh: the same stress-controlled runs in LAMMPS, with
@@ -18,7 +20,7 @@
 # stopped (Ctrl-C) continues where it stopped when it is run again.
 set -euo pipefail
 
-usage() { sed -n '2,18p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,20p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 steps=("$@")
 [ ${#steps[@]} -eq 0 ] && steps=(main sensitivity lammps report)
 for step in "${steps[@]}"; do
@@ -41,7 +43,10 @@ launch() {  # launch CONFIG: plans the campaign, or continues it with every done
   "$FLOWARREST" campaign launch "$1" --db "$DB"
 }
 
-step_main() { launch "$ROOT_DIR/configs/validation.json"; }
+step_main() {
+  launch "$ROOT_DIR/configs/validation.json"
+  launch "$ROOT_DIR/configs/flowing-states.json"
+}
 
 step_sensitivity() {
   local study
@@ -71,6 +76,8 @@ step_report() {
   mkdir -p "$REPORTS/sensitivity"
   "$FLOWARREST" report all --db "$DB" --campaign validation --reference "$ROOT_DIR/configs/paper_values.json" \
     --out "$REPORTS/main"
+  "$FLOWARREST" report all --db "$DB" --campaign flowing-states --reference "$ROOT_DIR/configs/paper_values.json" \
+    --out "$REPORTS/flowing"
   critical "$REPORTS/sensitivity/contact_velocity.md" sensitivity-baseline sensitivity-contact-velocity-peculiar
   critical "$REPORTS/sensitivity/cell_mass.md" sensitivity-baseline sensitivity-cell-mass-light
   critical "$REPORTS/sensitivity/pressure.md" sensitivity-pressure
