@@ -52,6 +52,8 @@ Options:
                         "contact+kinetic+rotational": LAMMPS fix nph/sphere's pressure, whose
                         kinetic tensor adds the spins' sum I w w; "contact+kinetic" is
                         flowarrest's default, "contact" the contact stress alone)
+  --cell-dof DOF        flowarrest's protocol.cell_dof (default "volume+shear": one
+                        isotropic dilation, as LAMMPS's couple xyz; "all" frees each diagonal)
   --jobs J              runs at a time (default 1)
   --lmp PATH            LAMMPS executable (default $LMP, else lmp)
   --flowarrest PATH     flowarrest executable (default $FLOWARREST, else
@@ -78,6 +80,7 @@ SAMPLE_EVERY=
 THERMO_EVERY=100
 JOBS=1
 DRIVE_STRESS=contact+kinetic+rotational
+CELL_DOF=volume+shear
 LMP_BIN="${LMP:-lmp}"
 FA_BIN="${FLOWARREST:-$ROOT/build/campaign/flowarrest}"
 DATA_DIR="$HERE/data/crosscheck"
@@ -100,6 +103,7 @@ while [[ $# -gt 0 ]]; do
     --thermo-every) need_value "$@"; THERMO_EVERY="$2"; shift 2 ;;
     --jobs) need_value "$@"; JOBS="$2"; shift 2 ;;
     --drive-stress) need_value "$@"; DRIVE_STRESS="$2"; shift 2 ;;
+    --cell-dof) need_value "$@"; CELL_DOF="$2"; shift 2 ;;
     --lmp) need_value "$@"; LMP_BIN="$2"; shift 2 ;;
     --flowarrest) need_value "$@"; FA_BIN="$2"; shift 2 ;;
     --data-dir) need_value "$@"; DATA_DIR="$2"; shift 2 ;;
@@ -137,6 +141,10 @@ case "$DRIVE_STRESS" in
   contact+kinetic+rotational | contact+kinetic | contact) ;;
   *) die "--drive-stress must be contact+kinetic+rotational, contact+kinetic or contact (got '$DRIVE_STRESS')" ;;
 esac
+case "$CELL_DOF" in
+  volume+shear | all) ;;
+  *) die "--cell-dof must be volume+shear or all (got '$CELL_DOF')" ;;
+esac
 for v in SAMPLE_EVERY THERMO_EVERY JOBS; do
   is_uint "${!v}" && (( ${!v} >= 1 )) || die "--$(tr 'A-Z_' 'a-z-' <<<"$v") must be an integer >= 1 (got '${!v}')"
 done
@@ -162,7 +170,9 @@ FA_VERSION=$("$FA_BIN" --version)
 LMP_VERSION=$("$LMP_BIN" -h 2>/dev/null | sed -n 's/^Large-scale Atomic\/Molecular Massively Parallel Simulator - //p' | head -n 1)
 LMP_VERSION=${LMP_VERSION:-$("$LMP_BIN" -h 2>/dev/null | head -n 3 | tr '\n' ' ')}
 
-FA_RUN="flowarrest-$DRIVE_STRESS"  # the flowarrest run's config (.json), output and cache key
+# The flowarrest run's config (.json), output and cache key.
+FA_RUN="flowarrest-$DRIVE_STRESS"
+[[ "$CELL_DOF" == volume+shear ]] || FA_RUN="$FA_RUN-cell-$CELL_DOF"
 
 # ---- per-run inputs -------------------------------------------------------------------
 seed_dir() { echo "$DATA_DIR/N$N-phi$START_PHI/seed$1"; }
@@ -201,7 +211,8 @@ write_config() {  # write_config seed ratio
   "sample_every": $SAMPLE_EVERY
 }
 EOF
-  jq --arg d "$DRIVE_STRESS" '.protocol.drive_stress = $d' "$dir/flowarrest.json" > "$dir/$FA_RUN.json"
+  jq --arg d "$DRIVE_STRESS" --arg c "$CELL_DOF" '.protocol.drive_stress = $d | .protocol.cell_dof = $c' \
+    "$dir/flowarrest.json" > "$dir/$FA_RUN.json"
 }
 
 # LAMMPS -var arguments from the resolved flowarrest config (every default filled in), so
@@ -277,7 +288,7 @@ analyze_lammps() {  # analyze_lammps seed ratio
     die "analyze-lammps failed in $dir (see above)"
 }
 
-echo "lammps_crosscheck: N = $N, p_a = $PRESSURE, mu_s = $MU_S, tau_a/p_a in [$RATIOS], seeds [$SEEDS], $DURATION t_c, drive_stress $DRIVE_STRESS"
+echo "lammps_crosscheck: N = $N, p_a = $PRESSURE, mu_s = $MU_S, tau_a/p_a in [$RATIOS], seeds [$SEEDS], $DURATION t_c, drive_stress $DRIVE_STRESS, cell_dof $CELL_DOF"
 echo "  $FA_VERSION ($FA_BIN); LAMMPS $LMP_VERSION ($LMP_BIN)"
 echo "  runs under $DATA_DIR; load average: $(cut -d ' ' -f 1-3 /proc/loadavg 2>/dev/null || echo unknown)"
 
@@ -429,7 +440,8 @@ N = $N spheres, p_a = $PRESSURE, mu_s = $MU_S, tau_a/p_a = $RATIOS, seeds $SEEDS
 ($STEPS steps). Each seed's random dilute start (phi = $START_PHI, at
 rest; the validation campaign's) is written once by \`flowarrest start\` as a LAMMPS data file,
 and both codes run from that file: flowarrest with \`contact_velocity: "peculiar"\` and
-\`drive_stress: "$DRIVE_STRESS"\` ($(drive_stress_words)), sampled every $SAMPLE_EVERY steps; LAMMPS with \`bench/lammps/in.crosscheck\` (fix nph/sphere, x y z
+\`drive_stress: "$DRIVE_STRESS"\` ($(drive_stress_words)) and \`cell_dof: "$CELL_DOF"\`, sampled every
+$SAMPLE_EVERY steps; LAMMPS with \`bench/lammps/in.crosscheck\` (fix nph/sphere, x y z
 couple xyz with xy xz yz free, nreset 1, pchain 0, ptemp 1, flip yes; pair gran/hooke/history),
 thermo every $THERMO_EVERY steps. The LAMMPS log is judged by \`flowarrest analyze-lammps\`
 with the flowarrest run's own config: the same outcome detector and steady-state averaging

@@ -12,7 +12,8 @@
 #   sensitivity  configs/sensitivity/*.json: at mu_s = 0.3 contact_velocity, cell mass, p_a
 #                and N, each against the same baseline; at mu_s = 0 the run length
 #   lammps       bench/lammps_crosscheck.sh: the same stress-controlled runs in LAMMPS, with
-#                flowarrest under LAMMPS's barostat pressure and under its own default
+#                flowarrest under LAMMPS's barostat pressure, under its own default, and
+#                with every diagonal of the cell free
 #   report       the reports, from the database as it stands
 #
 # Every campaign goes into one database (default out/validation/validation.sqlite; set
@@ -20,7 +21,7 @@
 # stopped (Ctrl-C) continues where it stopped when it is run again.
 set -euo pipefail
 
-usage() { sed -n '2,20p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,21p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 steps=("$@")
 [ ${#steps[@]} -eq 0 ] && steps=(main sensitivity lammps report)
 for step in "${steps[@]}"; do
@@ -53,15 +54,18 @@ step_sensitivity() {
   for study in "${SENSITIVITY[@]}"; do launch "$ROOT_DIR/configs/sensitivity/$study.json"; done
 }
 
-# Twice: flowarrest under LAMMPS's own barostat pressure (spins counted in its kinetic tensor),
-# the like-for-like comparison, and under flowarrest's default drive stress. The LAMMPS runs
-# are shared.
+# flowarrest under LAMMPS's own barostat pressure (spins counted in its kinetic tensor), the
+# like-for-like comparison; under flowarrest's default drive stress; and, for the arrested
+# states' residual normal-stress differences, with every diagonal free. The LAMMPS runs are
+# shared.
 step_lammps() {
   apt_install lammps jq
   "$ROOT_DIR/bench/lammps_crosscheck.sh" --flowarrest "$FLOWARREST" --drive-stress contact+kinetic+rotational \
     --out "$REPORTS/lammps_crosscheck.md"
   "$ROOT_DIR/bench/lammps_crosscheck.sh" --flowarrest "$FLOWARREST" --drive-stress contact+kinetic \
     --out "$REPORTS/lammps_crosscheck_default_drive.md"
+  "$ROOT_DIR/bench/lammps_crosscheck.sh" --flowarrest "$FLOWARREST" --cell-dof all --ratios 0.25 \
+    --out "$REPORTS/lammps_crosscheck_cell_dof_all.md"
 }
 
 critical() {  # critical OUT CAMPAIGN...: the critical values of one or more campaigns, one table
