@@ -42,39 +42,38 @@ Mat3 upper_triangular_exp(const Mat3& a) {
   return sum.triangularView<Eigen::Upper>();
 }
 
-Mat3 kinetic_stress_volume(const Particles& p) {
-  // Six scalar sums: the tensor is symmetric, and a 3x3 temporary a particle costs more than
-  // the sums themselves.
+namespace {
+
+// sum_i weight(i) a_i a_i^T over the particles' vectors a = (ax, ay, az). Six scalar sums: the
+// tensor is symmetric, and a 3x3 temporary a particle costs more than the sums themselves.
+template <class Weight>
+Mat3 weighted_outer_sum(const Particles& p, const std::vector<double>& ax, const std::vector<double>& ay,
+                        const std::vector<double>& az, Weight weight) {
   double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const double m = p.mass[i], vx = p.vx[i], vy = p.vy[i], vz = p.vz[i];
-    xx += m * vx * vx;
-    xy += m * vx * vy;
-    xz += m * vx * vz;
-    yy += m * vy * vy;
-    yz += m * vy * vz;
-    zz += m * vz * vz;
+    const double w = weight(i), x = ax[i], y = ay[i], z = az[i];
+    xx += w * x * x;
+    xy += w * x * y;
+    xz += w * x * z;
+    yy += w * y * y;
+    yz += w * y * z;
+    zz += w * z * z;
   }
   Mat3 k;
   k << xx, xy, xz, xy, yy, yz, xz, yz, zz;
   return k;
 }
 
+}  // namespace
+
+Mat3 kinetic_stress_volume(const Particles& p) {
+  return weighted_outer_sum(p, p.vx, p.vy, p.vz, [&](std::size_t i) { return p.mass[i]; });
+}
+
 Mat3 rotational_kinetic_tensor(const Particles& p) {
-  double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const double inertia = kInertiaFactor * p.mass[i] * p.radius[i] * p.radius[i];
-    const double wx = p.wx[i], wy = p.wy[i], wz = p.wz[i];
-    xx += inertia * wx * wx;
-    xy += inertia * wx * wy;
-    xz += inertia * wx * wz;
-    yy += inertia * wy * wy;
-    yz += inertia * wy * wz;
-    zz += inertia * wz * wz;
-  }
-  Mat3 k;
-  k << xx, xy, xz, xy, yy, yz, xz, yz, zz;
-  return k;
+  return weighted_outer_sum(p, p.wx, p.wy, p.wz, [&](std::size_t i) {
+    return kInertiaFactor * p.mass[i] * p.radius[i] * p.radius[i];
+  });
 }
 
 double strain_rate_magnitude(const Mat3& l) {
