@@ -68,12 +68,19 @@ step_lammps() {
     --out "$REPORTS/lammps_crosscheck_cell_dof_all.md"
 }
 
-critical() {  # critical OUT CAMPAIGN...: the critical values of one or more campaigns, one table
+SKIPPED=()
+# critical OUT CAMPAIGN...: the critical values of one or more campaigns, one table. A study
+# whose campaigns have not been run yet is skipped (and named at the end), not fatal, so that
+# the reports of the others are still written.
+critical() {
   local out=$1 args=() name
   shift
   for name in "$@"; do args+=(--campaign "$name"); done
-  "$FLOWARREST" report critical --db "$DB" "${args[@]}" --out "$out"
-  echo "$out"
+  if "$FLOWARREST" report critical --db "$DB" "${args[@]}" --out "$out"; then
+    echo "$out"
+  else
+    SKIPPED+=("${out#"$ROOT_DIR"/}")
+  fi
 }
 
 step_report() {
@@ -91,3 +98,7 @@ step_report() {
 
 mkdir -p "$(dirname "$DB")"
 for step in "${steps[@]}"; do "step_$step"; done
+if [ ${#SKIPPED[@]} -gt 0 ]; then
+  echo "error: not written, their campaigns not run yet (run the sensitivity step): ${SKIPPED[*]}" >&2
+  exit 1
+fi
