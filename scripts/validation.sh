@@ -10,7 +10,8 @@
 #                then configs/flowing-states.json: its mu_s = 0 and 0.3 grids again (shared
 #                runs, run once) with tau_a/p_a 0.45, 0.5 and 0.55 added for the flow fits
 #   sensitivity  configs/sensitivity/*.json: at mu_s = 0.3 contact_velocity, cell mass, p_a
-#                and N, each against the same baseline; at mu_s = 0 the run length
+#                and N, each against the same baseline; at mu_s = 0 the run length, and p_a
+#                at jamming (tau_a = 0)
 #   lammps       bench/lammps_crosscheck.sh: the same stress-controlled runs in LAMMPS, with
 #                flowarrest under LAMMPS's barostat pressure, under its own default, and
 #                with every diagonal of the cell free
@@ -21,7 +22,7 @@
 # stopped (Ctrl-C) continues where it stopped when it is run again.
 set -euo pipefail
 
-usage() { sed -n '2,21p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,22p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 steps=("$@")
 [ ${#steps[@]} -eq 0 ] && steps=(main sensitivity lammps report)
 for step in "${steps[@]}"; do
@@ -37,7 +38,7 @@ FLOWARREST="$BUILD_DIR/campaign/flowarrest"
 DB="${VALIDATION_DB:-$ROOT_DIR/out/validation/validation.sqlite}"
 REPORTS="$ROOT_DIR/reports/validation"
 SENSITIVITY=(baseline contact-velocity-peculiar cell-mass-light pressure frictionless-short frictionless-long
-  system-size)
+  frictionless-jamming-pressure system-size)
 
 launch() {  # launch CONFIG: plans the campaign, or continues it with every done run reused
   echo "==> flowarrest campaign launch ${1#"$ROOT_DIR"/} --db $DB"
@@ -94,6 +95,7 @@ step_report() {
   critical "$REPORTS/sensitivity/pressure.md" sensitivity-pressure
   critical "$REPORTS/sensitivity/system_size.md" sensitivity-system-size
   critical "$REPORTS/sensitivity/run_length.md" sensitivity-frictionless-short sensitivity-frictionless-long
+  critical "$REPORTS/sensitivity/frictionless_jamming_pressure.md" sensitivity-frictionless-jamming-pressure
 }
 
 mkdir -p "$(dirname "$DB")"
