@@ -10,8 +10,8 @@
 #                then configs/flowing-states.json: its mu_s = 0 and 0.3 grids again (shared
 #                runs, run once) with tau_a/p_a 0.45, 0.5 and 0.55 added for the flow fits
 #   sensitivity  configs/sensitivity/*.json: at mu_s = 0.3 contact_velocity, cell mass, p_a
-#                and N, each against the same baseline; at mu_s = 0 the run length, and p_a
-#                at jamming (tau_a = 0)
+#                and N, each against the same baseline; the flowing states as LAMMPS runs
+#                them; at mu_s = 0 the run length, and p_a at jamming (tau_a = 0)
 #   lammps       bench/lammps_crosscheck.sh: the same stress-controlled runs in LAMMPS, with
 #                flowarrest under LAMMPS's barostat pressure, under its own default, and
 #                with every diagonal of the cell free
@@ -38,7 +38,7 @@ FLOWARREST="$BUILD_DIR/campaign/flowarrest"
 DB="${VALIDATION_DB:-$ROOT_DIR/out/validation/validation.sqlite}"
 REPORTS="$ROOT_DIR/reports/validation"
 SENSITIVITY=(baseline contact-velocity-peculiar cell-mass-light pressure frictionless-short frictionless-long
-  frictionless-jamming-pressure system-size)
+  frictionless-jamming-pressure flowing-as-lammps system-size)
 
 launch() {  # launch CONFIG: plans the campaign, or continues it with every done run reused
   echo "==> flowarrest campaign launch ${1#"$ROOT_DIR"/} --db $DB"
@@ -84,6 +84,17 @@ critical() {
   fi
 }
 
+# compare OUT CAMPAIGN: the campaign's values and flowing-state exponents against the paper's;
+# skipped like critical.
+compare() {
+  if "$FLOWARREST" report compare --db "$DB" --campaign "$2" --reference "$ROOT_DIR/configs/paper_values.json" \
+    --out "$1"; then
+    echo "$1"
+  else
+    SKIPPED+=("${1#"$ROOT_DIR"/}")
+  fi
+}
+
 step_report() {
   mkdir -p "$REPORTS/sensitivity"
   "$FLOWARREST" report all --db "$DB" --campaign validation --reference "$ROOT_DIR/configs/paper_values.json" \
@@ -96,6 +107,7 @@ step_report() {
   critical "$REPORTS/sensitivity/system_size.md" sensitivity-system-size
   critical "$REPORTS/sensitivity/run_length.md" sensitivity-frictionless-short sensitivity-frictionless-long
   critical "$REPORTS/sensitivity/frictionless_jamming_pressure.md" sensitivity-frictionless-jamming-pressure
+  compare "$REPORTS/sensitivity/flowing_as_lammps.md" sensitivity-flowing-as-lammps
 }
 
 mkdir -p "$(dirname "$DB")"
