@@ -108,6 +108,11 @@ step_report() {
   critical "$REPORTS/sensitivity/run_length.md" sensitivity-frictionless-short sensitivity-frictionless-long
   critical "$REPORTS/sensitivity/frictionless_jamming_pressure.md" sensitivity-frictionless-jamming-pressure
   compare "$REPORTS/sensitivity/flowing_as_lammps.md" sensitivity-flowing-as-lammps
+  # The verdicts of reports/validation/README.md's last column: each study against the paper.
+  compare "$REPORTS/sensitivity/contact_velocity_vs_paper.md" sensitivity-contact-velocity-peculiar
+  compare "$REPORTS/sensitivity/pressure_vs_paper.md" sensitivity-pressure
+  compare "$REPORTS/sensitivity/run_length_vs_paper.md" sensitivity-frictionless-long
+  compare "$REPORTS/sensitivity/frictionless_jamming_pressure_vs_paper.md" sensitivity-frictionless-jamming-pressure
 }
 
 mkdir -p "$(dirname "$DB")"
