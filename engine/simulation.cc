@@ -178,8 +178,9 @@ void Simulation::kick_particles(HalfKick order) {
     wy[i] += dtirotate * ty[i];
     wz[i] += dtirotate * tz[i];
   }
-  // The cell kick after the outgoing half needs sum m v v of these velocities; summed here in
-  // order (a sum that vectorised would round differently from kinetic_stress_volume).
+  // The cell kick after the outgoing half needs the kinetic tensor of these velocities (and
+  // spins, in LAMMPS's mode); summed here in order (a sum that vectorised would round
+  // differently from kinetic_stress_volume).
   const auto* stress = std::get_if<StressControlled>(&params_.protocol);
   if (order == HalfKick::kKickThenScale && stress) {
     kinetic_ = barostat_kinetic_tensor(*stress);
