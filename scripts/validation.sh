@@ -37,6 +37,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 FLOWARREST="$BUILD_DIR/campaign/flowarrest"
 DB="${VALIDATION_DB:-$ROOT_DIR/out/validation/validation.sqlite}"
 REPORTS="$ROOT_DIR/reports/validation"
+REFERENCE="$ROOT_DIR/configs/paper_values.json"
 SENSITIVITY=(baseline contact-velocity-peculiar cell-mass-light pressure frictionless-short frictionless-long
   frictionless-jamming-pressure flowing-as-lammps system-size)
 
@@ -59,14 +60,17 @@ step_sensitivity() {
 # like-for-like comparison; under flowarrest's default drive stress; and, for the arrested
 # states' residual normal-stress differences, with every diagonal free. The LAMMPS runs are
 # shared.
+crosscheck() {  # crosscheck REPORT OPTION...: one bench/lammps_crosscheck.sh report
+  local out=$1
+  shift
+  "$ROOT_DIR/bench/lammps_crosscheck.sh" --flowarrest "$FLOWARREST" "$@" --out "$REPORTS/$out"
+}
+
 step_lammps() {
   apt_install lammps jq
-  "$ROOT_DIR/bench/lammps_crosscheck.sh" --flowarrest "$FLOWARREST" --drive-stress contact+kinetic+rotational \
-    --out "$REPORTS/lammps_crosscheck.md"
-  "$ROOT_DIR/bench/lammps_crosscheck.sh" --flowarrest "$FLOWARREST" --drive-stress contact+kinetic \
-    --out "$REPORTS/lammps_crosscheck_default_drive.md"
-  "$ROOT_DIR/bench/lammps_crosscheck.sh" --flowarrest "$FLOWARREST" --cell-dof all --ratios 0.25 \
-    --out "$REPORTS/lammps_crosscheck_cell_dof_all.md"
+  crosscheck lammps_crosscheck.md --drive-stress contact+kinetic+rotational
+  crosscheck lammps_crosscheck_default_drive.md --drive-stress contact+kinetic
+  crosscheck lammps_crosscheck_cell_dof_all.md --cell-dof all --ratios 0.25
 }
 
 SKIPPED=()
@@ -77,30 +81,27 @@ critical() {
   local out=$1 args=() name
   shift
   for name in "$@"; do args+=(--campaign "$name"); done
-  if "$FLOWARREST" report critical --db "$DB" "${args[@]}" --out "$out"; then
+  report_or_skip "$out" critical "${args[@]}"
+}
+
+# compare OUT CAMPAIGN: the campaign's values and flowing-state exponents against the paper's;
+# skipped like critical.
+compare() { report_or_skip "$1" compare --campaign "$2" --reference "$REFERENCE"; }
+
+report_or_skip() {  # report_or_skip OUT SUBCOMMAND ARG...: flowarrest report SUBCOMMAND into OUT
+  local out=$1 subcommand=$2
+  shift 2
+  if "$FLOWARREST" report "$subcommand" --db "$DB" "$@" --out "$out"; then
     echo "$out"
   else
     SKIPPED+=("${out#"$ROOT_DIR"/}")
   fi
 }
 
-# compare OUT CAMPAIGN: the campaign's values and flowing-state exponents against the paper's;
-# skipped like critical.
-compare() {
-  if "$FLOWARREST" report compare --db "$DB" --campaign "$2" --reference "$ROOT_DIR/configs/paper_values.json" \
-    --out "$1"; then
-    echo "$1"
-  else
-    SKIPPED+=("${1#"$ROOT_DIR"/}")
-  fi
-}
-
 step_report() {
   mkdir -p "$REPORTS/sensitivity"
-  "$FLOWARREST" report all --db "$DB" --campaign validation --reference "$ROOT_DIR/configs/paper_values.json" \
-    --out "$REPORTS/main"
-  "$FLOWARREST" report all --db "$DB" --campaign flowing-states --reference "$ROOT_DIR/configs/paper_values.json" \
-    --out "$REPORTS/flowing"
+  "$FLOWARREST" report all --db "$DB" --campaign validation --reference "$REFERENCE" --out "$REPORTS/main"
+  "$FLOWARREST" report all --db "$DB" --campaign flowing-states --reference "$REFERENCE" --out "$REPORTS/flowing"
   critical "$REPORTS/sensitivity/contact_velocity.md" sensitivity-baseline sensitivity-contact-velocity-peculiar
   critical "$REPORTS/sensitivity/cell_mass.md" sensitivity-baseline sensitivity-cell-mass-light
   critical "$REPORTS/sensitivity/pressure.md" sensitivity-pressure
