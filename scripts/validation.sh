@@ -38,6 +38,10 @@ FLOWARREST="$BUILD_DIR/campaign/flowarrest"
 DB="${VALIDATION_DB:-$ROOT_DIR/out/validation/validation.sqlite}"
 REPORTS="$ROOT_DIR/reports/validation"
 REFERENCE="$ROOT_DIR/configs/paper_values.json"
+# The reports name their database; relative to the checkout (the script runs from its root),
+# so that a committed report carries no path of the machine that wrote it.
+REPORT_DB="${DB#"$ROOT_DIR"/}"
+cd "$ROOT_DIR"
 SENSITIVITY=(baseline contact-velocity-peculiar cell-mass-light pressure frictionless-short frictionless-long
   frictionless-jamming-pressure flowing-as-lammps system-size)
 
@@ -91,7 +95,7 @@ compare() { report_or_skip "$1" compare --campaign "$2" --reference "$REFERENCE"
 report_or_skip() {  # report_or_skip OUT SUBCOMMAND ARG...: flowarrest report SUBCOMMAND into OUT
   local out=$1 subcommand=$2
   shift 2
-  if "$FLOWARREST" report "$subcommand" --db "$DB" "$@" --out "$out"; then
+  if "$FLOWARREST" report "$subcommand" --db "$REPORT_DB" "$@" --out "$out"; then
     echo "$out"
   else
     SKIPPED+=("${out#"$ROOT_DIR"/}")
@@ -100,8 +104,9 @@ report_or_skip() {  # report_or_skip OUT SUBCOMMAND ARG...: flowarrest report SU
 
 step_report() {
   mkdir -p "$REPORTS/sensitivity"
-  "$FLOWARREST" report all --db "$DB" --campaign validation --reference "$REFERENCE" --out "$REPORTS/main"
-  "$FLOWARREST" report all --db "$DB" --campaign flowing-states --reference "$REFERENCE" --out "$REPORTS/flowing"
+  "$FLOWARREST" report all --db "$REPORT_DB" --campaign validation --reference "$REFERENCE" --out "$REPORTS/main"
+  "$FLOWARREST" report all --db "$REPORT_DB" --campaign flowing-states --reference "$REFERENCE" \
+    --out "$REPORTS/flowing"
   critical "$REPORTS/sensitivity/contact_velocity.md" sensitivity-baseline sensitivity-contact-velocity-peculiar
   critical "$REPORTS/sensitivity/cell_mass.md" sensitivity-baseline sensitivity-cell-mass-light
   critical "$REPORTS/sensitivity/pressure.md" sensitivity-pressure
