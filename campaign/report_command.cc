@@ -85,6 +85,22 @@ int report_critical_of_campaigns(const ReportCommandOptions& o) {
   });
 }
 
+// --critical-from: that campaign's critical table, held here for the fits that point into it.
+struct FitCriticalSource {
+  std::optional<reports::CriticalTable> table;
+  std::string name;
+  reports::FitCritical fit() const { return table ? reports::FitCritical{&*table, name} : reports::FitCritical{}; }
+};
+
+FitCriticalSource fit_critical_source(const db::Store& store, const ReportCommandOptions& o) {
+  FitCriticalSource source;
+  if (o.critical_from.empty()) return source;
+  const std::int64_t id = resolve_campaign(store, o.db_path, o.critical_from);
+  source.table = critical_table_of(store, id, o.critical_from);
+  source.name = o.critical_from;
+  return source;
+}
+
 void print_figure_notes(const reports::FiguresSummary& summary) {
   for (const auto& s : summary.skipped) std::cout << "skipped " << s.name << ": " << s.reason << "\n";
   for (const auto& note : summary.notes) std::cout << "note: " << note << "\n";
@@ -113,7 +129,8 @@ int report_compare(const ReportCommandOptions& o) {
     const reports::ReferenceSet reference = reports::read_reference_values(o.reference);
     return with_campaign(o, [&](const db::Store& store, std::int64_t id) {
       const reports::CriticalTable critical = critical_table_of(store, id, "");
-      const auto scalings = reports::flow_scalings(reports::measured_points(store.state_points(id)), critical);
+      const FitCriticalSource from = fit_critical_source(store, o);
+      const auto scalings = reports::flow_scalings(reports::measured_points(store.state_points(id)), critical, from.fit());
       const auto rows = reports::compare_with_reference(reference, critical, scalings);
       write_or_print(o, o.format == "csv" ? reports::render_comparison_csv(rows)
                                           : reports::render_comparison_markdown(reference, rows));
@@ -136,8 +153,9 @@ int report_all(const ReportCommandOptions& o) {
     std::optional<reports::ReferenceSet> reference;
     if (!o.reference.empty()) reference = reports::read_reference_values(o.reference);
     return with_campaign(o, [&](const db::Store& store, std::int64_t id) {
+      const FitCriticalSource from = fit_critical_source(store, o);
       const reports::BundleSummary summary =
-          reports::write_bundle(store, id, o.db_path, o.figures_out, reference ? &*reference : nullptr);
+          reports::write_bundle(store, id, o.db_path, o.figures_out, reference ? &*reference : nullptr, from.fit());
     std::cout << fmt::format("{}: {} files; open {}\n", o.figures_out, summary.files.size(),
                              (std::filesystem::path(o.figures_out) / "README.md").string());
       print_figure_notes(summary.figures);
@@ -147,6 +165,13 @@ int report_all(const ReportCommandOptions& o) {
 }
 
 namespace {
+
+// --critical-from, for the reports that fit the flowing states' scaling laws.
+void add_critical_from_option(CLI::App& report, ReportCommandOptions& o) {
+  report.add_option("--critical-from", o.critical_from,
+                    "Fit alpha and beta against this campaign's mu_c and phi_c wherever it has the same (mu_s, p_a, N), "
+                    "e.g. a campaign of longer runs that brackets a transition the flowing states' campaign does not");
+}
 
 // --db and --campaign, as every report of one campaign takes them.
 void add_database_options(CLI::App& report, ReportCommandOptions& o) {
@@ -175,6 +200,7 @@ void add_report_commands(CLI::App& app, ReportCommandOptions& o) {
   add_database_options(*compare, o);
   compare->add_option("--reference", o.reference, "Published values (JSON, documented in README.md)")->required();
   compare->add_option("--format", o.format, "md (Markdown) or csv")->default_str("md");
+  add_critical_from_option(*compare, o);
   compare->add_option("--out", o.out, "Write the table to this file (atomically) instead of standard output");
   CLI::App* figures = report->add_subcommand(
       "figures",
@@ -189,6 +215,7 @@ void add_report_commands(CLI::App& app, ReportCommandOptions& o) {
   all->add_option("--out", o.figures_out, "Directory of the report, e.g. reports/NAME (replaced as a whole)")->required();
   all->add_option("--reference", o.reference,
                   "Published values to compare with (JSON, e.g. configs/paper_values.json): adds comparison.md|csv");
+  add_critical_from_option(*all, o);
 }
 
 }  // namespace flowarrest

@@ -15,6 +15,7 @@ struct ReportCommandOptions {
   std::string out;       // empty: stdout
   std::string figures_out;  // report figures and report all: the directory
   std::string reference;    // report compare and report all: published values (reference_values.h)
+  std::string critical_from;  // report compare and report all: the campaign alpha and beta take mu_c, phi_c from
 };
 
 void add_report_commands(CLI::App& app, ReportCommandOptions& options);

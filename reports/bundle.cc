@@ -127,7 +127,8 @@ void swap_into_place(const fs::path& staging, const fs::path& out_dir) {
 }  // namespace
 
 BundleSummary write_bundle(const db::Store& store, std::int64_t campaign_id, const std::string& database_label,
-                           const fs::path& out_dir_given, const ReferenceSet* reference) {
+                           const fs::path& out_dir_given, const ReferenceSet* reference,
+                           const FitCritical& fit_critical) {
   const fs::path out_dir = out_dir_given.filename().empty() ? out_dir_given.parent_path() : out_dir_given;
   const std::string campaign = campaign_name(store, campaign_id);
   check_replaceable(out_dir);
@@ -137,11 +138,11 @@ BundleSummary write_bundle(const db::Store& store, std::int64_t campaign_id, con
   fs::create_directories(staging);
   BundleSummary summary;
   try {
-    summary.figures = write_figures(store, campaign_id, staging / "figures");
+    summary.figures = write_figures(store, campaign_id, staging / "figures", fit_critical);
     const auto records = store.critical_values(campaign_id);
     const CriticalTable critical = build_critical_table(records);
     const auto points = store.state_points(campaign_id);
-    const auto scalings = flow_scalings(measured_points(points), critical);
+    const auto scalings = flow_scalings(measured_points(points), critical, fit_critical);
     std::vector<std::pair<const char*, std::string>> tables = {
         {"critical.md", render_markdown(critical)},
         {"critical.csv", render_csv(critical)},

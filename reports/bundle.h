@@ -29,8 +29,10 @@ struct BundleSummary {
 
 // database_label names the database in the README (as the user gave it). Throws
 // ReportDataError when the campaign has nothing to report, GnuplotError when gnuplot is
-// missing or fails, std::filesystem::filesystem_error when out_dir cannot be written.
+// missing or fails, std::filesystem::filesystem_error when out_dir cannot be written. The scaling
+// laws' fits take mu_c and phi_c as fit_critical says.
 BundleSummary write_bundle(const db::Store& store, std::int64_t campaign_id, const std::string& database_label,
-                           const std::filesystem::path& out_dir, const ReferenceSet* reference = nullptr);
+                           const std::filesystem::path& out_dir, const ReferenceSet* reference = nullptr,
+                           const FitCritical& fit_critical = {});
 
 }  // namespace flowarrest::reports

@@ -57,7 +57,8 @@ std::string campaign_name(const db::Store& store, std::int64_t id) {
   return std::to_string(id);
 }
 
-FiguresSummary write_figures(const db::Store& store, std::int64_t campaign_id, const fs::path& out_dir) {
+FiguresSummary write_figures(const db::Store& store, std::int64_t campaign_id, const fs::path& out_dir,
+                             const FitCritical& fit_critical) {
   const std::string campaign = campaign_name(store, campaign_id);
   const auto all_points = store.state_points(campaign_id);
   if (all_points.empty()) {
@@ -69,7 +70,7 @@ FiguresSummary write_figures(const db::Store& store, std::int64_t campaign_id, c
   if (in.points.empty()) throw ReportDataError(fmt::format("campaign '{}' has no done runs: nothing to plot", campaign));
   in.records = store.critical_values(campaign_id);
   in.critical = build_critical_table(in.records);
-  in.scalings = flow_scalings(in.points, in.critical);
+  in.scalings = flow_scalings(in.points, in.critical, fit_critical);
   fs::create_directories(out_dir);
 
   FiguresSummary summary;

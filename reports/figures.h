@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "db/store.h"
+#include "reports/flow_scaling.h"
 
 namespace flowarrest::reports {
 
@@ -41,9 +42,10 @@ struct FiguresSummary {
 
 // Writes the figures into out_dir (created when missing). The store must be open read-only
 // (the time series are read with Store::query). Throws ReportDataError when the campaign has
-// nothing to plot, GnuplotError when gnuplot is missing or fails.
+// nothing to plot, GnuplotError when gnuplot is missing or fails. The scaling laws' fits take
+// mu_c and phi_c as fit_critical says.
 FiguresSummary write_figures(const db::Store& store, std::int64_t campaign_id,
-                             const std::filesystem::path& out_dir);
+                             const std::filesystem::path& out_dir, const FitCritical& fit_critical = {});
 
 // The campaign's name, for titles (its id when it has none).
 std::string campaign_name(const db::Store& store, std::int64_t campaign_id);

@@ -32,12 +32,15 @@ void fit(ScalingSeries& series, const std::string& missing) {
   series.fit = fit_power_law(series.x, series.y);
 }
 
-FlowScaling scaling_of(const CriticalRow& row, const std::vector<db::StatePoint>& points) {
+FlowScaling scaling_of(const CriticalRow& row, const std::vector<db::StatePoint>& points, const FitCritical& from) {
   FlowScaling s;
   s.mu_s = row.mu_s;
   s.pressure = row.pressure;
   s.n = row.n;
-  const auto mu_c = bracketed(row, "mu_c"), phi_c = bracketed(row, "phi_c");
+  const CriticalRow* other = from.table ? find_row(*from.table, row.mu_s, row.pressure, row.n) : nullptr;
+  if (other) s.critical_from = from.campaign;
+  const CriticalRow& critical = other ? *other : row;
+  const auto mu_c = bracketed(critical, "mu_c"), phi_c = bracketed(critical, "phi_c");
   for (const auto& sp : points) {
     if (sp.at.mu_s != row.mu_s || sp.at.pressure != row.pressure || sp.at.n != row.n || sp.outcome != "flow") continue;
     ++s.flowing_points;
@@ -76,9 +79,10 @@ std::vector<db::StatePoint> measured_points(const std::vector<db::StatePoint>& p
   return done;
 }
 
-std::vector<FlowScaling> flow_scalings(const std::vector<db::StatePoint>& points, const CriticalTable& critical) {
+std::vector<FlowScaling> flow_scalings(const std::vector<db::StatePoint>& points, const CriticalTable& critical,
+                                       const FitCritical& fit_critical) {
   std::vector<FlowScaling> out;
-  for (const auto& row : critical.rows) out.push_back(scaling_of(row, points));
+  for (const auto& row : critical.rows) out.push_back(scaling_of(row, points, fit_critical));
   return out;
 }
 
@@ -93,13 +97,14 @@ std::string display(const PowerLawFit& fit) {
 std::string render_flow_scaling_markdown(const std::vector<FlowScaling>& scalings) {
   std::string out = "| mu_s | p_a | N | flowing points |";
   for (const auto& law : kScalingLaws) out += fmt::format(" {}: {} |", law.name, law.law);
-  out += "\n|---:|---:|---:|---:|";
+  out += " mu_c, phi_c from |\n|---:|---:|---:|---:|";
   for (std::size_t k = 0; k < kScalingLaws.size(); ++k) out += "---|";
-  out += "\n";
+  out += "---|\n";
   for (const auto& s : scalings) {
     out += fmt::format("| {:g} | {:g} | {} | {} |", s.mu_s, s.pressure, s.n, s.flowing_points);
     for (const auto& law : kScalingLaws) out += fmt::format(" {} |", markdown_escape(display((s.*law.series).fit)));
-    out += "\n";
+    out += fmt::format(" {} |\n", s.critical_from.empty() ? "this campaign"
+                                                           : "campaign " + markdown_escape(s.critical_from));
   }
   return out;
 }
@@ -109,7 +114,7 @@ std::string render_flow_scaling_csv(const std::vector<FlowScaling>& scalings) {
   for (const auto& law : kScalingLaws) {
     for (const char* suffix : {"", "_err", "_amplitude", "_points", "_why_not"}) out += fmt::format(",{}{}", law.name, suffix);
   }
-  out += "\n";
+  out += ",critical_from\n";
   for (const auto& s : scalings) {
     out += fmt::format("{},{},{},{}", full(s.mu_s), full(s.pressure), s.n, s.flowing_points);
     for (const auto& law : kScalingLaws) {
@@ -121,7 +126,7 @@ std::string render_flow_scaling_csv(const std::vector<FlowScaling>& scalings) {
         out += ",,,,," + csv_field(fit.why_not);
       }
     }
-    out += "\n";
+    out += "," + csv_field(s.critical_from) + "\n";
   }
   return out;
 }

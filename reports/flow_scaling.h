@@ -6,7 +6,9 @@
 //   xi      a^c/Z ~ mu^xi
 // over the boundary's state points whose outcome is flow (mixed points are left out: some of
 // their runs arrested). mu_c and phi_c are the boundary's bracketed critical values; without
-// them alpha or beta is not fitted. Points where the fitted quantity is not positive (a flowing
+// them alpha or beta is not fitted. Another campaign may supply mu_c and phi_c (FitCritical):
+// one of longer runs brackets a transition that a campaign of flowing states, run shorter,
+// does not, and a steady flowing state does not depend on the run length. Points where the fitted quantity is not positive (a flowing
 // point below the bracket midpoint) cannot enter a log-log fit and are left out.
 #include <cstdint>
 #include <string>
@@ -30,6 +32,14 @@ struct FlowScaling {
   std::int64_t n = 0;
   int flowing_points = 0;
   ScalingSeries alpha, beta, xi;
+  std::string critical_from;  // the campaign whose mu_c and phi_c alpha and beta used; empty: its own
+};
+
+// Where alpha and beta take mu_c and phi_c from: the named campaign's table wherever it has a
+// row of the same (mu_s, p_a, N), else the campaign's own.
+struct FitCritical {
+  const CriticalTable* table = nullptr;
+  std::string campaign;
 };
 
 // The named laws, in column order, with their plain and LaTeX descriptions.
@@ -45,13 +55,15 @@ std::vector<db::StatePoint> measured_points(const std::vector<db::StatePoint>& p
 
 // One entry per boundary of the critical table (sorted the same way), from the campaign's
 // state points.
-std::vector<FlowScaling> flow_scalings(const std::vector<db::StatePoint>& points, const CriticalTable& critical);
+std::vector<FlowScaling> flow_scalings(const std::vector<db::StatePoint>& points, const CriticalTable& critical,
+                                       const FitCritical& fit_critical = {});
 
 // "0.45 ± 0.03 (5 points)", or "not fitted: <reason>".
 std::string display(const PowerLawFit& fit);
 
-// Markdown: mu_s, p_a, N, flowing points, then one column per law. CSV: mu_s,p_a,N,
-// flowing_points, then per law L: L,L_err,L_amplitude,L_points,L_why_not.
+// Markdown: mu_s, p_a, N, flowing points, one column per law, then where mu_c and phi_c came
+// from. CSV: mu_s,p_a,N, flowing_points, per law L: L,L_err,L_amplitude,L_points,L_why_not,
+// then critical_from (empty: the campaign's own).
 std::string render_flow_scaling_markdown(const std::vector<FlowScaling>& scalings);
 std::string render_flow_scaling_csv(const std::vector<FlowScaling>& scalings);
 

@@ -79,6 +79,36 @@ TEST(FlowScaling, UnbracketedCriticalValuesSayWhy) {
   EXPECT_EQ(display(s.alpha.fit), "not fitted: mu_c not bracketed");
 }
 
+TEST(FlowScaling, AnotherCampaignsCriticalValuesServeTheFitsWhereItHasTheBoundary) {
+  std::vector<db::StatePoint> points;
+  for (double I : {1e-3, 1e-2, 1e-1}) {
+    points.push_back(point(0.3, I, "flow"));
+    points.push_back(point(0.1, I, "flow"));
+  }
+  // The campaign's own run is too short to bracket mu_c at mu_s = 0.3 and brackets it wrongly
+  // at 0.1; the longer campaign has only mu_s = 0.3.
+  const auto own = build_critical_table({record(0.3, "mu_c", std::nullopt), record(0.3, "phi_c", std::nullopt),
+                                         record(0.1, "mu_c", kMuC - 0.01), record(0.1, "phi_c", kPhiC + 0.01)});
+  const auto longer = build_critical_table({record(0.3, "mu_c", kMuC), record(0.3, "phi_c", kPhiC)});
+  const auto scalings = flow_scalings(points, own, FitCritical{&longer, "longer"});
+  ASSERT_EQ(scalings.size(), 2u);
+  const FlowScaling& borrowed = scalings[0].mu_s == 0.3 ? scalings[0] : scalings[1];
+  const FlowScaling& kept = scalings[0].mu_s == 0.3 ? scalings[1] : scalings[0];
+  EXPECT_EQ(borrowed.critical_from, "longer");
+  ASSERT_TRUE(borrowed.alpha.fit.fit) << borrowed.alpha.fit.why_not;
+  ASSERT_TRUE(borrowed.beta.fit.fit) << borrowed.beta.fit.why_not;
+  EXPECT_NEAR(borrowed.alpha.fit.fit->exponent, 0.4, 1e-9);
+  EXPECT_NEAR(borrowed.beta.fit.fit->exponent, 0.7, 1e-9);
+  EXPECT_EQ(kept.critical_from, "");
+  ASSERT_TRUE(kept.alpha.fit.fit);
+  EXPECT_NEAR(kept.alpha.y.front(), 0.5 * std::pow(1e-3, 0.4) + 0.01, 1e-12) << "its own mu_c";
+  const std::string md = render_flow_scaling_markdown(scalings);
+  EXPECT_NE(md.find("| campaign longer |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| this campaign |"), std::string::npos) << md;
+  const std::string csv = render_flow_scaling_csv(scalings);
+  EXPECT_NE(csv.find(",longer\n"), std::string::npos) << csv;
+}
+
 TEST(FlowScaling, NoFlowingPointsIsSaidForEveryLaw) {
   const std::vector<db::StatePoint> points{point(0.3, 1e-3, "arrest")};
   const auto table = build_critical_table({record(0.3, "mu_c", kMuC), record(0.3, "phi_c", kPhiC)});
@@ -99,10 +129,11 @@ TEST(FlowScaling, TablesShowEachLawAndParseBack) {
   const std::string header = csv.substr(0, csv.find('\n'));
   EXPECT_EQ(header,
             "mu_s,p_a,N,flowing_points,alpha,alpha_err,alpha_amplitude,alpha_points,alpha_why_not,beta,beta_err,"
-            "beta_amplitude,beta_points,beta_why_not,xi,xi_err,xi_amplitude,xi_points,xi_why_not");
+            "beta_amplitude,beta_points,beta_why_not,xi,xi_err,xi_amplitude,xi_points,xi_why_not,critical_from");
   const std::string row = csv.substr(header.size() + 1);
   EXPECT_EQ(std::stod(row.substr(row.find(",3,") + 3)), scalings[0].alpha.fit.fit->exponent);
   EXPECT_NE(row.find(",,,,,phi_c not bracketed,"), std::string::npos) << row;
+  EXPECT_TRUE(row.ends_with(",\n")) << "its own critical values: critical_from empty; " << row;
 }
 
 }  // namespace

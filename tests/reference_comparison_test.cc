@@ -190,6 +190,7 @@ TEST_F(ReportCompare, CliBadInputsGiveOneLineAndStatusTwo) {
       {{"--db", db_, "--reference", ref, "--format", "tex"}, "--format"},
       {{"--db", (dir_ / "missing.sqlite").string(), "--reference", ref}, "no such database"},
       {{"--db", db_}, "--reference"},
+      {{"--db", db_, "--reference", ref, "--critical-from", "nope"}, "no campaign named 'nope'"},
   };
   for (const auto& [args, fragment] : cases) {
     std::string command = testing::flowarrest_command({"report", "compare"});

@@ -330,6 +330,30 @@ TEST_F(ReportFigures, CliReportAllWithAReferenceAddsTheComparison) {
   EXPECT_NE(read_text(out / "comparison.csv").find("quantity,mu_s,p_a,N,reference,"), std::string::npos);
 }
 
+TEST_F(ReportFigures, CliReportAllFitsAgainstTheCriticalValuesOfTheCampaignNamed) {
+  {
+    Store store = Store::open(db_);
+    const auto longer = store.create_or_get_campaign("longer", "{}");
+    for (double ratio : {0.2, 0.45}) add_done_run(store, longer, 0.3, ratio, 4, true);
+    add_done_run(store, longer, 0.3, 0.5, 4, false);
+    store.replace_critical_values(longer, campaign::estimate_critical_values(store.state_points(longer)));
+  }
+  const fs::path out = dir_ / "reports" / "single";
+  auto flow_scaling_row = [&](const std::string& extra) {
+    const auto r = run_shell(
+        flowarrest_command({"report", "all", "--db", db_, "--campaign", "single", "--out", out.string()}) + extra, dir_);
+    EXPECT_EQ(r.status, 0) << r.err;
+    const std::string csv = read_text(out / "flow_scaling.csv");
+    return csv.substr(csv.find('\n') + 1);
+  };
+  const std::string own = flow_scaling_row("");
+  const std::string borrowed = flow_scaling_row(" --critical-from longer");
+  EXPECT_TRUE(own.ends_with(",\n")) << own;
+  EXPECT_TRUE(borrowed.ends_with(",longer\n")) << borrowed;
+  EXPECT_NE(own, borrowed) << "mu_c 0.475 of the longer campaign, not its own 0.4, enters alpha";
+  EXPECT_NE(read_text(out / "flow_scaling.md").find("| campaign longer |"), std::string::npos);
+}
+
 TEST_F(ReportFigures, CliReportAllBadInputsGiveOneLineAndStatusTwo) {
   const fs::path blocker = dir_ / "a_file";
   testing::write_text(blocker, "not a directory\n");
@@ -343,6 +367,10 @@ TEST_F(ReportFigures, CliReportAllBadInputsGiveOneLineAndStatusTwo) {
       {{"--db", db_, "--campaign", "sweep", "--out", blocker.string()}, "exists and is not a directory"},
       {{"--db", db_, "--campaign", "sweep", "--out", users.string()}, "exists and is not a flowarrest report"},
       {{"--db", db_, "--campaign", "sweep"}, "--out"},
+      {{"--db", db_, "--campaign", "sweep", "--critical-from", "nope", "--out", (dir_ / "r").string()},
+       "no campaign named 'nope'"},
+      {{"--db", db_, "--campaign", "sweep", "--critical-from", "queued", "--out", (dir_ / "r").string()},
+       "campaign 'queued': no critical values yet"},
   };
   expect_bad_inputs("all", cases);
   EXPECT_FALSE(fs::exists(dir_ / "r"));
