@@ -105,7 +105,13 @@ report_or_skip() {  # report_or_skip OUT SUBCOMMAND ARG...: flowarrest report SU
 step_report() {
   mkdir -p "$REPORTS/sensitivity"
   "$FLOWARREST" report all --db "$REPORT_DB" --campaign validation --reference "$REFERENCE" --out "$REPORTS/main"
-  "$FLOWARREST" report all --db "$REPORT_DB" --campaign flowing-states --reference "$REFERENCE" \
+  # At mu_s = 0 the flowing states' runs (1.5 10^4 t_c) leave mu_c and phi_c unbracketed;
+  # alpha and beta take them from the 4.5 10^4 t_c runs once those have run.
+  local long=()
+  if "$FLOWARREST" report critical --db "$REPORT_DB" --campaign sensitivity-frictionless-long >/dev/null 2>&1; then
+    long=(--critical-from sensitivity-frictionless-long)
+  fi
+  "$FLOWARREST" report all --db "$REPORT_DB" --campaign flowing-states --reference "$REFERENCE" "${long[@]}" \
     --out "$REPORTS/flowing"
   critical "$REPORTS/sensitivity/contact_velocity.md" sensitivity-baseline sensitivity-contact-velocity-peculiar
   critical "$REPORTS/sensitivity/cell_mass.md" sensitivity-baseline sensitivity-cell-mass-light
@@ -117,6 +123,7 @@ step_report() {
   # The verdicts of reports/validation/README.md's last column: each study against the paper.
   compare "$REPORTS/sensitivity/contact_velocity_vs_paper.md" sensitivity-contact-velocity-peculiar
   compare "$REPORTS/sensitivity/pressure_vs_paper.md" sensitivity-pressure
+  compare "$REPORTS/sensitivity/system_size_vs_paper.md" sensitivity-system-size
   compare "$REPORTS/sensitivity/run_length_vs_paper.md" sensitivity-frictionless-long
   compare "$REPORTS/sensitivity/frictionless_jamming_pressure_vs_paper.md" sensitivity-frictionless-jamming-pressure
 }
