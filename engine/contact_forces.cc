@@ -1,6 +1,7 @@
 #include "engine/contact_forces.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "engine/internal/contact_tally.h"
@@ -28,6 +29,24 @@ using internal::PairBlock;
 // A chunk's batch holds about this many candidate pairs, so that it stays in cache between
 // the passes (28 numbers a pair).
 constexpr int kChunk = 512;
+
+// Prefetch::kAuto prefetches from this many particles on. Measured on a Zen 4 core (1 MiB L2,
+// alternating runs of the bench/ systems): 12% slower at N = 2000 and 10^4, whose arrays stay
+// in the caches, and 5 to 9% faster at 10^5, whose 60 MB do not.
+constexpr std::size_t kPrefetchFromParticles = 32768;
+
+// How many candidates ahead the passes ask for the second particle's lines: about the number
+// of pairs whose work covers a miss to memory.
+constexpr int kPrefetchAhead = 16;
+
+template <std::size_t kArrays>
+inline void prefetch_for_read(const std::array<const double*, kArrays>& arrays, int j) {
+  for (const double* a : arrays) __builtin_prefetch(a + j, 0, 3);
+}
+template <std::size_t kArrays>
+inline void prefetch_for_write(const std::array<double*, kArrays>& arrays, int j) {
+  for (double* a : arrays) __builtin_prefetch(a + j, 1, 3);
+}
 
 // Slot s of the batch: lane s % kLanes of block s / kLanes.
 struct Slot {
@@ -57,7 +76,7 @@ Chunk chunk_from(const NeighborList& list, std::size_t first, std::size_t n) {
 // Pass 1: each candidate pair's separation, its particles' data, its relative velocity (with
 // the affine part in "full" mode) and its history into the batch. Particle i's own data is
 // read once for all its pairs.
-template <bool kAffine>
+template <bool kAffine, bool kPrefetch>
 FLOWARREST_CPU_CLONES void collect(const Particles& p, const std::array<Vec3, 27>& shifts, const NeighborList& list,
                                    const ForceCall& call, const Chunk& chunk, ContactBatch& b) {
   const Mat3& L = call.velocity_gradient;
@@ -73,12 +92,15 @@ FLOWARREST_CPU_CLONES void collect(const Particles& p, const std::array<Vec3, 27
   const double* __restrict wx = p.wx.data();
   const double* __restrict wy = p.wy.data();
   const double* __restrict wz = p.wz.data();
+  const std::array<const double*, 11> gathered{x, y, z, rad, mass, vx, vy, vz, wx, wy, wz};
+  const int last_candidate = list.candidates_end(p.size() - 1) - 1;
   for (std::size_t i = chunk.first; i < chunk.end; ++i) {
     const double xi = x[i], yi = y[i], zi = z[i], radi = rad[i], massi = mass[i];
     const double vxi = vx[i], vyi = vy[i], vzi = vz[i], wxi = wx[i], wyi = wy[i], wzi = wz[i];
     const int end = list.candidates_end(i);
     for (int c = list.candidates_begin(i); c < end; ++c) {
       const std::size_t s = static_cast<std::size_t>(c - chunk.first_candidate);
+      if constexpr (kPrefetch) prefetch_for_read(gathered, list.candidate_neighbor(std::min(c + kPrefetchAhead, last_candidate)));
       const int j = list.candidate_neighbor(c);
       const Vec3& shift = shifts[list.candidate_image(c)];
       const double delx = xi - x[j] - shift[0];
@@ -170,7 +192,7 @@ struct VirialSums {
 // order; the tally to its level. A pair apart adds zeros, which leave every sum as it is.
 // Particle i's share of its pairs is summed before it is added, so the sums associate
 // differently from LAMMPS's loop (rounding only).
-template <TallyLevel kLevel>
+template <TallyLevel kLevel, bool kPrefetch>
 FLOWARREST_CPU_CLONES void apply(Particles& p, NeighborList& list, const ForceCall& call, const Chunk& chunk,
                                  const ContactBatch& b, VirialSums& virial, ContactTally* tally) {
   double* __restrict fx = p.fx.data();
@@ -180,6 +202,7 @@ FLOWARREST_CPU_CLONES void apply(Particles& p, NeighborList& list, const ForceCa
   double* __restrict ty = p.ty.data();
   double* __restrict tz = p.tz.data();
   const double* __restrict rad = p.radius.data();
+  const std::array<double*, 6> scattered{fx, fy, fz, tx, ty, tz};
   for (std::size_t i = chunk.first; i < chunk.end; ++i) {
     const double radi = rad[i];
     double ofx = 0, ofy = 0, ofz = 0, otx = 0, oty = 0, otz = 0;
@@ -188,6 +211,10 @@ FLOWARREST_CPU_CLONES void apply(Particles& p, NeighborList& list, const ForceCa
       const std::size_t s = static_cast<std::size_t>(c - chunk.first_candidate);
       const PairBlock& q = block_of(b, s);
       const std::size_t l = s % kLanes;
+      if constexpr (kPrefetch) {
+        const std::size_t ahead = std::min(s + kPrefetchAhead, chunk.size() - 1);
+        prefetch_for_write(scattered, block_of(b, ahead).j[ahead % kLanes]);
+      }
       const int j = q.j[l];
       const double radj = q.radj[l];
       const double pfx = q.fx[l], pfy = q.fy[l], pfz = q.fz[l];
@@ -228,7 +255,7 @@ FLOWARREST_CPU_CLONES void apply(Particles& p, NeighborList& list, const ForceCa
   }
 }
 
-template <TallyLevel kLevel>
+template <TallyLevel kLevel, bool kPrefetch>
 void compute_in_chunks(Particles& p, const TriclinicBox& box, NeighborList& list, const ForceCall& call,
                        ContactBatch& batch, ContactTally* tally) {
   const auto shifts = NeighborList::image_shifts(box);
@@ -237,12 +264,26 @@ void compute_in_chunks(Particles& p, const TriclinicBox& box, NeighborList& list
   VirialSums virial;
   for (std::size_t next = 0; next < p.size();) {
     const Chunk chunk = chunk_from(list, next, p.size());
-    affine ? collect<true>(p, shifts, list, call, chunk, batch) : collect<false>(p, shifts, list, call, chunk, batch);
+    affine ? collect<true, kPrefetch>(p, shifts, list, call, chunk, batch)
+           : collect<false, kPrefetch>(p, shifts, list, call, chunk, batch);
     evaluate(call, batch, chunk.size());
-    apply<kLevel>(p, list, call, chunk, batch, virial, tally);
+    apply<kLevel, kPrefetch>(p, list, call, chunk, batch, virial, tally);
     next = chunk.end;
   }
   if constexpr (kLevel != TallyLevel::kNone) tally->virial = virial.matrix();
+}
+
+template <bool kPrefetch>
+void compute_at_level(Particles& p, const TriclinicBox& box, NeighborList& list, const ForceCall& call,
+                      ContactBatch& batch, ContactTally* tally, TallyLevel level) {
+  switch (level) {
+    case TallyLevel::kNone:
+      return compute_in_chunks<TallyLevel::kNone, kPrefetch>(p, box, list, call, batch, tally);
+    case TallyLevel::kVirial:
+      return compute_in_chunks<TallyLevel::kVirial, kPrefetch>(p, box, list, call, batch, tally);
+    case TallyLevel::kFull:
+      return compute_in_chunks<TallyLevel::kFull, kPrefetch>(p, box, list, call, batch, tally);
+  }
 }
 
 }  // namespace
@@ -252,14 +293,9 @@ void ContactForces::compute(Particles& p, const TriclinicBox& box, NeighborList&
   p.zero_forces();
   if (!tally) level = TallyLevel::kNone;
   if (tally) *tally = ContactTally{};
-  switch (level) {
-    case TallyLevel::kNone:
-      return compute_in_chunks<TallyLevel::kNone>(p, box, list, call, batch_, tally);
-    case TallyLevel::kVirial:
-      return compute_in_chunks<TallyLevel::kVirial>(p, box, list, call, batch_, tally);
-    case TallyLevel::kFull:
-      return compute_in_chunks<TallyLevel::kFull>(p, box, list, call, batch_, tally);
-  }
+  const bool prefetch = prefetch_ == Prefetch::kAlways || (prefetch_ == Prefetch::kAuto && p.size() >= kPrefetchFromParticles);
+  prefetch ? compute_at_level<true>(p, box, list, call, batch_, tally, level)
+           : compute_at_level<false>(p, box, list, call, batch_, tally, level);
 }
 
 void compute_contact_forces(Particles& p, const TriclinicBox& box, NeighborList& list, const ForceCall& call,

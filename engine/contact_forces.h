@@ -64,8 +64,15 @@ struct ContactBatch {
 };
 }  // namespace internal
 
+// Whether the collect and apply passes ask the cache, some pairs ahead, for the lines of each
+// pair's second particle. It changes no result, only speed: in a system larger than the
+// caches it hides the latency of those scattered reads, in a smaller one it costs
+// instructions for lines that are already there (kAuto decides by the particle count).
+enum class Prefetch { kAuto, kAlways, kNever };
+
 class ContactForces {
  public:
+  explicit ContactForces(Prefetch prefetch = Prefetch::kAuto) : prefetch_(prefetch) {}
   // Zeroes and recomputes forces and torques, and resets and fills *tally to the given level.
   void compute(Particles& p, const TriclinicBox& box, NeighborList& list, const ForceCall& call,
                ContactTally* tally, TallyLevel level = TallyLevel::kFull);
@@ -73,6 +80,7 @@ class ContactForces {
 
  private:
   internal::ContactBatch batch_;
+  Prefetch prefetch_;
 };
 
 // One call of a fresh ContactForces (allocates its batch).

@@ -46,7 +46,7 @@ Simulation sheared_packing() {
   return sim;
 }
 
-void compare_loops(bool update_history, ContactVelocity mode) {
+void compare_loops(bool update_history, ContactVelocity mode, Prefetch prefetch = Prefetch::kAuto) {
   Simulation sim = sheared_packing();
   ContactParams contact = sim.params().contact;
   contact.contact_velocity = mode;
@@ -56,7 +56,7 @@ void compare_loops(bool update_history, ContactVelocity mode) {
   Particles ours = sim.particles(), reference = sim.particles();
   NeighborList our_list = sim.neighbor_list(), reference_list = sim.neighbor_list();
   ContactTally our_tally, reference_tally;
-  ContactForces forces;
+  ContactForces forces(prefetch);
   forces.compute(ours, sim.box(), our_list, call, &our_tally, TallyLevel::kFull);
   reference_contact_forces(reference, sim.box(), reference_list, call, &reference_tally, TallyLevel::kFull);
 
@@ -106,6 +106,30 @@ TEST(ContactForces, BatchedLoopMatchesTheReferenceWithPeculiarContactVelocity) {
 
 TEST(ContactForces, BatchedLoopMatchesTheReferenceInTheSetUpCall) {
   compare_loops(false, ContactVelocity::kFull);
+}
+
+// The packing is small enough that kAuto does not prefetch: this is the path larger systems take.
+TEST(ContactForces, BatchedLoopMatchesTheReferenceWhenPrefetching) {
+  compare_loops(true, ContactVelocity::kFull, Prefetch::kAlways);
+}
+
+TEST(ContactForces, PrefetchingChangesNoBit) {
+  Simulation sim = sheared_packing();
+  const ForceCall call{&sim.params().contact, sim.params().dt, true, sim.velocity_gradient()};
+  Particles a = sim.particles(), b = sim.particles();
+  NeighborList la = sim.neighbor_list(), lb = sim.neighbor_list();
+  ContactTally ta, tb;
+  ContactForces(Prefetch::kAlways).compute(a, sim.box(), la, call, &ta, TallyLevel::kFull);
+  ContactForces(Prefetch::kNever).compute(b, sim.box(), lb, call, &tb, TallyLevel::kFull);
+  for (const auto member : {&Particles::fx, &Particles::fy, &Particles::fz, &Particles::tx, &Particles::ty, &Particles::tz}) {
+    EXPECT_EQ(a.*member, b.*member);
+  }
+  for (std::size_t k = 0; k < la.num_pairs(); ++k) {
+    for (int q = 0; q < 3; ++q) ASSERT_EQ(la.shear(static_cast<int>(k))[q], lb.shear(static_cast<int>(k))[q]) << k;
+  }
+  EXPECT_EQ(ta.virial, tb.virial);
+  EXPECT_EQ(ta.contacts, tb.contacts);
+  EXPECT_EQ(ta.potential_energy, tb.potential_energy);
 }
 
 TEST(ContactForces, VirialAloneMatchesTheFullTally) {
