@@ -3,6 +3,7 @@
 // dotted path of each field for error messages (ConfigError names the file and the field) and
 // refuses fields it was never asked about, so a typo never silently falls back to a default.
 #include <algorithm>
+#include <array>
 #include <fstream>
 #include <initializer_list>
 #include <sstream>
@@ -107,13 +108,12 @@ class JsonObjectReader {
   template <class T>
   T choice(const std::string& key, const std::string& fallback,
            std::initializer_list<std::pair<const char*, T>> options) {
-    const std::string v = text(key, fallback);
-    std::string names;
-    for (const auto& [name, value] : options) {
-      if (v == name) return value;
-      names += (names.empty() ? "\"" : ", \"") + std::string(name) + "\"";
-    }
-    fail(key, "must be one of " + names + " (got \"" + v + "\")");
+    return choice_among<T>(key, fallback, options);
+  }
+  // The same from a table of names whose first entry is the default.
+  template <class T, std::size_t N>
+  T choice(const std::string& key, const std::array<std::pair<const char*, T>, N>& options) {
+    return choice_among<T>(key, options.front().first, options);
   }
   const nlohmann::json* object(const std::string& key) {
     const nlohmann::json* v = find(key);
@@ -139,6 +139,16 @@ class JsonObjectReader {
   void ignore(const std::string& key) { seen_.insert(key); }
 
  private:
+  template <class T, class Options>
+  T choice_among(const std::string& key, const std::string& fallback, const Options& options) {
+    const std::string v = text(key, fallback);
+    std::string names;
+    for (const auto& [name, value] : options) {
+      if (v == name) return value;
+      names += (names.empty() ? "\"" : ", \"") + std::string(name) + "\"";
+    }
+    fail(key, "must be one of " + names + " (got \"" + v + "\")");
+  }
   // JSON integers above LONG_MAX arrive as unsigned; converted, they would wrap negative.
   long to_long(const std::string& key, const nlohmann::json& v) const {
     if (v.is_number_unsigned() &&

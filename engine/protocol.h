@@ -2,7 +2,9 @@
 // The closed set of protocols a run can follow (ESPResSo style: a std::variant consumed with
 // std::visit). A protocol decides how the cell moves; the contact law and the particle
 // integrator are shared.
+#include <array>
 #include <string>
+#include <utility>
 #include <variant>
 
 namespace flowarrest {
@@ -58,6 +60,14 @@ struct StressControlled {
 using Protocol = std::variant<FixedCell, RateControlledShear, StressControlled>;
 
 std::string protocol_name(const Protocol& p);
+// Each choice's name in a run config, the default first: one table for reading and writing.
+inline constexpr std::array<std::pair<const char*, CellDof>, 2> kCellDofNames{
+    {{"volume+shear", CellDof::kVolumeAndShear}, {"all", CellDof::kAll}}};
+inline constexpr std::array<std::pair<const char*, DriveStress>, 3> kDriveStressNames{
+    {{"contact+kinetic", DriveStress::kContactAndKinetic},
+     {"contact", DriveStress::kContact},
+     {"contact+kinetic+rotational", DriveStress::kContactKineticAndRotational}}};
+
 std::string to_string(CellDof d);
 std::string to_string(DriveStress d);
 

@@ -120,13 +120,8 @@ StressControlled parse_stress_control(JsonObjectReader& r) {
   StressControlled s;
   s.pressure = r.number("pressure", s.pressure);
   s.stress_ratio = r.number("stress_ratio", s.stress_ratio);
-  s.cell_dof = r.choice<CellDof>("cell_dof", "volume+shear",
-                                 {{"volume+shear", CellDof::kVolumeAndShear}, {"all", CellDof::kAll}});
-  s.drive_stress = r.choice<DriveStress>(
-      "drive_stress", "contact+kinetic",
-      {{"contact+kinetic", DriveStress::kContactAndKinetic},
-       {"contact", DriveStress::kContact},
-       {"contact+kinetic+rotational", DriveStress::kContactKineticAndRotational}});
+  s.cell_dof = r.choice("cell_dof", kCellDofNames);
+  s.drive_stress = r.choice("drive_stress", kDriveStressNames);
   s.cell_mass = r.number("cell_mass", s.cell_mass);
   r.require(s.pressure > 0, "pressure", "must be positive");
   r.require(s.pressure <= 1, "pressure", "must be <= 1 (in units of k_n/d; a larger pressure squeezes overlaps to the order of the diameter)");

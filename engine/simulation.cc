@@ -43,18 +43,18 @@ std::string protocol_name(const Protocol& p) {
                     p);
 }
 
-std::string to_string(CellDof d) { return d == CellDof::kAll ? "all" : "volume+shear"; }
-std::string to_string(DriveStress d) {
-  switch (d) {
-    case DriveStress::kContact:
-      return "contact";
-    case DriveStress::kContactKineticAndRotational:
-      return "contact+kinetic+rotational";
-    case DriveStress::kContactAndKinetic:
-      break;
+namespace {
+template <class T, std::size_t N>
+std::string name_in(const std::array<std::pair<const char*, T>, N>& names, T value) {
+  for (const auto& [name, v] : names) {
+    if (v == value) return name;
   }
-  return "contact+kinetic";
+  return names.front().first;  // unreachable: every value of the enum is in its table
 }
+}  // namespace
+
+std::string to_string(CellDof d) { return name_in(kCellDofNames, d); }
+std::string to_string(DriveStress d) { return name_in(kDriveStressNames, d); }
 
 Simulation::Simulation(Particles particles, TriclinicBox box, SimulationParams params)
     : p_(std::move(particles)), box_(box), params_(params), list_(params.skin) {
