@@ -39,13 +39,10 @@ constexpr std::size_t kPrefetchFromParticles = 32768;
 // of pairs whose work covers a miss to memory.
 constexpr int kPrefetchAhead = 16;
 
-template <std::size_t kArrays>
-inline void prefetch_for_read(const std::array<const double*, kArrays>& arrays, int j) {
-  for (const double* a : arrays) __builtin_prefetch(a + j, 0, 3);
-}
-template <std::size_t kArrays>
-inline void prefetch_for_write(const std::array<double*, kArrays>& arrays, int j) {
-  for (double* a : arrays) __builtin_prefetch(a + j, 1, 3);
+// Element j of each array into the cache, for reading (kWrite 0) or writing (1).
+template <int kWrite, class Pointer, std::size_t kArrays>
+inline void prefetch_lines(const std::array<Pointer, kArrays>& arrays, int j) {
+  for (Pointer a : arrays) __builtin_prefetch(a + j, kWrite, 3);
 }
 
 // Slot s of the batch: lane s % kLanes of block s / kLanes.
@@ -100,7 +97,7 @@ FLOWARREST_CPU_CLONES void collect(const Particles& p, const std::array<Vec3, 27
     const int end = list.candidates_end(i);
     for (int c = list.candidates_begin(i); c < end; ++c) {
       const std::size_t s = static_cast<std::size_t>(c - chunk.first_candidate);
-      if constexpr (kPrefetch) prefetch_for_read(gathered, list.candidate_neighbor(std::min(c + kPrefetchAhead, last_candidate)));
+      if constexpr (kPrefetch) prefetch_lines<0>(gathered, list.candidate_neighbor(std::min(c + kPrefetchAhead, last_candidate)));
       const int j = list.candidate_neighbor(c);
       const Vec3& shift = shifts[list.candidate_image(c)];
       const double delx = xi - x[j] - shift[0];
@@ -213,7 +210,7 @@ FLOWARREST_CPU_CLONES void apply(Particles& p, NeighborList& list, const ForceCa
       const std::size_t l = s % kLanes;
       if constexpr (kPrefetch) {
         const std::size_t ahead = std::min(s + kPrefetchAhead, chunk.size() - 1);
-        prefetch_for_write(scattered, block_of(b, ahead).j[ahead % kLanes]);
+        prefetch_lines<1>(scattered, block_of(b, ahead).j[ahead % kLanes]);
       }
       const int j = q.j[l];
       const double radj = q.radj[l];
