@@ -23,6 +23,7 @@ std::size_t ContactBatch::memory_bytes() const { return blocks.capacity() * size
 namespace {
 
 using internal::ContactBatch;
+using internal::GatherRecord;
 using internal::kLanes;
 using internal::PairBlock;
 
@@ -74,46 +75,39 @@ Chunk chunk_from(const NeighborList& list, std::size_t first, std::size_t n) {
 // the affine part in "full" mode) and its history into the batch. Particle i's own data is
 // read once for all its pairs.
 template <bool kAffine, bool kPrefetch>
-FLOWARREST_CPU_CLONES void collect(const Particles& p, const std::array<Vec3, 27>& shifts, const NeighborList& list,
-                                   const ForceCall& call, const Chunk& chunk, ContactBatch& b) {
+FLOWARREST_CPU_CLONES void collect(const GatherRecord* __restrict records, const std::array<Vec3, 27>& shifts,
+                                   const NeighborList& list, const ForceCall& call, const Chunk& chunk,
+                                   ContactBatch& b) {
   const Mat3& L = call.velocity_gradient;
   const double l00 = L(0, 0), l01 = L(0, 1), l02 = L(0, 2), l11 = L(1, 1), l12 = L(1, 2), l22 = L(2, 2);
-  const double* __restrict x = p.x.data();
-  const double* __restrict y = p.y.data();
-  const double* __restrict z = p.z.data();
-  const double* __restrict rad = p.radius.data();
-  const double* __restrict mass = p.mass.data();
-  const double* __restrict vx = p.vx.data();
-  const double* __restrict vy = p.vy.data();
-  const double* __restrict vz = p.vz.data();
-  const double* __restrict wx = p.wx.data();
-  const double* __restrict wy = p.wy.data();
-  const double* __restrict wz = p.wz.data();
-  const std::array<const double*, 11> gathered{x, y, z, rad, mass, vx, vy, vz, wx, wy, wz};
-  const int last_candidate = list.candidates_end(p.size() - 1) - 1;
+  const int last_candidate = list.candidates_end(chunk.end - 1) - 1;
   for (std::size_t i = chunk.first; i < chunk.end; ++i) {
-    const double xi = x[i], yi = y[i], zi = z[i], radi = rad[i], massi = mass[i];
-    const double vxi = vx[i], vyi = vy[i], vzi = vz[i], wxi = wx[i], wyi = wy[i], wzi = wz[i];
+    const GatherRecord pi = records[i];
     const int end = list.candidates_end(i);
     for (int c = list.candidates_begin(i); c < end; ++c) {
       const std::size_t s = static_cast<std::size_t>(c - chunk.first_candidate);
-      if constexpr (kPrefetch) prefetch_lines<0>(gathered, list.candidate_neighbor(std::min(c + kPrefetchAhead, last_candidate)));
+      if constexpr (kPrefetch) {
+        const GatherRecord* ahead = records + list.candidate_neighbor(std::min(c + kPrefetchAhead, last_candidate));
+        __builtin_prefetch(ahead, 0, 3);
+        __builtin_prefetch(reinterpret_cast<const char*>(ahead) + sizeof(GatherRecord) - 1, 0, 3);
+      }
       const int j = list.candidate_neighbor(c);
+      const GatherRecord& pj = records[j];
       const Vec3& shift = shifts[list.candidate_image(c)];
-      const double delx = xi - x[j] - shift[0];
-      const double dely = yi - y[j] - shift[1];
-      const double delz = zi - z[j] - shift[2];
+      const double delx = pi.x - pj.x - shift[0];
+      const double dely = pi.y - pj.y - shift[1];
+      const double delz = pi.z - pj.z - shift[2];
       const auto [q, l] = slot(b, s);
       q.j[l] = j;
       q.delx[l] = delx;
       q.dely[l] = dely;
       q.delz[l] = delz;
       q.rsq[l] = delx * delx + dely * dely + delz * delz;
-      q.radi[l] = radi;
-      q.radj[l] = rad[j];
-      q.massi[l] = massi;
-      q.massj[l] = mass[j];
-      double vr1 = vxi - vx[j], vr2 = vyi - vy[j], vr3 = vzi - vz[j];
+      q.radi[l] = pi.radius;
+      q.radj[l] = pj.radius;
+      q.massi[l] = pi.mass;
+      q.massj[l] = pj.mass;
+      double vr1 = pi.vx - pj.vx, vr2 = pi.vy - pj.vy, vr3 = pi.vz - pj.vz;
       if constexpr (kAffine) {
         vr1 += l00 * delx + l01 * dely + l02 * delz;
         vr2 += l11 * dely + l12 * delz;
@@ -122,17 +116,27 @@ FLOWARREST_CPU_CLONES void collect(const Particles& p, const std::array<Vec3, 27
       q.vr1[l] = vr1;
       q.vr2[l] = vr2;
       q.vr3[l] = vr3;
-      q.wi1[l] = wxi;
-      q.wi2[l] = wyi;
-      q.wi3[l] = wzi;
-      q.wj1[l] = wx[j];
-      q.wj2[l] = wy[j];
-      q.wj3[l] = wz[j];
+      q.wi1[l] = pi.wx;
+      q.wi2[l] = pi.wy;
+      q.wi3[l] = pi.wz;
+      q.wj1[l] = pj.wx;
+      q.wj2[l] = pj.wy;
+      q.wj3[l] = pj.wz;
       const double* shear = list.shear(list.candidate(c));
       q.s1[l] = shear[0];
       q.s2[l] = shear[1];
       q.s3[l] = shear[2];
     }
+  }
+}
+
+// The records of every particle, from the columns, in one streaming pass.
+FLOWARREST_CPU_CLONES void fill_records(const Particles& p, std::vector<GatherRecord>& records) {
+  const std::size_t n = p.size();
+  records.resize(n);
+  GatherRecord* __restrict r = records.data();
+  for (std::size_t i = 0; i < n; ++i) {
+    r[i] = {p.x[i], p.y[i], p.z[i], p.radius[i], p.mass[i], p.vx[i], p.vy[i], p.vz[i], p.wx[i], p.wy[i], p.wz[i], 0.0};
   }
 }
 
@@ -253,16 +257,16 @@ FLOWARREST_CPU_CLONES void apply(Particles& p, NeighborList& list, const ForceCa
 }
 
 template <TallyLevel kLevel, bool kPrefetch>
-void compute_in_chunks(Particles& p, const TriclinicBox& box, NeighborList& list, const ForceCall& call,
-                       ContactBatch& batch, ContactTally* tally) {
+void compute_in_chunks(Particles& p, const GatherRecord* records, const TriclinicBox& box, NeighborList& list,
+                       const ForceCall& call, ContactBatch& batch, ContactTally* tally) {
   const auto shifts = NeighborList::image_shifts(box);
   const bool affine = call.params->contact_velocity == ContactVelocity::kFull && call.velocity_gradient != Mat3::Zero();
   batch.reserve(kChunk + static_cast<std::size_t>(list.max_entries()));
   VirialSums virial;
   for (std::size_t next = 0; next < p.size();) {
     const Chunk chunk = chunk_from(list, next, p.size());
-    affine ? collect<true, kPrefetch>(p, shifts, list, call, chunk, batch)
-           : collect<false, kPrefetch>(p, shifts, list, call, chunk, batch);
+    affine ? collect<true, kPrefetch>(records, shifts, list, call, chunk, batch)
+           : collect<false, kPrefetch>(records, shifts, list, call, chunk, batch);
     evaluate(call, batch, chunk.size());
     apply<kLevel, kPrefetch>(p, list, call, chunk, batch, virial, tally);
     next = chunk.end;
@@ -271,15 +275,15 @@ void compute_in_chunks(Particles& p, const TriclinicBox& box, NeighborList& list
 }
 
 template <bool kPrefetch>
-void compute_at_level(Particles& p, const TriclinicBox& box, NeighborList& list, const ForceCall& call,
-                      ContactBatch& batch, ContactTally* tally, TallyLevel level) {
+void compute_at_level(Particles& p, const GatherRecord* records, const TriclinicBox& box, NeighborList& list,
+                      const ForceCall& call, ContactBatch& batch, ContactTally* tally, TallyLevel level) {
   switch (level) {
     case TallyLevel::kNone:
-      return compute_in_chunks<TallyLevel::kNone, kPrefetch>(p, box, list, call, batch, tally);
+      return compute_in_chunks<TallyLevel::kNone, kPrefetch>(p, records, box, list, call, batch, tally);
     case TallyLevel::kVirial:
-      return compute_in_chunks<TallyLevel::kVirial, kPrefetch>(p, box, list, call, batch, tally);
+      return compute_in_chunks<TallyLevel::kVirial, kPrefetch>(p, records, box, list, call, batch, tally);
     case TallyLevel::kFull:
-      return compute_in_chunks<TallyLevel::kFull, kPrefetch>(p, box, list, call, batch, tally);
+      return compute_in_chunks<TallyLevel::kFull, kPrefetch>(p, records, box, list, call, batch, tally);
   }
 }
 
@@ -291,8 +295,13 @@ void ContactForces::compute(Particles& p, const TriclinicBox& box, NeighborList&
   if (!tally) level = TallyLevel::kNone;
   if (tally) *tally = ContactTally{};
   const bool prefetch = prefetch_ == Prefetch::kAlways || (prefetch_ == Prefetch::kAuto && p.size() >= kPrefetchFromParticles);
-  prefetch ? compute_at_level<true>(p, box, list, call, batch_, tally, level)
-           : compute_at_level<false>(p, box, list, call, batch_, tally, level);
+  fill_records(p, records_);
+  prefetch ? compute_at_level<true>(p, records_.data(), box, list, call, batch_, tally, level)
+           : compute_at_level<false>(p, records_.data(), box, list, call, batch_, tally, level);
+}
+
+std::size_t ContactForces::memory_bytes() const {
+  return batch_.memory_bytes() + records_.capacity() * sizeof(internal::GatherRecord);
 }
 
 void compute_contact_forces(Particles& p, const TriclinicBox& box, NeighborList& list, const ForceCall& call,

@@ -55,6 +55,13 @@ struct alignas(64) PairBlock {
   int j[kLanes];  // the pair's second particle
 };
 
+// What the collect pass reads of a particle, in one record: a pair's second particle costs two
+// cache lines instead of one line in each of eleven arrays. 96 bytes, 32-aligned, so every
+// record lies across exactly two lines.
+struct alignas(32) GatherRecord {
+  double x, y, z, radius, mass, vx, vy, vz, wx, wy, wz, unused;
+};
+
 // A chunk of the candidate pairs of one force call; kept between calls so that the step loop
 // does not allocate, and small, so that it stays in cache.
 struct ContactBatch {
@@ -76,10 +83,11 @@ class ContactForces {
   // Zeroes and recomputes forces and torques, and resets and fills *tally to the given level.
   void compute(Particles& p, const TriclinicBox& box, NeighborList& list, const ForceCall& call,
                ContactTally* tally, TallyLevel level = TallyLevel::kFull);
-  std::size_t memory_bytes() const { return batch_.memory_bytes(); }
+  std::size_t memory_bytes() const;
 
  private:
   internal::ContactBatch batch_;
+  std::vector<internal::GatherRecord> records_;  // the particles' records, refilled every call
   Prefetch prefetch_;
 };
 
