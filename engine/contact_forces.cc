@@ -122,7 +122,7 @@ FLOWARREST_CPU_CLONES void collect(const GatherRecord* __restrict records, const
       q.wj1[l] = pj.wx;
       q.wj2[l] = pj.wy;
       q.wj3[l] = pj.wz;
-      const double* shear = list.shear(list.candidate(c));
+      const double* shear = list.candidate_shear(c);
       q.s1[l] = shear[0];
       q.s2[l] = shear[1];
       q.s3[l] = shear[2];
@@ -232,7 +232,7 @@ FLOWARREST_CPU_CLONES void apply(Particles& p, NeighborList& list, const ForceCa
       tx[j] -= radj * tor1;
       ty[j] -= radj * tor2;
       tz[j] -= radj * tor3;
-      double* shear = list.shear(list.candidate(c));
+      double* shear = list.candidate_shear(c);
       shear[0] = q.s1[l];
       shear[1] = q.s2[l];
       shear[2] = q.s3[l];

@@ -64,6 +64,8 @@ void NeighborList::build(Particles& p, const TriclinicBox& box) {
   }
   bin_particles(p, box);
   sort_by_cell(p);
+  scatter_candidate_history(shear_);
+  drop_candidates();
   old_offsets_.swap(offsets_);
   old_neighbors_.swap(neighbors_);
   old_shear_.swap(shear_);
@@ -200,6 +202,21 @@ void NeighborList::carry_history() {
   }
 }
 
+void NeighborList::scatter_candidate_history(std::vector<double>& history) const {
+  for (std::size_t c = 0; c < candidates_.size(); ++c) {
+    std::copy_n(&candidate_shear_[3 * c], 3, &history[3 * static_cast<std::size_t>(candidates_[c])]);
+  }
+}
+
+void NeighborList::drop_candidates() {
+  candidates_.clear();
+  candidate_neighbors_.clear();
+  candidate_images_.clear();
+  candidate_shear_.clear();
+  candidate_offsets_.clear();
+  candidate_of_entry_.clear();
+}
+
 namespace {
 template <class... Vectors>
 std::size_t capacity_bytes(const Vectors&... v) {
@@ -210,8 +227,8 @@ std::size_t capacity_bytes(const Vectors&... v) {
 std::size_t NeighborList::memory_bytes() const {
   return capacity_bytes(offsets_, neighbors_, images_, shear_, old_offsets_, old_neighbors_, old_shear_, cell_of_,
                         cell_start_, cell_particles_, sx_, sy_, sz_, order_, scratch_, x0_, y0_, z0_,
-                        candidate_offsets_, candidates_, candidate_neighbors_, candidate_images_, xc_, yc_,
-                        zc_);
+                        candidate_offsets_, candidates_, candidate_neighbors_, candidate_images_, candidate_shear_,
+                        candidate_of_entry_, xc_, yc_, zc_);
 }
 
 void NeighborList::save(internal::BinaryWriter& w) const {
@@ -221,7 +238,9 @@ void NeighborList::save(internal::BinaryWriter& w) const {
   w.put_vector(offsets_);
   w.put_vector(neighbors_);
   w.put_vector(images_);
-  w.put_vector(shear_);
+  std::vector<double> history = shear_;
+  scatter_candidate_history(history);
+  w.put_vector(history);
   w.put_vector(x0_);
   w.put_vector(y0_);
   w.put_vector(z0_);
@@ -238,6 +257,7 @@ void NeighborList::restore(internal::BinaryReader& r) {
   neighbors_ = r.get_vector<int>();
   images_ = r.get_vector<std::uint8_t>();
   shear_ = r.get_vector<double>();
+  drop_candidates();  // until the next selection, every history is the entries'
   x0_ = r.get_vector<double>();
   y0_ = r.get_vector<double>();
   z0_ = r.get_vector<double>();
@@ -319,8 +339,11 @@ void NeighborList::select_candidates(const Particles& p, const TriclinicBox& box
   const double* __restrict y = p.y.data();
   const double* __restrict z = p.z.data();
   const double* __restrict rad = p.radius.data();
+  scatter_candidate_history(shear_);
   candidate_offsets_.resize(n + 1);
   candidates_.resize(neighbors_.size());
+  candidate_shear_.resize(3 * neighbors_.size());
+  candidate_of_entry_.resize(neighbors_.size());
   candidate_neighbors_.resize(neighbors_.size());
   candidate_images_.resize(neighbors_.size());
   int m = 0;
@@ -334,16 +357,20 @@ void NeighborList::select_candidates(const Particles& p, const TriclinicBox& box
       const double delz = z[i] - z[j] - shift[2];
       const double cut = rad[i] + rad[j] + margin_;
       const bool near = delx * delx + dely * dely + delz * delz < cut * cut;
+      double* history = &shear_[3 * static_cast<std::size_t>(k)];
       candidates_[m] = k;
       candidate_neighbors_[m] = j;
       candidate_images_[m] = images_[k];
+      std::copy_n(history, 3, &candidate_shear_[3 * static_cast<std::size_t>(m)]);
+      candidate_of_entry_[k] = near ? m : -1;
       m += near;
-      if (!near) std::fill_n(shear(k), 3, 0.0);
+      if (!near) std::fill_n(history, 3, 0.0);
     }
   }
   candidate_offsets_[n] = m;
   for (auto* v : {&candidates_, &candidate_neighbors_}) v->resize(static_cast<std::size_t>(m));
   candidate_images_.resize(static_cast<std::size_t>(m));
+  candidate_shear_.resize(3 * static_cast<std::size_t>(m));
   xc_ = p.x;
   yc_ = p.y;
   zc_ = p.z;

@@ -24,13 +24,16 @@
 // (its pair cannot touch before the next selection). The candidates change only which pairs
 // are tested, never a force or a history, so they are not saved in a checkpoint.
 //
-// Contact history (the tangential spring) is kept per entry and carried across rebuilds by
-// matching the pair through the permutation; flips change only the basis of the lattice, so
+// Contact history (the tangential spring) belongs to each entry. A candidate's is stored with
+// the candidates, in their order, so that the force loop reads and writes it in one stream; it
+// goes back to the entries' storage at the next selection or build. The history is carried
+// across rebuilds by matching the pair through the permutation; flips change only the basis of the lattice, so
 // the history, being a Cartesian vector of the pair, passes through unchanged.
 #include <algorithm>
 #include <array>
 #include <cstdint>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "engine/box.h"
@@ -82,8 +85,15 @@ class NeighborList {
   std::size_t num_candidates() const { return candidates_.size(); }
   double candidate_margin() const { return margin_; }
   long candidate_selections() const { return selections_; }
-  double* shear(int k) { return &shear_[3 * static_cast<std::size_t>(k)]; }
-  const double* shear(int k) const { return &shear_[3 * static_cast<std::size_t>(k)]; }
+  // Entry k's history (3 numbers), wherever it is kept.
+  double* shear(int k) { return const_cast<double*>(std::as_const(*this).shear(k)); }
+  const double* shear(int k) const {
+    const int c = candidate_of_entry_.empty() ? -1 : candidate_of_entry_[static_cast<std::size_t>(k)];
+    return c >= 0 ? candidate_shear(c) : &shear_[3 * static_cast<std::size_t>(k)];
+  }
+  // Candidate c's history: the same numbers as shear(candidate(c)), stored in candidate order.
+  double* candidate_shear(int c) { return &candidate_shear_[3 * static_cast<std::size_t>(c)]; }
+  const double* candidate_shear(int c) const { return &candidate_shear_[3 * static_cast<std::size_t>(c)]; }
   // Lattice shift H n for each image code, to subtract from x_i - x_j.
   static std::array<Vec3, 27> image_shifts(const TriclinicBox& box);
   static int image_code(int nx, int ny, int nz) { return (nx + 1) + 3 * (ny + 1) + 9 * (nz + 1); }
@@ -102,6 +112,9 @@ class NeighborList {
   void sort_by_cell(Particles& p);
   void find_pairs(const Particles& p, const TriclinicBox& box);
   void carry_history();
+  // The candidates' history written into `history`, the entries' storage or a copy of it.
+  void scatter_candidate_history(std::vector<double>& history) const;
+  void drop_candidates();  // after their history went back to the entries
 
   double skin_;
   double margin_;
@@ -130,6 +143,8 @@ class NeighborList {
 
   std::vector<int> candidate_offsets_, candidates_, candidate_neighbors_;
   std::vector<std::uint8_t> candidate_images_;
+  std::vector<double> candidate_shear_;  // the candidates' history; their entries' in shear_ is stale
+  std::vector<int> candidate_of_entry_;  // per entry: its candidate, or -1
   // State at the last selection, for its criterion.
   std::vector<double> xc_, yc_, zc_;
   TriclinicBox boxc_;
