@@ -72,61 +72,60 @@ Chunk chunk_from(const NeighborList& list, std::size_t first, std::size_t n) {
 }
 
 // Pass 1: each candidate pair's separation, its particles' data, its relative velocity (with
-// the affine part in "full" mode) and its history into the batch. Particle i's own data is
-// read once for all its pairs.
+// the affine part in "full" mode) and its history into the batch. One flat loop over the
+// candidates, each naming its own i: a loop per particle would end, unpredictably, after a
+// handful of candidates (about four in a dense packing), and its mispredicted exits cost
+// more than reading i's record again (measured: 4% at N = 2000, 6% at 10^5).
 template <bool kAffine, bool kPrefetch>
 FLOWARREST_CPU_CLONES void collect(const GatherRecord* __restrict records, const std::array<Vec3, 27>& shifts,
                                    const NeighborList& list, const ForceCall& call, const Chunk& chunk,
                                    ContactBatch& b) {
   const Mat3& L = call.velocity_gradient;
   const double l00 = L(0, 0), l01 = L(0, 1), l02 = L(0, 2), l11 = L(1, 1), l12 = L(1, 2), l22 = L(2, 2);
-  const int last_candidate = list.candidates_end(chunk.end - 1) - 1;
-  for (std::size_t i = chunk.first; i < chunk.end; ++i) {
-    const GatherRecord pi = records[i];
-    const int end = list.candidates_end(i);
-    for (int c = list.candidates_begin(i); c < end; ++c) {
-      const std::size_t s = static_cast<std::size_t>(c - chunk.first_candidate);
-      if constexpr (kPrefetch) {
-        const GatherRecord* ahead = records + list.candidate_neighbor(std::min(c + kPrefetchAhead, last_candidate));
-        __builtin_prefetch(ahead, 0, 3);
-        __builtin_prefetch(reinterpret_cast<const char*>(ahead) + sizeof(GatherRecord) - 1, 0, 3);
-      }
-      const int j = list.candidate_neighbor(c);
-      const GatherRecord& pj = records[j];
-      const Vec3& shift = shifts[list.candidate_image(c)];
-      const double delx = pi.x - pj.x - shift[0];
-      const double dely = pi.y - pj.y - shift[1];
-      const double delz = pi.z - pj.z - shift[2];
-      const auto [q, l] = slot(b, s);
-      q.j[l] = j;
-      q.delx[l] = delx;
-      q.dely[l] = dely;
-      q.delz[l] = delz;
-      q.rsq[l] = delx * delx + dely * dely + delz * delz;
-      q.radi[l] = pi.radius;
-      q.radj[l] = pj.radius;
-      q.massi[l] = pi.mass;
-      q.massj[l] = pj.mass;
-      double vr1 = pi.vx - pj.vx, vr2 = pi.vy - pj.vy, vr3 = pi.vz - pj.vz;
-      if constexpr (kAffine) {
-        vr1 += l00 * delx + l01 * dely + l02 * delz;
-        vr2 += l11 * dely + l12 * delz;
-        vr3 += l22 * delz;
-      }
-      q.vr1[l] = vr1;
-      q.vr2[l] = vr2;
-      q.vr3[l] = vr3;
-      q.wi1[l] = pi.wx;
-      q.wi2[l] = pi.wy;
-      q.wi3[l] = pi.wz;
-      q.wj1[l] = pj.wx;
-      q.wj2[l] = pj.wy;
-      q.wj3[l] = pj.wz;
-      const double* shear = list.candidate_shear(c);
-      q.s1[l] = shear[0];
-      q.s2[l] = shear[1];
-      q.s3[l] = shear[2];
+  const int last_candidate = chunk.end_candidate - 1;
+  for (int c = chunk.first_candidate; c < chunk.end_candidate; ++c) {
+    const std::size_t s = static_cast<std::size_t>(c - chunk.first_candidate);
+    if constexpr (kPrefetch) {
+      const GatherRecord* ahead = records + list.candidate_neighbor(std::min(c + kPrefetchAhead, last_candidate));
+      __builtin_prefetch(ahead, 0, 3);
+      __builtin_prefetch(reinterpret_cast<const char*>(ahead) + sizeof(GatherRecord) - 1, 0, 3);
     }
+    const GatherRecord& pi = records[list.candidate_owner(c)];
+    const int j = list.candidate_neighbor(c);
+    const GatherRecord& pj = records[j];
+    const Vec3& shift = shifts[list.candidate_image(c)];
+    const double delx = pi.x - pj.x - shift[0];
+    const double dely = pi.y - pj.y - shift[1];
+    const double delz = pi.z - pj.z - shift[2];
+    const auto [q, l] = slot(b, s);
+    q.j[l] = j;
+    q.delx[l] = delx;
+    q.dely[l] = dely;
+    q.delz[l] = delz;
+    q.rsq[l] = delx * delx + dely * dely + delz * delz;
+    q.radi[l] = pi.radius;
+    q.radj[l] = pj.radius;
+    q.massi[l] = pi.mass;
+    q.massj[l] = pj.mass;
+    double vr1 = pi.vx - pj.vx, vr2 = pi.vy - pj.vy, vr3 = pi.vz - pj.vz;
+    if constexpr (kAffine) {
+      vr1 += l00 * delx + l01 * dely + l02 * delz;
+      vr2 += l11 * dely + l12 * delz;
+      vr3 += l22 * delz;
+    }
+    q.vr1[l] = vr1;
+    q.vr2[l] = vr2;
+    q.vr3[l] = vr3;
+    q.wi1[l] = pi.wx;
+    q.wi2[l] = pi.wy;
+    q.wi3[l] = pi.wz;
+    q.wj1[l] = pj.wx;
+    q.wj2[l] = pj.wy;
+    q.wj3[l] = pj.wz;
+    const double* shear = list.candidate_shear(c);
+    q.s1[l] = shear[0];
+    q.s2[l] = shear[1];
+    q.s3[l] = shear[2];
   }
 }
 
@@ -191,8 +190,8 @@ struct VirialSums {
 
 // Pass 3: forces and torques onto the particles and the history back into the list, in list
 // order; the tally to its level. A pair apart adds zeros, which leave every sum as it is.
-// Particle i's share of its pairs is summed before it is added, so the sums associate
-// differently from LAMMPS's loop (rounding only).
+// Flat over the candidates, like the collect pass; each pair adds to both its particles in
+// turn, as in LAMMPS's loop.
 template <TallyLevel kLevel, bool kPrefetch>
 FLOWARREST_CPU_CLONES void apply(Particles& p, NeighborList& list, const ForceCall& call, const Chunk& chunk,
                                  const ContactBatch& b, VirialSums& virial, ContactTally* tally) {
@@ -202,57 +201,50 @@ FLOWARREST_CPU_CLONES void apply(Particles& p, NeighborList& list, const ForceCa
   double* __restrict tx = p.tx.data();
   double* __restrict ty = p.ty.data();
   double* __restrict tz = p.tz.data();
-  const double* __restrict rad = p.radius.data();
   const std::array<double*, 6> scattered{fx, fy, fz, tx, ty, tz};
-  for (std::size_t i = chunk.first; i < chunk.end; ++i) {
-    const double radi = rad[i];
-    double ofx = 0, ofy = 0, ofz = 0, otx = 0, oty = 0, otz = 0;
-    const int end = list.candidates_end(i);
-    for (int c = list.candidates_begin(i); c < end; ++c) {
-      const std::size_t s = static_cast<std::size_t>(c - chunk.first_candidate);
-      const PairBlock& q = block_of(b, s);
-      const std::size_t l = s % kLanes;
-      if constexpr (kPrefetch) {
-        const std::size_t ahead = std::min(s + kPrefetchAhead, chunk.size() - 1);
-        prefetch_lines<1>(scattered, block_of(b, ahead).j[ahead % kLanes]);
-      }
-      const int j = q.j[l];
-      const double radj = q.radj[l];
-      const double pfx = q.fx[l], pfy = q.fy[l], pfz = q.fz[l];
-      const double tor1 = q.tor1[l], tor2 = q.tor2[l], tor3 = q.tor3[l];
-      ofx += pfx;
-      ofy += pfy;
-      ofz += pfz;
-      otx -= radi * tor1;
-      oty -= radi * tor2;
-      otz -= radi * tor3;
-      fx[j] -= pfx;
-      fy[j] -= pfy;
-      fz[j] -= pfz;
-      tx[j] -= radj * tor1;
-      ty[j] -= radj * tor2;
-      tz[j] -= radj * tor3;
-      double* shear = list.candidate_shear(c);
-      shear[0] = q.s1[l];
-      shear[1] = q.s2[l];
-      shear[2] = q.s3[l];
-      if constexpr (kLevel != TallyLevel::kNone) virial.add(pfx, pfy, pfz, q.delx[l], q.dely[l], q.delz[l]);
-      if constexpr (kLevel == TallyLevel::kFull) {
-        if (q.rsq[l] < (radi + radj) * (radi + radj)) {
-          ContactInput in{};
-          in.delx = q.delx[l];
-          in.dely = q.dely[l];
-          in.delz = q.delz[l];
-          in.rsq = q.rsq[l];
-          in.radi = radi;
-          in.radj = radj;
-          const ContactOutput out{pfx, pfy, pfz, tor1, tor2, tor3, q.ccel[l]};
-          internal::tally_observables(in, out, shear, *call.params, *tally);
-        }
+  for (int c = chunk.first_candidate; c < chunk.end_candidate; ++c) {
+    const std::size_t s = static_cast<std::size_t>(c - chunk.first_candidate);
+    const PairBlock& q = block_of(b, s);
+    const std::size_t l = s % kLanes;
+    if constexpr (kPrefetch) {
+      const std::size_t ahead = std::min(s + kPrefetchAhead, chunk.size() - 1);
+      prefetch_lines<1>(scattered, block_of(b, ahead).j[ahead % kLanes]);
+    }
+    const int i = list.candidate_owner(c);
+    const int j = q.j[l];
+    const double radi = q.radi[l], radj = q.radj[l];
+    const double pfx = q.fx[l], pfy = q.fy[l], pfz = q.fz[l];
+    const double tor1 = q.tor1[l], tor2 = q.tor2[l], tor3 = q.tor3[l];
+    fx[i] += pfx;
+    fy[i] += pfy;
+    fz[i] += pfz;
+    tx[i] -= radi * tor1;
+    ty[i] -= radi * tor2;
+    tz[i] -= radi * tor3;
+    fx[j] -= pfx;
+    fy[j] -= pfy;
+    fz[j] -= pfz;
+    tx[j] -= radj * tor1;
+    ty[j] -= radj * tor2;
+    tz[j] -= radj * tor3;
+    double* shear = list.candidate_shear(c);
+    shear[0] = q.s1[l];
+    shear[1] = q.s2[l];
+    shear[2] = q.s3[l];
+    if constexpr (kLevel != TallyLevel::kNone) virial.add(pfx, pfy, pfz, q.delx[l], q.dely[l], q.delz[l]);
+    if constexpr (kLevel == TallyLevel::kFull) {
+      if (q.rsq[l] < (radi + radj) * (radi + radj)) {
+        ContactInput in{};
+        in.delx = q.delx[l];
+        in.dely = q.dely[l];
+        in.delz = q.delz[l];
+        in.rsq = q.rsq[l];
+        in.radi = radi;
+        in.radj = radj;
+        const ContactOutput out{pfx, pfy, pfz, tor1, tor2, tor3, q.ccel[l]};
+        internal::tally_observables(in, out, shear, *call.params, *tally);
       }
     }
-    fx[i] += ofx, fy[i] += ofy, fz[i] += ofz;
-    tx[i] += otx, ty[i] += oty, tz[i] += otz;
   }
 }
 

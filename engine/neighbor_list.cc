@@ -211,6 +211,7 @@ void NeighborList::scatter_candidate_history(std::vector<double>& history) const
 void NeighborList::drop_candidates() {
   candidates_.clear();
   candidate_neighbors_.clear();
+  candidate_owners_.clear();
   candidate_images_.clear();
   candidate_shear_.clear();
   candidate_offsets_.clear();
@@ -227,7 +228,7 @@ std::size_t capacity_bytes(const Vectors&... v) {
 std::size_t NeighborList::memory_bytes() const {
   return capacity_bytes(offsets_, neighbors_, images_, shear_, old_offsets_, old_neighbors_, old_shear_, cell_of_,
                         cell_start_, cell_particles_, sx_, sy_, sz_, order_, scratch_, x0_, y0_, z0_,
-                        candidate_offsets_, candidates_, candidate_neighbors_, candidate_images_, candidate_shear_,
+                        candidate_offsets_, candidates_, candidate_neighbors_, candidate_owners_, candidate_images_, candidate_shear_,
                         candidate_of_entry_, xc_, yc_, zc_);
 }
 
@@ -345,6 +346,7 @@ void NeighborList::select_candidates(const Particles& p, const TriclinicBox& box
   candidate_shear_.resize(3 * neighbors_.size());
   candidate_of_entry_.resize(neighbors_.size());
   candidate_neighbors_.resize(neighbors_.size());
+  candidate_owners_.resize(neighbors_.size());
   candidate_images_.resize(neighbors_.size());
   int m = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -360,6 +362,7 @@ void NeighborList::select_candidates(const Particles& p, const TriclinicBox& box
       double* history = &shear_[3 * static_cast<std::size_t>(k)];
       candidates_[m] = k;
       candidate_neighbors_[m] = j;
+      candidate_owners_[m] = static_cast<int>(i);
       candidate_images_[m] = images_[k];
       std::copy_n(history, 3, &candidate_shear_[3 * static_cast<std::size_t>(m)]);
       candidate_of_entry_[k] = near ? m : -1;
@@ -368,7 +371,7 @@ void NeighborList::select_candidates(const Particles& p, const TriclinicBox& box
     }
   }
   candidate_offsets_[n] = m;
-  for (auto* v : {&candidates_, &candidate_neighbors_}) v->resize(static_cast<std::size_t>(m));
+  for (auto* v : {&candidates_, &candidate_neighbors_, &candidate_owners_}) v->resize(static_cast<std::size_t>(m));
   candidate_images_.resize(static_cast<std::size_t>(m));
   candidate_shear_.resize(3 * static_cast<std::size_t>(m));
   xc_ = p.x;

@@ -81,6 +81,7 @@ class NeighborList {
   int candidate(int c) const { return candidates_[c]; }
   // The candidate's neighbor(candidate(c)) and image(candidate(c)), stored with it.
   int candidate_neighbor(int c) const { return candidate_neighbors_[c]; }
+  int candidate_owner(int c) const { return candidate_owners_[c]; }  // the i of its entry
   int candidate_image(int c) const { return candidate_images_[c]; }
   std::size_t num_candidates() const { return candidates_.size(); }
   double candidate_margin() const { return margin_; }
@@ -141,7 +142,7 @@ class NeighborList {
   std::vector<double> x0_, y0_, z0_;
   TriclinicBox box0_;
 
-  std::vector<int> candidate_offsets_, candidates_, candidate_neighbors_;
+  std::vector<int> candidate_offsets_, candidates_, candidate_neighbors_, candidate_owners_;
   std::vector<std::uint8_t> candidate_images_;
   std::vector<double> candidate_shear_;  // the candidates' history; their entries' in shear_ is stale
   std::vector<int> candidate_of_entry_;  // per entry: its candidate, or -1
