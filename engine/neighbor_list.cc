@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fmt/format.h>
 
+#include "engine/internal/cpu_clones.h"
 #include "engine/internal/state_io.h"
 
 namespace flowarrest {
@@ -287,11 +288,13 @@ class Drift {
     const double dz = z - lo_[2] - f22_ * rz;
     return dx * dx + dy * dy + dz * dz;
   }
-  // Whether a pair that was farther apart than its contact distance plus shell at the
-  // reference can now touch: two particles' displacements plus the strain's stretch of the
-  // longest such separation, range (the largest diameter plus the shell).
-  static bool exceeds(double max_squared, double strain, double range, double shell) {
-    return 2 * std::sqrt(max_squared) + strain * range > shell;
+  // The squared displacement beyond which a pair that was farther apart than its contact
+  // distance plus shell at the reference could now touch: twice it (both particles), plus the
+  // strain's stretch of the longest such separation, range (the largest diameter plus the
+  // shell), reaches the shell. Negative when the strain alone reaches it.
+  double squared_limit(double range, double shell) const {
+    const double half = (shell - strain_ * range) / 2;
+    return half >= 0 ? half * half : -1.0;
   }
   double strain() const { return strain_; }
 
@@ -303,6 +306,24 @@ class Drift {
   Vec3 lo_, lo0_;
 };
 
+// Whether any particle has moved farther than each limit since each reference. Only whether,
+// not how far: an OR of comparisons vectorises where a running maximum would not.
+struct Moved {
+  bool beyond_build, beyond_selection;
+};
+FLOWARREST_CPU_CLONES Moved moved_beyond(const Particles& p, const Drift& since_build, double build_limit,
+                                         const Drift& since_selection, double selection_limit) {
+  const double* __restrict x = p.x.data();
+  const double* __restrict y = p.y.data();
+  const double* __restrict z = p.z.data();
+  int build = 0, selection = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    build |= since_build.squared(i, x[i], y[i], z[i]) > build_limit;
+    selection |= since_selection.squared(i, x[i], y[i], z[i]) > selection_limit;
+  }
+  return {build != 0, selection != 0};
+}
+
 }  // namespace
 
 bool NeighborList::update(Particles& p, const TriclinicBox& box) {
@@ -312,22 +333,14 @@ bool NeighborList::update(Particles& p, const TriclinicBox& box) {
   }
   const Drift since_build(box, box0_, x0_, y0_, z0_);
   const Drift since_selection(box, boxc_, xc_, yc_, zc_);
-  const double* __restrict x = p.x.data();
-  const double* __restrict y = p.y.data();
-  const double* __restrict z = p.z.data();
-  double build_sq = 0, selection_sq = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const double a = since_build.squared(i, x[i], y[i], z[i]);
-    const double b = since_selection.squared(i, x[i], y[i], z[i]);
-    build_sq = a > build_sq ? a : build_sq;
-    selection_sq = b > selection_sq ? b : selection_sq;
-  }
-  if (Drift::exceeds(build_sq, since_build.strain(), range_, skin_)) {
+  const double candidate_range = range_ - skin_ + margin_;
+  const Moved moved = moved_beyond(p, since_build, since_build.squared_limit(range_, skin_), since_selection,
+                                   since_selection.squared_limit(candidate_range, margin_));
+  if (moved.beyond_build) {
     build(p, box);
     return true;
   }
-  const double candidate_range = range_ - skin_ + margin_;
-  if (Drift::exceeds(selection_sq, since_selection.strain(), candidate_range, margin_)) select_candidates(p, box);
+  if (moved.beyond_selection) select_candidates(p, box);
   return false;
 }
 

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "engine/cell_dynamics.h"
+#include "engine/internal/cpu_clones.h"
 #include "engine/internal/state_io.h"
 
 namespace flowarrest {
@@ -32,6 +33,75 @@ inline void follow_upper(const Mat3& f, const Vec3& lo, double& x, double& y, do
   x = lo[0] + (f(0, 0) * rx + f(0, 1) * ry + f(0, 2) * rz);
   y = lo[1] + (f(1, 1) * ry + f(1, 2) * rz);
   z = lo[2] + f(2, 2) * rz;
+}
+
+// v <- last (v + dtf f / m) after v <- first v, and w <- w + dtfrotate t / (r^2 m).
+FLOWARREST_CPU_CLONES void kick(Particles& p, double dtf, double dtfrotate, const Mat3& first, const Mat3& last) {
+  const std::size_t n = p.size();
+  double* __restrict vx = p.vx.data();
+  double* __restrict vy = p.vy.data();
+  double* __restrict vz = p.vz.data();
+  double* __restrict wx = p.wx.data();
+  double* __restrict wy = p.wy.data();
+  double* __restrict wz = p.wz.data();
+  const double* __restrict fx = p.fx.data();
+  const double* __restrict fy = p.fy.data();
+  const double* __restrict fz = p.fz.data();
+  const double* __restrict tx = p.tx.data();
+  const double* __restrict ty = p.ty.data();
+  const double* __restrict tz = p.tz.data();
+  const double* __restrict mass = p.mass.data();
+  const double* __restrict radius = p.radius.data();
+#pragma GCC ivdep
+  for (std::size_t i = 0; i < n; ++i) {
+    double x = vx[i], y = vy[i], z = vz[i];
+    scale_upper(first, x, y, z);
+    const double dtfm = dtf / mass[i];
+    x += dtfm * fx[i];
+    y += dtfm * fy[i];
+    z += dtfm * fz[i];
+    scale_upper(last, x, y, z);
+    vx[i] = x;
+    vy[i] = y;
+    vz[i] = z;
+    const double dtirotate = dtfrotate / (radius[i] * radius[i] * mass[i]);
+    wx[i] += dtirotate * tx[i];
+    wy[i] += dtirotate * ty[i];
+    wz[i] += dtirotate * tz[i];
+  }
+}
+
+// x <- lo2 + F2 (lo1 + F1 (x - lo1) + dtv v - lo2), or x + dtv v when the cell does not move.
+FLOWARREST_CPU_CLONES void drift(Particles& p, double dtv, bool moves, const Mat3& f1, const Vec3& lo1, const Mat3& f2,
+                                 const Vec3& lo2) {
+  const std::size_t n = p.size();
+  double* __restrict px = p.x.data();
+  double* __restrict py = p.y.data();
+  double* __restrict pz = p.z.data();
+  const double* __restrict vx = p.vx.data();
+  const double* __restrict vy = p.vy.data();
+  const double* __restrict vz = p.vz.data();
+  if (!moves) {
+#pragma GCC ivdep
+    for (std::size_t i = 0; i < n; ++i) {
+      px[i] += dtv * vx[i];
+      py[i] += dtv * vy[i];
+      pz[i] += dtv * vz[i];
+    }
+    return;
+  }
+#pragma GCC ivdep
+  for (std::size_t i = 0; i < n; ++i) {
+    double x = px[i], y = py[i], z = pz[i];
+    follow_upper(f1, lo1, x, y, z);
+    x += dtv * vx[i];
+    y += dtv * vy[i];
+    z += dtv * vz[i];
+    follow_upper(f2, lo2, x, y, z);
+    px[i] = x;
+    py[i] = y;
+    pz[i] = z;
+  }
 }
 
 }  // namespace
@@ -146,38 +216,7 @@ void Simulation::kick_particles(HalfKick order) {
   const Mat3 scaling = velocity_scaling().value_or(Mat3::Identity());
   const Mat3 first = order == HalfKick::kScaleThenKick ? scaling : Mat3::Identity();
   const Mat3 last = order == HalfKick::kKickThenScale ? scaling : Mat3::Identity();
-  const std::size_t n = p_.size();
-  double* __restrict vx = p_.vx.data();
-  double* __restrict vy = p_.vy.data();
-  double* __restrict vz = p_.vz.data();
-  double* __restrict wx = p_.wx.data();
-  double* __restrict wy = p_.wy.data();
-  double* __restrict wz = p_.wz.data();
-  const double* __restrict fx = p_.fx.data();
-  const double* __restrict fy = p_.fy.data();
-  const double* __restrict fz = p_.fz.data();
-  const double* __restrict tx = p_.tx.data();
-  const double* __restrict ty = p_.ty.data();
-  const double* __restrict tz = p_.tz.data();
-  const double* __restrict mass = p_.mass.data();
-  const double* __restrict radius = p_.radius.data();
-#pragma GCC ivdep
-  for (std::size_t i = 0; i < n; ++i) {
-    double x = vx[i], y = vy[i], z = vz[i];
-    scale_upper(first, x, y, z);
-    const double dtfm = dtf / mass[i];
-    x += dtfm * fx[i];
-    y += dtfm * fy[i];
-    z += dtfm * fz[i];
-    scale_upper(last, x, y, z);
-    vx[i] = x;
-    vy[i] = y;
-    vz[i] = z;
-    const double dtirotate = dtfrotate / (radius[i] * radius[i] * mass[i]);
-    wx[i] += dtirotate * tx[i];
-    wy[i] += dtirotate * ty[i];
-    wz[i] += dtirotate * tz[i];
-  }
+  kick(p_, dtf, dtfrotate, first, last);
   // The cell kick after the outgoing half needs the kinetic tensor of these velocities (and
   // spins, in LAMMPS's mode); summed here in order (a sum that vectorised would round
   // differently from kinetic_stress_volume).
@@ -224,35 +263,7 @@ void Simulation::move_cell_and_drift() {
   const bool moves = !(middle == start) || !(end == middle);
   const Mat3 f1 = middle.h() * start.h_inverse(), f2 = end.h() * middle.h_inverse();
   const Vec3 lo1 = start.lo(), lo2 = middle.lo();
-  const double dtv = params_.dt;
-  const std::size_t n = p_.size();
-  double* __restrict px = p_.x.data();
-  double* __restrict py = p_.y.data();
-  double* __restrict pz = p_.z.data();
-  const double* __restrict vx = p_.vx.data();
-  const double* __restrict vy = p_.vy.data();
-  const double* __restrict vz = p_.vz.data();
-  if (!moves) {
-#pragma GCC ivdep
-    for (std::size_t i = 0; i < n; ++i) {
-      px[i] += dtv * vx[i];
-      py[i] += dtv * vy[i];
-      pz[i] += dtv * vz[i];
-    }
-    return;
-  }
-#pragma GCC ivdep
-  for (std::size_t i = 0; i < n; ++i) {
-    double x = px[i], y = py[i], z = pz[i];
-    follow_upper(f1, lo1, x, y, z);
-    x += dtv * vx[i];
-    y += dtv * vy[i];
-    z += dtv * vz[i];
-    follow_upper(f2, lo2, x, y, z);
-    px[i] = x;
-    py[i] = y;
-    pz[i] = z;
-  }
+  drift(p_, params_.dt, moves, f1, lo1, f2, lo2);
 }
 
 void Simulation::update_neighbors() {
