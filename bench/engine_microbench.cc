@@ -52,7 +52,8 @@ void BM_ContactLaw(benchmark::State& state) {
       if (d.squaredNorm() >= (p.radius[i] + p.radius[j]) * (p.radius[i] + p.radius[j])) continue;
       inputs.push_back({d[0], d[1], d[2], d.squaredNorm(), p.radius[i], p.radius[j],
                         p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]), p.vx[i] - p.vx[j], p.vy[i] - p.vy[j],
-                        p.vz[i] - p.vz[j], 0.01, 0, 0, 0, -0.01, 0});
+                        p.vz[i] - p.vz[j], spin_sum(p.radius[i], 0.01, p.radius[j], 0),
+                        spin_sum(p.radius[i], 0, p.radius[j], -0.01), 0});
       history.push_back({1e-3, -2e-3, 5e-4});
     }
   const ContactParams contact;

@@ -28,7 +28,7 @@ using internal::kLanes;
 using internal::PairBlock;
 
 // A chunk's batch holds about this many candidate pairs, so that it stays in cache between
-// the passes (28 numbers a pair).
+// the passes (25 numbers a pair).
 constexpr int kChunk = 512;
 
 // Prefetch::kAuto prefetches from this many particles on. Measured on a Zen 4 core (1 MiB L2,
@@ -116,12 +116,9 @@ FLOWARREST_CPU_CLONES void collect(const GatherRecord* __restrict records, const
     q.vr1[l] = vr1;
     q.vr2[l] = vr2;
     q.vr3[l] = vr3;
-    q.wi1[l] = pi.wx;
-    q.wi2[l] = pi.wy;
-    q.wi3[l] = pi.wz;
-    q.wj1[l] = pj.wx;
-    q.wj2[l] = pj.wy;
-    q.wj3[l] = pj.wz;
+    q.sw1[l] = spin_sum(pi.radius, pi.wx, pj.radius, pj.wx);
+    q.sw2[l] = spin_sum(pi.radius, pi.wy, pj.radius, pj.wy);
+    q.sw3[l] = spin_sum(pi.radius, pi.wz, pj.radius, pj.wz);
     const double* shear = list.candidate_shear(c);
     q.s1[l] = shear[0];
     q.s2[l] = shear[1];
@@ -154,7 +151,7 @@ FLOWARREST_CPU_CLONES void evaluate(const ForceCall& call, ContactBatch& b, std:
       // The effective mass here rather than in the collect pass: its division vectorises here.
       const double meff = q.massi[l] * q.massj[l] / (q.massi[l] + q.massj[l]);
       const ContactInput c{q.delx[l], q.dely[l], q.delz[l], q.rsq[l], q.radi[l], q.radj[l], meff,     q.vr1[l],
-                           q.vr2[l],  q.vr3[l],  q.wi1[l],  q.wi2[l], q.wi3[l],  q.wj1[l], q.wj2[l], q.wj3[l]};
+                           q.vr2[l],  q.vr3[l],  q.sw1[l],  q.sw2[l], q.sw3[l]};
       double shear[3] = {q.s1[l], q.s2[l], q.s3[l]};
       ContactOutput out;
       contact(c, shear, out);

@@ -49,7 +49,7 @@ struct alignas(64) PairBlock {
   // The pair's particles, copied so that the contact law reads only this block.
   double radi[kLanes], radj[kLanes], massi[kLanes], massj[kLanes];
   double vr1[kLanes], vr2[kLanes], vr3[kLanes];
-  double wi1[kLanes], wi2[kLanes], wi3[kLanes], wj1[kLanes], wj2[kLanes], wj3[kLanes];
+  double sw1[kLanes], sw2[kLanes], sw3[kLanes];  // r_i w_i + r_j w_j
   double s1[kLanes], s2[kLanes], s3[kLanes];  // contact history: in, then updated
   double fx[kLanes], fy[kLanes], fz[kLanes], tor1[kLanes], tor2[kLanes], tor3[kLanes], ccel[kLanes];
   int j[kLanes];  // the pair's second particle

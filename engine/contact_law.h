@@ -33,8 +33,13 @@ struct ContactInput {
   double radi, radj;
   double meff;
   double vr1, vr2, vr3;
-  double wi1, wi2, wi3, wj1, wj2, wj3;
+  // The spins as the law sees them, r_i w_i + r_j w_j (see spin_sum): only their sum enters,
+  // so a caller that loops over pairs forms it once and passes three numbers instead of six.
+  double sw1, sw2, sw3;
 };
+
+// One component of r_i w_i + r_j w_j, LAMMPS's expression for the rolling part before its 1/r.
+inline double spin_sum(double radi, double wi, double radj, double wj) { return radi * wi + radj * wj; }
 
 struct ContactOutput {
   double fx, fy, fz;        // force on i (j receives the opposite)
@@ -63,9 +68,9 @@ class HookeHistoryEvaluator {
     const double vt2 = c.vr2 - vn2;
     const double vt3 = c.vr3 - vn3;
 
-    const double wr1 = (c.radi * c.wi1 + c.radj * c.wj1) * rinv;
-    const double wr2 = (c.radi * c.wi2 + c.radj * c.wj2) * rinv;
-    const double wr3 = (c.radi * c.wi3 + c.radj * c.wj3) * rinv;
+    const double wr1 = c.sw1 * rinv;
+    const double wr2 = c.sw2 * rinv;
+    const double wr3 = c.sw3 * rinv;
 
     const double damp = c.meff * gamman_ * vnnr * rsqinv;
     const double ccel = kn_ * (radsum - r) * rinv - damp;

@@ -59,12 +59,9 @@ void pair_loop(Particles& p, const TriclinicBox& box, NeighborList& list, const 
         c.vr2 += L(1, 1) * c.dely + L(1, 2) * c.delz;
         c.vr3 += L(2, 2) * c.delz;
       }
-      c.wi1 = wx[i];
-      c.wi2 = wy[i];
-      c.wi3 = wz[i];
-      c.wj1 = wx[j];
-      c.wj2 = wy[j];
-      c.wj3 = wz[j];
+      c.sw1 = spin_sum(c.radi, wx[i], c.radj, wx[j]);
+      c.sw2 = spin_sum(c.radi, wy[i], c.radj, wy[j]);
+      c.sw3 = spin_sum(c.radi, wz[i], c.radj, wz[j]);
       contact(c, shear, out);
       fx[i] += out.fx;
       fy[i] += out.fy;
