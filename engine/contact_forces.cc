@@ -28,7 +28,7 @@ using internal::kLanes;
 using internal::PairBlock;
 
 // A chunk's batch holds about this many candidate pairs, so that it stays in cache between
-// the passes (25 numbers a pair).
+// the passes (24 numbers a pair).
 constexpr int kChunk = 512;
 
 // Prefetch::kAuto prefetches from this many particles on. Measured on a Zen 4 core (1 MiB L2,
@@ -105,8 +105,7 @@ FLOWARREST_CPU_CLONES void collect(const GatherRecord* __restrict records, const
     q.rsq[l] = delx * delx + dely * dely + delz * delz;
     q.radi[l] = pi.radius;
     q.radj[l] = pj.radius;
-    q.massi[l] = pi.mass;
-    q.massj[l] = pj.mass;
+    q.meff[l] = pi.mass * pj.mass / (pi.mass + pj.mass);
     double vr1 = pi.vx - pj.vx, vr2 = pi.vy - pj.vy, vr3 = pi.vz - pj.vz;
     if constexpr (kAffine) {
       vr1 += l00 * delx + l01 * dely + l02 * delz;
@@ -148,9 +147,7 @@ FLOWARREST_CPU_CLONES void evaluate(const ForceCall& call, ContactBatch& b, std:
     // operation on narrower machines). The unused lanes of the last block are computed too.
 #pragma GCC ivdep
     for (std::size_t l = 0; l < kLanes; ++l) {
-      // The effective mass here rather than in the collect pass: its division vectorises here.
-      const double meff = q.massi[l] * q.massj[l] / (q.massi[l] + q.massj[l]);
-      const ContactInput c{q.delx[l], q.dely[l], q.delz[l], q.rsq[l], q.radi[l], q.radj[l], meff,     q.vr1[l],
+      const ContactInput c{q.delx[l], q.dely[l], q.delz[l], q.rsq[l], q.radi[l], q.radj[l], q.meff[l],     q.vr1[l],
                            q.vr2[l],  q.vr3[l],  q.sw1[l],  q.sw2[l], q.sw3[l]};
       double shear[3] = {q.s1[l], q.s2[l], q.s3[l]};
       ContactOutput out;

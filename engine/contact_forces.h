@@ -47,7 +47,7 @@ inline constexpr std::size_t kLanes = 8;
 struct alignas(64) PairBlock {
   double delx[kLanes], dely[kLanes], delz[kLanes], rsq[kLanes];
   // The pair's particles, copied so that the contact law reads only this block.
-  double radi[kLanes], radj[kLanes], massi[kLanes], massj[kLanes];
+  double radi[kLanes], radj[kLanes], meff[kLanes];
   double vr1[kLanes], vr2[kLanes], vr3[kLanes];
   double sw1[kLanes], sw2[kLanes], sw3[kLanes];  // r_i w_i + r_j w_j
   double s1[kLanes], s2[kLanes], s3[kLanes];  // contact history: in, then updated
