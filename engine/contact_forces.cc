@@ -37,8 +37,9 @@ constexpr int kChunk = 512;
 constexpr std::size_t kPrefetchFromParticles = 32768;
 
 // How many candidates ahead the passes ask for the second particle's lines: about the number
-// of pairs whose work covers a miss to memory.
-constexpr int kPrefetchAhead = 16;
+// of pairs whose work covers a miss to memory (at N = 10^5, 32 beat 8, 16 and 64 by 4 to 10%
+// on alternating runs once the passes were flat).
+constexpr int kPrefetchAhead = 32;
 
 // Element j of each array into the cache, for reading (kWrite 0) or writing (1).
 template <int kWrite, class Pointer, std::size_t kArrays>
