@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "engine/contact_forces.h"
+#include "engine/internal/binary_io.h"
 #include "engine/lammps_data.h"
 #include "engine/random.h"
 #include "engine/simulation.h"
@@ -217,6 +218,42 @@ TEST(NeighborList, FlipAndRebuildPreserveForcesAndHistory) {
     EXPECT_EQ(it->second, s);
   }
   EXPECT_GT(loaded, 50);
+}
+
+// A candidate's history is kept with the candidates between selections: a reselection, and a
+// checkpoint of the list (which writes every entry's history) restored and reselected, must
+// give back every entry's history to the bit, and the two ways of reading a candidate's must
+// be one storage.
+TEST(NeighborList, ReselectionAndCheckpointKeepEveryHistory) {
+  SystemState start = read_lammps_data(testing::source_path("tests/lammps/data.parity"));
+  SimulationParams params;
+  params.protocol = RateControlledShear{0.05};
+  Simulation sim(std::move(start.particles), start.box, params);
+  sim.run(300);
+  const Particles p = sim.particles();
+  const TriclinicBox box = sim.box();
+  NeighborList list = sim.neighbor_list();
+  const auto loaded = history_of(list, p);
+  long nonzero = 0;
+  for (const auto& [pair, s] : loaded) nonzero += s.squaredNorm() != 0;
+  ASSERT_GT(nonzero, 100);
+  ASSERT_GT(list.num_candidates(), 0u);
+  for (int c = 0; c < static_cast<int>(list.num_candidates()); ++c) {
+    ASSERT_EQ(list.candidate_shear(c), list.shear(list.candidate(c)));
+  }
+
+  internal::BinaryWriter w;
+  list.save(w);  // the force calls since the last selection left the newest history with the candidates
+  NeighborList restored;
+  internal::BinaryReader r(w.bytes());
+  restored.restore(r);
+  EXPECT_EQ(history_of(restored, p), loaded) << "before the selection";
+  restored.select_candidates(p, box);
+  EXPECT_EQ(history_of(restored, p), loaded) << "after the selection";
+
+  list.select_candidates(p, box);
+  EXPECT_EQ(history_of(list, p), loaded);
+  EXPECT_EQ(restored.num_candidates(), list.num_candidates());
 }
 
 // After a step, every listed pair that touched in the step's force call (the force loop's own
