@@ -24,6 +24,7 @@ namespace {
 
 using internal::ContactBatch;
 using internal::GatherRecord;
+using internal::ForceRecord;
 using internal::kLanes;
 using internal::PairBlock;
 
@@ -40,12 +41,6 @@ constexpr std::size_t kPrefetchFromParticles = 32768;
 // of pairs whose work covers a miss to memory (at N = 10^5, 32 beat 8, 16 and 64 by 4 to 10%
 // on alternating runs once the passes were flat).
 constexpr int kPrefetchAhead = 32;
-
-// Element j of each array into the cache, for reading (kWrite 0) or writing (1).
-template <int kWrite, class Pointer, std::size_t kArrays>
-inline void prefetch_lines(const std::array<Pointer, kArrays>& arrays, int j) {
-  for (Pointer a : arrays) __builtin_prefetch(a + j, kWrite, 3);
-}
 
 // Slot s of the batch: lane s % kLanes of block s / kLanes.
 struct Slot {
@@ -136,6 +131,21 @@ FLOWARREST_CPU_CLONES void fill_records(const Particles& p, std::vector<GatherRe
   }
 }
 
+// The summed forces and torques into the particles' columns.
+FLOWARREST_CPU_CLONES void store_forces(const std::vector<ForceRecord>& forces, Particles& p) {
+  const ForceRecord* __restrict f = forces.data();
+  double* __restrict fx = p.fx.data();
+  double* __restrict fy = p.fy.data();
+  double* __restrict fz = p.fz.data();
+  double* __restrict tx = p.tx.data();
+  double* __restrict ty = p.ty.data();
+  double* __restrict tz = p.tz.data();
+  for (std::size_t i = 0; i < forces.size(); ++i) {
+    fx[i] = f[i].fx, fy[i] = f[i].fy, fz[i] = f[i].fz;
+    tx[i] = f[i].tx, ty[i] = f[i].ty, tz[i] = f[i].tz;
+  }
+}
+
 // Pass 2: the contact law on every candidate pair, results into the batch; a pair that does not
 // touch gets no force and loses its history. Contiguous arrays in and out and a branch-free
 // law: the loop vectorises. (The law's value for a pair apart, even a NaN, is discarded.)
@@ -188,40 +198,36 @@ struct VirialSums {
 // Flat over the candidates, like the collect pass; each pair adds to both its particles in
 // turn, as in LAMMPS's loop.
 template <TallyLevel kLevel, bool kPrefetch>
-FLOWARREST_CPU_CLONES void apply(Particles& p, NeighborList& list, const ForceCall& call, const Chunk& chunk,
+FLOWARREST_CPU_CLONES void apply(ForceRecord* forces, NeighborList& list, const ForceCall& call, const Chunk& chunk,
                                  const ContactBatch& b, VirialSums& virial, ContactTally* tally) {
-  double* __restrict fx = p.fx.data();
-  double* __restrict fy = p.fy.data();
-  double* __restrict fz = p.fz.data();
-  double* __restrict tx = p.tx.data();
-  double* __restrict ty = p.ty.data();
-  double* __restrict tz = p.tz.data();
-  const std::array<double*, 6> scattered{fx, fy, fz, tx, ty, tz};
+  ForceRecord* __restrict force = forces;
   for (int c = chunk.first_candidate; c < chunk.end_candidate; ++c) {
     const std::size_t s = static_cast<std::size_t>(c - chunk.first_candidate);
     const PairBlock& q = block_of(b, s);
     const std::size_t l = s % kLanes;
     if constexpr (kPrefetch) {
       const std::size_t ahead = std::min(s + kPrefetchAhead, chunk.size() - 1);
-      prefetch_lines<1>(scattered, block_of(b, ahead).j[ahead % kLanes]);
+      __builtin_prefetch(force + block_of(b, ahead).j[ahead % kLanes], 1, 3);
     }
     const int i = list.candidate_owner(c);
     const int j = q.j[l];
     const double radi = q.radi[l], radj = q.radj[l];
     const double pfx = q.fx[l], pfy = q.fy[l], pfz = q.fz[l];
     const double tor1 = q.tor1[l], tor2 = q.tor2[l], tor3 = q.tor3[l];
-    fx[i] += pfx;
-    fy[i] += pfy;
-    fz[i] += pfz;
-    tx[i] -= radi * tor1;
-    ty[i] -= radi * tor2;
-    tz[i] -= radi * tor3;
-    fx[j] -= pfx;
-    fy[j] -= pfy;
-    fz[j] -= pfz;
-    tx[j] -= radj * tor1;
-    ty[j] -= radj * tor2;
-    tz[j] -= radj * tor3;
+    ForceRecord& fi = force[i];
+    fi.fx += pfx;
+    fi.fy += pfy;
+    fi.fz += pfz;
+    fi.tx -= radi * tor1;
+    fi.ty -= radi * tor2;
+    fi.tz -= radi * tor3;
+    ForceRecord& fj = force[j];
+    fj.fx -= pfx;
+    fj.fy -= pfy;
+    fj.fz -= pfz;
+    fj.tx -= radj * tor1;
+    fj.ty -= radj * tor2;
+    fj.tz -= radj * tor3;
     double* shear = list.candidate_shear(c);
     shear[0] = q.s1[l];
     shear[1] = q.s2[l];
@@ -244,7 +250,7 @@ FLOWARREST_CPU_CLONES void apply(Particles& p, NeighborList& list, const ForceCa
 }
 
 template <TallyLevel kLevel, bool kPrefetch>
-void compute_in_chunks(Particles& p, const GatherRecord* records, const TriclinicBox& box, NeighborList& list,
+void compute_in_chunks(Particles& p, const GatherRecord* records, ForceRecord* forces, const TriclinicBox& box, NeighborList& list,
                        const ForceCall& call, ContactBatch& batch, ContactTally* tally) {
   const auto shifts = NeighborList::image_shifts(box);
   const bool affine = call.params->contact_velocity == ContactVelocity::kFull && call.velocity_gradient != Mat3::Zero();
@@ -255,22 +261,22 @@ void compute_in_chunks(Particles& p, const GatherRecord* records, const Triclini
     affine ? collect<true, kPrefetch>(records, shifts, list, call, chunk, batch)
            : collect<false, kPrefetch>(records, shifts, list, call, chunk, batch);
     evaluate(call, batch, chunk.size());
-    apply<kLevel, kPrefetch>(p, list, call, chunk, batch, virial, tally);
+    apply<kLevel, kPrefetch>(forces, list, call, chunk, batch, virial, tally);
     next = chunk.end;
   }
   if constexpr (kLevel != TallyLevel::kNone) tally->virial = virial.matrix();
 }
 
 template <bool kPrefetch>
-void compute_at_level(Particles& p, const GatherRecord* records, const TriclinicBox& box, NeighborList& list,
+void compute_at_level(Particles& p, const GatherRecord* records, ForceRecord* forces, const TriclinicBox& box, NeighborList& list,
                       const ForceCall& call, ContactBatch& batch, ContactTally* tally, TallyLevel level) {
   switch (level) {
     case TallyLevel::kNone:
-      return compute_in_chunks<TallyLevel::kNone, kPrefetch>(p, records, box, list, call, batch, tally);
+      return compute_in_chunks<TallyLevel::kNone, kPrefetch>(p, records, forces, box, list, call, batch, tally);
     case TallyLevel::kVirial:
-      return compute_in_chunks<TallyLevel::kVirial, kPrefetch>(p, records, box, list, call, batch, tally);
+      return compute_in_chunks<TallyLevel::kVirial, kPrefetch>(p, records, forces, box, list, call, batch, tally);
     case TallyLevel::kFull:
-      return compute_in_chunks<TallyLevel::kFull, kPrefetch>(p, records, box, list, call, batch, tally);
+      return compute_in_chunks<TallyLevel::kFull, kPrefetch>(p, records, forces, box, list, call, batch, tally);
   }
 }
 
@@ -278,17 +284,19 @@ void compute_at_level(Particles& p, const GatherRecord* records, const Triclinic
 
 void ContactForces::compute(Particles& p, const TriclinicBox& box, NeighborList& list, const ForceCall& call,
                             ContactTally* tally, TallyLevel level) {
-  p.zero_forces();
   if (!tally) level = TallyLevel::kNone;
   if (tally) *tally = ContactTally{};
   const bool prefetch = prefetch_ == Prefetch::kAlways || (prefetch_ == Prefetch::kAuto && p.size() >= kPrefetchFromParticles);
   fill_records(p, records_);
-  prefetch ? compute_at_level<true>(p, records_.data(), box, list, call, batch_, tally, level)
-           : compute_at_level<false>(p, records_.data(), box, list, call, batch_, tally, level);
+  force_records_.assign(p.size(), ForceRecord{});
+  prefetch ? compute_at_level<true>(p, records_.data(), force_records_.data(), box, list, call, batch_, tally, level)
+           : compute_at_level<false>(p, records_.data(), force_records_.data(), box, list, call, batch_, tally, level);
+  store_forces(force_records_, p);
 }
 
 std::size_t ContactForces::memory_bytes() const {
-  return batch_.memory_bytes() + records_.capacity() * sizeof(internal::GatherRecord);
+  return batch_.memory_bytes() + records_.capacity() * sizeof(internal::GatherRecord) +
+         force_records_.capacity() * sizeof(internal::ForceRecord);
 }
 
 void compute_contact_forces(Particles& p, const TriclinicBox& box, NeighborList& list, const ForceCall& call,

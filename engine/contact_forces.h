@@ -62,6 +62,12 @@ struct alignas(32) GatherRecord {
   double x, y, z, radius, mass, vx, vy, vz, wx, wy, wz, unused;
 };
 
+// A particle's summed force and torque, one cache line: the apply pass's scatter to a pair's
+// second particle touches one line instead of one in each of six arrays.
+struct alignas(64) ForceRecord {
+  double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
+};
+
 // A chunk of the candidate pairs of one force call; kept between calls so that the step loop
 // does not allocate, and small, so that it stays in cache.
 struct ContactBatch {
@@ -88,6 +94,7 @@ class ContactForces {
  private:
   internal::ContactBatch batch_;
   std::vector<internal::GatherRecord> records_;  // the particles' records, refilled every call
+  std::vector<internal::ForceRecord> force_records_;
   Prefetch prefetch_;
 };
 
