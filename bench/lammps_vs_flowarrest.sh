@@ -35,6 +35,9 @@ Options:
   --pressure X          stress case: applied pressure (default 1e-4)
   --stress-ratio X      stress case: applied tau/p (default 0.2)
   --seed N              seed of the generated packings (default 1)
+  --cpu C               pin every timed run of both codes to CPU C (taskset), so that both
+                        run on the same core: on a shared or virtual machine the cores can
+                        differ in speed by 20% and more (default: not pinned)
   --lmp PATH            LAMMPS executable (default $LMP, else lmp)
   --flowarrest PATH     flowarrest executable (default $FLOWARREST, else
                         build/campaign/flowarrest next to bench/)
@@ -61,6 +64,7 @@ SHEAR_RATE=0.001
 PRESSURE=1e-4
 STRESS_RATIO=0.2
 SEED=1
+CPU=
 LMP_BIN="${LMP:-lmp}"
 FA_BIN="${FLOWARREST:-$ROOT/build/campaign/flowarrest}"
 DATA_DIR="$HERE/data"
@@ -82,6 +86,7 @@ while [[ $# -gt 0 ]]; do
     --pressure) need_value "$@"; PRESSURE="$2"; shift 2 ;;
     --stress-ratio) need_value "$@"; STRESS_RATIO="$2"; shift 2 ;;
     --seed) need_value "$@"; SEED="$2"; shift 2 ;;
+    --cpu) need_value "$@"; CPU="$2"; shift 2 ;;
     --lmp) need_value "$@"; LMP_BIN="$2"; shift 2 ;;
     --flowarrest) need_value "$@"; FA_BIN="$2"; shift 2 ;;
     --data-dir) need_value "$@"; DATA_DIR="$2"; shift 2 ;;
@@ -106,6 +111,13 @@ is_uint "$REPEATS" && (( REPEATS >= 1 )) || die "--repeats must be an integer >=
 [[ "$STEPS" == auto ]] || { is_uint "$STEPS" && (( STEPS >= 1 )); } ||
   die "--steps must be 'auto' or an integer >= 1"
 is_uint "$SEED" && (( SEED >= 1 )) || die "--seed must be an integer >= 1"
+PIN=()
+if [[ -n "$CPU" ]]; then
+  is_uint "$CPU" || die "--cpu must be a CPU number (got '$CPU')"
+  command -v taskset >/dev/null 2>&1 || die "--cpu needs taskset (Debian: apt-get install util-linux)"
+  taskset -c "$CPU" true 2>/dev/null || die "--cpu: CPU $CPU is not available to this process"
+  PIN=(taskset -c "$CPU")
+fi
 for v in PHI SHEAR_RATE PRESSURE STRESS_RATIO; do
   is_number "${!v}" || die "--$(tr 'A-Z_' 'a-z-' <<<"$v") must be a positive number (got '${!v}')"
 done
@@ -347,7 +359,7 @@ EOF
 GNU_TIME=$(command -v /usr/bin/time || true)
 with_peak_rss() {  # with_peak_rss file command...: runs it, writing its peak RSS (kB) to file
   local file=$1; shift
-  if [[ -n "$GNU_TIME" ]]; then "$GNU_TIME" -f '%M' -o "$file" "$@"; else echo - > "$file"; "$@"; fi
+  if [[ -n "$GNU_TIME" ]]; then "${PIN[@]}" "$GNU_TIME" -f '%M' -o "$file" "$@"; else echo - > "$file"; "${PIN[@]}" "$@"; fi
 }
 rss_mb() { awk 'NR==1 && $1 ~ /^[0-9]+$/ {printf "%.1f", $1/1024; found=1} END{if (!found) printf "-"}' "$1"; }
 run_lammps() {  # run_lammps dir rep steps
@@ -408,6 +420,7 @@ echo "lammps_vs_flowarrest: sizes [$SIZES], cases [$CASES], repeats $REPEATS, st
 echo "  LAMMPS: $LMP_BIN"
 [[ "$GENERATE_ONLY" == 1 ]] || echo "  flowarrest: $FA_BIN"
 echo "  systems and run outputs: $DATA_DIR"
+[[ -z "$CPU" ]] || echo "  timed runs pinned to CPU $CPU"
 echo "  model: gran/hooke/history k_n=$K_N k_t=$K_T gamma_n=$NU_N gamma_t=$NU_T mu_s=$MU_S" \
      "dampflag 1; dt=$DT (0.02 t_c); skin $SKIN bin, every step checked"
 echo "  load average: $(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null || echo unknown)"
