@@ -32,9 +32,9 @@ using internal::PairBlock;
 // the passes (24 numbers a pair).
 constexpr int kChunk = 512;
 
-// Prefetch::kAuto prefetches from this many particles on. Measured on a Zen 4 core (1 MiB L2,
-// alternating runs of the bench/ systems): 12% slower at N = 2000 and 10^4, whose arrays stay
-// in the caches, and 5 to 9% faster at 10^5, whose 60 MB do not.
+// Prefetch::kAuto prefetches from this many particles on. Measured on a Zen 5 core (48 KiB L1,
+// 1 MiB L2; alternating runs of the bench/ systems): 9 to 12% slower at N = 2000 and mixed at
+// 10^4, whose data stay in the caches, and 5 to 9% faster at 10^5, whose 60 MB do not.
 constexpr std::size_t kPrefetchFromParticles = 32768;
 
 // How many candidates ahead the passes ask for the second particle's lines: about the number
@@ -131,9 +131,10 @@ FLOWARREST_CPU_CLONES void fill_records(const Particles& p, std::vector<GatherRe
   }
 }
 
-// The summed forces and torques into the particles' columns.
-FLOWARREST_CPU_CLONES void store_forces(const std::vector<ForceRecord>& forces, Particles& p) {
-  const ForceRecord* __restrict f = forces.data();
+// The summed forces and torques into the particles' columns, and the records zeroed for the
+// next call while their lines are at hand (one pass instead of two).
+FLOWARREST_CPU_CLONES void store_forces(std::vector<ForceRecord>& forces, Particles& p) {
+  ForceRecord* __restrict f = forces.data();
   double* __restrict fx = p.fx.data();
   double* __restrict fy = p.fy.data();
   double* __restrict fz = p.fz.data();
@@ -143,6 +144,7 @@ FLOWARREST_CPU_CLONES void store_forces(const std::vector<ForceRecord>& forces, 
   for (std::size_t i = 0; i < forces.size(); ++i) {
     fx[i] = f[i].fx, fy[i] = f[i].fy, fz[i] = f[i].fz;
     tx[i] = f[i].tx, ty[i] = f[i].ty, tz[i] = f[i].tz;
+    f[i] = ForceRecord{};
   }
 }
 
@@ -288,7 +290,7 @@ void ContactForces::compute(Particles& p, const TriclinicBox& box, NeighborList&
   if (tally) *tally = ContactTally{};
   const bool prefetch = prefetch_ == Prefetch::kAlways || (prefetch_ == Prefetch::kAuto && p.size() >= kPrefetchFromParticles);
   fill_records(p, records_);
-  force_records_.assign(p.size(), ForceRecord{});
+  if (force_records_.size() != p.size()) force_records_.assign(p.size(), ForceRecord{});  // else zero since the last call
   prefetch ? compute_at_level<true>(p, records_.data(), force_records_.data(), box, list, call, batch_, tally, level)
            : compute_at_level<false>(p, records_.data(), force_records_.data(), box, list, call, batch_, tally, level);
   store_forces(force_records_, p);

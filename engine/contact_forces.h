@@ -94,7 +94,7 @@ class ContactForces {
  private:
   internal::ContactBatch batch_;
   std::vector<internal::GatherRecord> records_;  // the particles' records, refilled every call
-  std::vector<internal::ForceRecord> force_records_;
+  std::vector<internal::ForceRecord> force_records_;  // zero between calls
   Prefetch prefetch_;
 };
 

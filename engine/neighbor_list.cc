@@ -29,6 +29,11 @@ int neighbour_cells(int c, int n, int out[3]) {
   return 3;
 }
 
+// The nearest integer to a difference of two reduced coordinates in [0, 1), which lies in
+// (-1, 1): what std::nearbyint gives there (a tie at +-0.5 goes to 0), by two comparisons
+// instead of a library call (the baseline x86-64 has no rounding instruction).
+inline int nearest_image(double ds) { return (ds > 0.5) - (ds < -0.5); }
+
 int bin_of(double s, int n) {
   int b = static_cast<int>(s * n);
   return std::clamp(b, 0, n - 1);
@@ -161,7 +166,7 @@ void NeighborList::find_pairs(const Particles& p, const TriclinicBox& box) {
             double ds[3] = {sx_[i] - sx_[j], sy_[i] - sy_[j], sz_[i] - sz_[j]};
             int img[3];
             for (int q = 0; q < 3; ++q) {
-              img[q] = static_cast<int>(std::nearbyint(ds[q]));
+              img[q] = nearest_image(ds[q]);
               ds[q] -= img[q];
             }
             const double dx = h(0, 0) * ds[0] + h(0, 1) * ds[1] + h(0, 2) * ds[2];
