@@ -252,8 +252,8 @@ FLOWARREST_CPU_CLONES void apply(ForceRecord* forces, NeighborList& list, const 
 }
 
 template <TallyLevel kLevel, bool kPrefetch>
-void compute_in_chunks(Particles& p, const GatherRecord* records, ForceRecord* forces, const TriclinicBox& box, NeighborList& list,
-                       const ForceCall& call, ContactBatch& batch, ContactTally* tally) {
+void compute_in_chunks(Particles& p, const GatherRecord* records, ForceRecord* forces, const TriclinicBox& box,
+                       NeighborList& list, const ForceCall& call, ContactBatch& batch, ContactTally* tally) {
   const auto shifts = NeighborList::image_shifts(box);
   const bool affine = call.params->contact_velocity == ContactVelocity::kFull && call.velocity_gradient != Mat3::Zero();
   batch.reserve(kChunk + static_cast<std::size_t>(list.max_entries()));
@@ -270,8 +270,9 @@ void compute_in_chunks(Particles& p, const GatherRecord* records, ForceRecord* f
 }
 
 template <bool kPrefetch>
-void compute_at_level(Particles& p, const GatherRecord* records, ForceRecord* forces, const TriclinicBox& box, NeighborList& list,
-                      const ForceCall& call, ContactBatch& batch, ContactTally* tally, TallyLevel level) {
+void compute_at_level(Particles& p, const GatherRecord* records, ForceRecord* forces, const TriclinicBox& box,
+                      NeighborList& list, const ForceCall& call, ContactBatch& batch, ContactTally* tally,
+                      TallyLevel level) {
   switch (level) {
     case TallyLevel::kNone:
       return compute_in_chunks<TallyLevel::kNone, kPrefetch>(p, records, forces, box, list, call, batch, tally);
@@ -288,9 +289,11 @@ void ContactForces::compute(Particles& p, const TriclinicBox& box, NeighborList&
                             ContactTally* tally, TallyLevel level) {
   if (!tally) level = TallyLevel::kNone;
   if (tally) *tally = ContactTally{};
-  const bool prefetch = prefetch_ == Prefetch::kAlways || (prefetch_ == Prefetch::kAuto && p.size() >= kPrefetchFromParticles);
+  const bool prefetch =
+      prefetch_ == Prefetch::kAlways || (prefetch_ == Prefetch::kAuto && p.size() >= kPrefetchFromParticles);
   fill_records(p, records_);
-  if (force_records_.size() != p.size()) force_records_.assign(p.size(), ForceRecord{});  // else zero since the last call
+  // The records are zero since the last call's store, unless the particle count changed.
+  if (force_records_.size() != p.size()) force_records_.assign(p.size(), ForceRecord{});
   prefetch ? compute_at_level<true>(p, records_.data(), force_records_.data(), box, list, call, batch_, tally, level)
            : compute_at_level<false>(p, records_.data(), force_records_.data(), box, list, call, batch_, tally, level);
   store_forces(force_records_, p);

@@ -234,8 +234,8 @@ std::size_t capacity_bytes(const Vectors&... v) {
 std::size_t NeighborList::memory_bytes() const {
   return capacity_bytes(offsets_, neighbors_, images_, shear_, old_offsets_, old_neighbors_, old_shear_, cell_of_,
                         cell_start_, cell_particles_, sx_, sy_, sz_, order_, scratch_, x0_, y0_, z0_,
-                        candidate_offsets_, candidates_, candidate_neighbors_, candidate_owners_, candidate_images_, candidate_shear_,
-                        candidate_of_entry_, xc_, yc_, zc_);
+                        candidate_offsets_, candidates_, candidate_neighbors_, candidate_owners_,
+                        candidate_images_, candidate_shear_, candidate_of_entry_, xc_, yc_, zc_);
 }
 
 void NeighborList::save(internal::BinaryWriter& w) const {
@@ -301,7 +301,6 @@ class Drift {
     const double half = (shell - strain_ * range) / 2;
     return half >= 0 ? half * half : -1.0;
   }
-  double strain() const { return strain_; }
 
  private:
   const double* __restrict x0_;

@@ -27,8 +27,9 @@
 // Contact history (the tangential spring) belongs to each entry. A candidate's is stored with
 // the candidates, in their order, so that the force loop reads and writes it in one stream; it
 // goes back to the entries' storage at the next selection or build. The history is carried
-// across rebuilds by matching the pair through the permutation; flips change only the basis of the lattice, so
-// the history, being a Cartesian vector of the pair, passes through unchanged.
+// across rebuilds by matching the pair through the permutation; flips change only the basis
+// of the lattice, so the history, being a Cartesian vector of the pair, passes through
+// unchanged.
 #include <algorithm>
 #include <array>
 #include <cstdint>
