@@ -34,7 +34,7 @@ constexpr int kChunk = 512;
 
 // Prefetch::kAuto prefetches from this many particles on. Measured on a Zen 5 core (48 KiB L1,
 // 1 MiB L2; alternating runs of the bench/ systems): 9 to 12% slower at N = 2000 and mixed at
-// 10^4, whose data stay in the caches, and 5 to 9% faster at 10^5, whose 60 MB do not.
+// 10^4, whose data stay in the caches, and 5 to 9% faster at 10^5, whose 90 MB do not.
 constexpr std::size_t kPrefetchFromParticles = 32768;
 
 // How many candidates ahead the passes ask for the second particle's lines: about the number
@@ -70,7 +70,7 @@ Chunk chunk_from(const NeighborList& list, std::size_t first, std::size_t n) {
 // Pass 1: each candidate pair's separation, its particles' data, its relative velocity (with
 // the affine part in "full" mode) and its history into the batch. One flat loop over the
 // candidates, each naming its own i: a loop per particle would end, unpredictably, after a
-// handful of candidates (about four in a dense packing), and its mispredicted exits cost
+// handful of candidates (about 3.3 in the bench/ shear packing), and its mispredicted exits cost
 // more than reading i's record again (measured: 4% at N = 2000, 6% at 10^5).
 template <bool kAffine, bool kPrefetch>
 FLOWARREST_CPU_CLONES void collect(const GatherRecord* __restrict records, const std::array<Vec3, 27>& shifts,
