@@ -188,7 +188,11 @@ void NeighborList::find_pairs(const Particles& p, const TriclinicBox& box) {
 // listed under the smaller of the two. Listed the other way round, its separation and so its
 // history change sign.
 void NeighborList::carry_history() {
-  shear_.assign(3 * neighbors_.size(), 0.0);
+  // Room to spare: the list grows as a packing starts to flow, and an exact fit would be
+  // given back and mapped afresh (page faults on every page) at nearly every build.
+  const std::size_t values = 3 * neighbors_.size();
+  if (shear_.capacity() < values) shear_.reserve(values + values / 4);
+  shear_.assign(values, 0.0);
   if (old_offsets_.size() != offsets_.size()) return;  // first build or a new particle set
   const std::size_t n = offsets_.size() - 1;
   for (std::size_t i = 0; i < n; ++i) {
@@ -209,19 +213,14 @@ void NeighborList::carry_history() {
 }
 
 void NeighborList::scatter_candidate_history(std::vector<double>& history) const {
-  for (std::size_t c = 0; c < candidates_.size(); ++c) {
+  for (std::size_t c = 0; c < num_candidates_; ++c) {
     std::copy_n(&candidate_shear_[3 * c], 3, &history[3 * static_cast<std::size_t>(candidates_[c])]);
   }
 }
 
 void NeighborList::drop_candidates() {
-  candidates_.clear();
-  candidate_neighbors_.clear();
-  candidate_owners_.clear();
-  candidate_images_.clear();
-  candidate_shear_.clear();
-  candidate_offsets_.clear();
-  candidate_of_entry_.clear();
+  num_candidates_ = 0;
+  selected_ = false;
 }
 
 namespace {
@@ -358,13 +357,13 @@ void NeighborList::select_candidates(const Particles& p, const TriclinicBox& box
   const double* __restrict z = p.z.data();
   const double* __restrict rad = p.radius.data();
   scatter_candidate_history(shear_);
+  // Every array is sized for all entries and only the first num_candidates_ are used, so
+  // that a selection writes into storage it already has instead of clearing and refilling it.
+  const std::size_t entries = neighbors_.size();
   candidate_offsets_.resize(n + 1);
-  candidates_.resize(neighbors_.size());
-  candidate_shear_.resize(3 * neighbors_.size());
-  candidate_of_entry_.resize(neighbors_.size());
-  candidate_neighbors_.resize(neighbors_.size());
-  candidate_owners_.resize(neighbors_.size());
-  candidate_images_.resize(neighbors_.size());
+  for (auto* v : {&candidates_, &candidate_of_entry_, &candidate_neighbors_, &candidate_owners_}) v->resize(entries);
+  candidate_images_.resize(entries);
+  candidate_shear_.resize(3 * entries);
   int m = 0;
   for (std::size_t i = 0; i < n; ++i) {
     candidate_offsets_[i] = m;
@@ -388,9 +387,8 @@ void NeighborList::select_candidates(const Particles& p, const TriclinicBox& box
     }
   }
   candidate_offsets_[n] = m;
-  for (auto* v : {&candidates_, &candidate_neighbors_, &candidate_owners_}) v->resize(static_cast<std::size_t>(m));
-  candidate_images_.resize(static_cast<std::size_t>(m));
-  candidate_shear_.resize(3 * static_cast<std::size_t>(m));
+  num_candidates_ = static_cast<std::size_t>(m);
+  selected_ = true;
   xc_ = p.x;
   yc_ = p.y;
   zc_ = p.z;

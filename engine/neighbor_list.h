@@ -84,13 +84,13 @@ class NeighborList {
   int candidate_neighbor(int c) const { return candidate_neighbors_[c]; }
   int candidate_owner(int c) const { return candidate_owners_[c]; }  // the i of its entry
   int candidate_image(int c) const { return candidate_images_[c]; }
-  std::size_t num_candidates() const { return candidates_.size(); }
+  std::size_t num_candidates() const { return num_candidates_; }
   double candidate_margin() const { return margin_; }
   long candidate_selections() const { return selections_; }
   // Entry k's history (3 numbers), wherever it is kept.
   double* shear(int k) { return const_cast<double*>(std::as_const(*this).shear(k)); }
   const double* shear(int k) const {
-    const int c = candidate_of_entry_.empty() ? -1 : candidate_of_entry_[static_cast<std::size_t>(k)];
+    const int c = selected_ ? candidate_of_entry_[static_cast<std::size_t>(k)] : -1;
     return c >= 0 ? candidate_shear(c) : &shear_[3 * static_cast<std::size_t>(k)];
   }
   // Candidate c's history: the same numbers as shear(candidate(c)), stored in candidate order.
@@ -147,6 +147,8 @@ class NeighborList {
   std::vector<std::uint8_t> candidate_images_;
   std::vector<double> candidate_shear_;  // the candidates' history; their entries' in shear_ is stale
   std::vector<int> candidate_of_entry_;  // per entry: its candidate, or -1
+  std::size_t num_candidates_ = 0;       // the arrays above hold more, left from earlier selections
+  bool selected_ = false;                // whether the candidates are current
   // State at the last selection, for its criterion.
   std::vector<double> xc_, yc_, zc_;
   TriclinicBox boxc_;
