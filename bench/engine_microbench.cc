@@ -88,7 +88,7 @@ void BM_ContactForces(benchmark::State& state) {
   ContactForces forces;
   force_call_benchmark(state, [&](auto&&... args) { forces.compute(args..., TallyLevel::kVirial); });
 }
-BENCHMARK(BM_ContactForces)->Arg(1)->Arg(2)->Arg(4);
+BENCHMARK(BM_ContactForces)->Arg(1)->Arg(2)->Arg(4)->Arg(8);
 
 // The plain loop kept as the oracle, for the batched loop's gain.
 void BM_ReferenceContactForces(benchmark::State& state) {
