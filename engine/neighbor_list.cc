@@ -99,13 +99,17 @@ void NeighborList::bin_particles(const Particles& p, const TriclinicBox& box) {
   }
   for (int k = 0; k < 3; ++k) ncell_[k] = static_cast<int>(cells[k]);
   const std::size_t n = p.size();
-  reduced_.resize(n);
+  sx_.resize(n);
+  sy_.resize(n);
+  sz_.resize(n);
   cell_of_.resize(n);
   const int total = ncell_[0] * ncell_[1] * ncell_[2];
   cell_start_.assign(total + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 s = box.to_reduced(Vec3(p.x[i], p.y[i], p.z[i]));
-    reduced_[i] = {s[0], s[1], s[2], p.radius[i]};
+    sx_[i] = s[0];
+    sy_[i] = s[1];
+    sz_[i] = s[2];
     const int c = bin_of(s[0], ncell_[0]) +
                   ncell_[0] * (bin_of(s[1], ncell_[1]) + ncell_[1] * bin_of(s[2], ncell_[2]));
     cell_of_[i] = c;
@@ -124,9 +128,11 @@ void NeighborList::sort_by_cell(Particles& p) {
   order_ = cell_particles_;
   p.permute(order_);
   const std::size_t n = order_.size();
-  sorted_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) sorted_[i] = reduced_[static_cast<std::size_t>(order_[i])];
-  reduced_.swap(sorted_);
+  scratch_.resize(n);
+  for (auto* reduced : {&sx_, &sy_, &sz_}) {
+    for (std::size_t i = 0; i < n; ++i) scratch_[i] = (*reduced)[static_cast<std::size_t>(order_[i])];
+    reduced->swap(scratch_);
+  }
   for (std::size_t i = 0; i < n; ++i) cell_particles_[i] = static_cast<int>(i);
   std::vector<int> cells(n);
   for (std::size_t i = 0; i < n; ++i) cells[i] = cell_of_[static_cast<std::size_t>(order_[i])];
@@ -157,9 +163,7 @@ void NeighborList::find_pairs(const Particles& p, const TriclinicBox& box) {
           for (int k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
             const int j = cell_particles_[k];
             if (j <= static_cast<int>(i)) continue;
-            const Sphere& a = reduced_[i];
-            const Sphere& b = reduced_[static_cast<std::size_t>(j)];
-            double ds[3] = {a.x - b.x, a.y - b.y, a.z - b.z};
+            double ds[3] = {sx_[i] - sx_[j], sy_[i] - sy_[j], sz_[i] - sz_[j]};
             int img[3];
             for (int q = 0; q < 3; ++q) {
               img[q] = nearest_image(ds[q]);
@@ -168,7 +172,7 @@ void NeighborList::find_pairs(const Particles& p, const TriclinicBox& box) {
             const double dx = h(0, 0) * ds[0] + h(0, 1) * ds[1] + h(0, 2) * ds[2];
             const double dy = h(1, 1) * ds[1] + h(1, 2) * ds[2];
             const double dz = h(2, 2) * ds[2];
-            const double cut = a.r + b.r + skin_;
+            const double cut = p.radius[i] + p.radius[j] + skin_;
             if (dx * dx + dy * dy + dz * dz < cut * cut) {
               neighbors_.push_back(j);
               images_.push_back(static_cast<std::uint8_t>(image_code(img[0], img[1], img[2])));
@@ -228,7 +232,7 @@ std::size_t capacity_bytes(const Vectors&... v) {
 
 std::size_t NeighborList::memory_bytes() const {
   return capacity_bytes(offsets_, neighbors_, images_, shear_, old_offsets_, old_neighbors_, old_shear_, cell_of_,
-                        cell_start_, cell_particles_, reduced_, sorted_, spheres_, order_, x0_, y0_, z0_,
+                        cell_start_, cell_particles_, sx_, sy_, sz_, order_, scratch_, x0_, y0_, z0_,
                         candidate_offsets_, candidates_, candidate_neighbors_, candidate_owners_,
                         candidate_images_, candidate_shear_, candidate_of_entry_, xc_, yc_, zc_);
 }
@@ -348,8 +352,10 @@ bool NeighborList::update(Particles& p, const TriclinicBox& box) {
 void NeighborList::select_candidates(const Particles& p, const TriclinicBox& box) {
   const auto shifts = image_shifts(box);
   const std::size_t n = p.size();
-  spheres_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) spheres_[i] = {p.x[i], p.y[i], p.z[i], p.radius[i]};
+  const double* __restrict x = p.x.data();
+  const double* __restrict y = p.y.data();
+  const double* __restrict z = p.z.data();
+  const double* __restrict rad = p.radius.data();
   scatter_candidate_history(shear_);
   // Every array is sized for all entries and only the first num_candidates_ are used, so
   // that a selection writes into storage it already has instead of clearing and refilling it.
@@ -364,12 +370,10 @@ void NeighborList::select_candidates(const Particles& p, const TriclinicBox& box
     for (int k = offsets_[i]; k < offsets_[i + 1]; ++k) {
       const int j = neighbors_[k];
       const Vec3& shift = shifts[images_[k]];
-      const Sphere& a = spheres_[i];
-      const Sphere& b = spheres_[static_cast<std::size_t>(j)];
-      const double delx = a.x - b.x - shift[0];
-      const double dely = a.y - b.y - shift[1];
-      const double delz = a.z - b.z - shift[2];
-      const double cut = a.r + b.r + margin_;
+      const double delx = x[i] - x[j] - shift[0];
+      const double dely = y[i] - y[j] - shift[1];
+      const double delz = z[i] - z[j] - shift[2];
+      const double cut = rad[i] + rad[j] + margin_;
       const bool near = delx * delx + dely * dely + delz * delz < cut * cut;
       double* history = &shear_[3 * static_cast<std::size_t>(k)];
       candidates_[m] = k;

@@ -135,14 +135,9 @@ class NeighborList {
   // Cell list over reduced coordinates.
   std::array<int, 3> ncell_{1, 1, 1};
   std::vector<int> cell_of_, cell_start_, cell_particles_;
-  // A particle's centre (reduced or Cartesian) and radius side by side: the pair searches
-  // read the second particle at random, and one line a particle beats one in each of four arrays.
-  struct alignas(32) Sphere {
-    double x, y, z, r;
-  };
-  std::vector<Sphere> reduced_, sorted_;  // reduced centres for the build; sorted_ is scratch
-  std::vector<Sphere> spheres_;           // Cartesian centres for the selection
-  std::vector<int> order_;                // this build's sort: new index -> index before it
+  std::vector<double> sx_, sy_, sz_;
+  std::vector<int> order_;        // this build's sort: new index -> index before it
+  std::vector<double> scratch_;
 
   // State at the last build, for the rebuild criterion.
   std::vector<double> x0_, y0_, z0_;
