@@ -34,6 +34,16 @@ int neighbour_cells(int c, int n, int out[3]) {
 // instead of a library call (the baseline x86-64 has no rounding instruction).
 inline int nearest_image(double ds) { return (ds > 0.5) - (ds < -0.5); }
 
+// Resizes v to n, growing its storage by an eighth more than it needs when it must grow. The
+// list grows a little at a time while a packing starts to flow: an exact fit would be given
+// back and mapped afresh (a page fault on every page) at nearly every build, and the vector's
+// own growth, a doubling, would hold up to twice the memory.
+template <class T>
+void resize_with_room(std::vector<T>& v, std::size_t n) {
+  if (v.capacity() < n) v.reserve(n + n / 8);
+  v.resize(n);
+}
+
 int bin_of(double s, int n) {
   int b = static_cast<int>(s * n);
   return std::clamp(b, 0, n - 1);
@@ -188,11 +198,8 @@ void NeighborList::find_pairs(const Particles& p, const TriclinicBox& box) {
 // listed under the smaller of the two. Listed the other way round, its separation and so its
 // history change sign.
 void NeighborList::carry_history() {
-  // Room to spare: the list grows as a packing starts to flow, and an exact fit would be
-  // given back and mapped afresh (page faults on every page) at nearly every build.
-  const std::size_t values = 3 * neighbors_.size();
-  if (shear_.capacity() < values) shear_.reserve(values + values / 4);
-  shear_.assign(values, 0.0);
+  resize_with_room(shear_, 3 * neighbors_.size());
+  std::fill(shear_.begin(), shear_.end(), 0.0);
   if (old_offsets_.size() != offsets_.size()) return;  // first build or a new particle set
   const std::size_t n = offsets_.size() - 1;
   for (std::size_t i = 0; i < n; ++i) {
@@ -361,9 +368,11 @@ void NeighborList::select_candidates(const Particles& p, const TriclinicBox& box
   // that a selection writes into storage it already has instead of clearing and refilling it.
   const std::size_t entries = neighbors_.size();
   candidate_offsets_.resize(n + 1);
-  for (auto* v : {&candidates_, &candidate_of_entry_, &candidate_neighbors_, &candidate_owners_}) v->resize(entries);
-  candidate_images_.resize(entries);
-  candidate_shear_.resize(3 * entries);
+  for (auto* v : {&candidates_, &candidate_of_entry_, &candidate_neighbors_, &candidate_owners_}) {
+    resize_with_room(*v, entries);
+  }
+  resize_with_room(candidate_images_, entries);
+  resize_with_room(candidate_shear_, 3 * entries);
   int m = 0;
   for (std::size_t i = 0; i < n; ++i) {
     candidate_offsets_[i] = m;
