@@ -170,9 +170,9 @@ void NeighborList::find_pairs(const Particles& p, const TriclinicBox& box) {
       for (int b = 0; b < my; ++b)
         for (int d = 0; d < mx; ++d) {
           const int cell = nbx[d] + ncell_[0] * (nby[b] + ncell_[1] * nbz[a]);
-          for (int k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
-            const int j = cell_particles_[k];
-            if (j <= static_cast<int>(i)) continue;
+          // Sorted, cell c holds the particles cell_start_[c] to cell_start_[c + 1] - 1, so
+          // the half list's j > i are found without testing the others.
+          for (int j = std::max(cell_start_[cell], static_cast<int>(i) + 1); j < cell_start_[cell + 1]; ++j) {
             double ds[3] = {sx_[i] - sx_[j], sy_[i] - sy_[j], sz_[i] - sz_[j]};
             int img[3];
             for (int q = 0; q < 3; ++q) {

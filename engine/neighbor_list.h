@@ -112,7 +112,7 @@ class NeighborList {
  private:
   void bin_particles(const Particles& p, const TriclinicBox& box);
   void sort_by_cell(Particles& p);
-  void find_pairs(const Particles& p, const TriclinicBox& box);
+  void find_pairs(const Particles& p, const TriclinicBox& box);  // needs the particles sorted
   void carry_history();
   // The candidates' history written into `history`, the entries' storage or a copy of it.
   void scatter_candidate_history(std::vector<double>& history) const;
