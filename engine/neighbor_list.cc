@@ -166,29 +166,38 @@ void NeighborList::find_pairs(const Particles& p, const TriclinicBox& box) {
     const int mx = neighbour_cells(cx, ncell_[0], nbx);
     const int my = neighbour_cells(cy, ncell_[1], nby);
     const int mz = neighbour_cells(cz, ncell_[2], nbz);
+    const double si[3] = {sx_[i], sy_[i], sz_[i]};
+    const double reach = p.radius[i] + skin_;
+    const auto test = [&](int j) {
+      double ds[3] = {si[0] - sx_[j], si[1] - sy_[j], si[2] - sz_[j]};
+      int img[3];
+      for (int q = 0; q < 3; ++q) {
+        img[q] = nearest_image(ds[q]);
+        ds[q] -= img[q];
+      }
+      const double dx = h(0, 0) * ds[0] + h(0, 1) * ds[1] + h(0, 2) * ds[2];
+      const double dy = h(1, 1) * ds[1] + h(1, 2) * ds[2];
+      const double dz = h(2, 2) * ds[2];
+      const double cut = reach + p.radius[j];
+      if (dx * dx + dy * dy + dz * dz < cut * cut) {
+        neighbors_.push_back(j);
+        images_.push_back(static_cast<std::uint8_t>(image_code(img[0], img[1], img[2])));
+      }
+    };
     for (int a = 0; a < mz; ++a)
-      for (int b = 0; b < my; ++b)
-        for (int d = 0; d < mx; ++d) {
-          const int cell = nbx[d] + ncell_[0] * (nby[b] + ncell_[1] * nbz[a]);
-          // Sorted, cell c holds the particles cell_start_[c] to cell_start_[c + 1] - 1, so
-          // the half list's j > i are found without testing the others.
-          for (int j = std::max(cell_start_[cell], static_cast<int>(i) + 1); j < cell_start_[cell + 1]; ++j) {
-            double ds[3] = {sx_[i] - sx_[j], sy_[i] - sy_[j], sz_[i] - sz_[j]};
-            int img[3];
-            for (int q = 0; q < 3; ++q) {
-              img[q] = nearest_image(ds[q]);
-              ds[q] -= img[q];
-            }
-            const double dx = h(0, 0) * ds[0] + h(0, 1) * ds[1] + h(0, 2) * ds[2];
-            const double dy = h(1, 1) * ds[1] + h(1, 2) * ds[2];
-            const double dz = h(2, 2) * ds[2];
-            const double cut = p.radius[i] + p.radius[j] + skin_;
-            if (dx * dx + dy * dy + dz * dz < cut * cut) {
-              neighbors_.push_back(j);
-              images_.push_back(static_cast<std::uint8_t>(image_code(img[0], img[1], img[2])));
-            }
-          }
+      for (int b = 0; b < my; ++b) {
+        const int row = ncell_[0] * (nby[b] + ncell_[1] * nbz[a]);
+        // Sorted, cell c holds the particles cell_start_[c] to cell_start_[c + 1] - 1: a run of
+        // consecutive cells along x is one range of particles (three cells make one, or two
+        // where the row wraps), and the half list's j > i start at once past i.
+        for (int d = 0; d < mx;) {
+          int e = d + 1;
+          while (e < mx && nbx[e] == nbx[e - 1] + 1) ++e;
+          const int last = cell_start_[row + nbx[e - 1] + 1];
+          for (int j = std::max(cell_start_[row + nbx[d]], static_cast<int>(i) + 1); j < last; ++j) test(j);
+          d = e;
         }
+      }
     offsets_.push_back(static_cast<int>(neighbors_.size()));
     max_entries_ = std::max(max_entries_, offsets_.back() - offsets_[offsets_.size() - 2]);
   }
