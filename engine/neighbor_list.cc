@@ -237,6 +237,7 @@ void NeighborList::scatter_candidate_history(std::vector<double>& history) const
 void NeighborList::drop_candidates() {
   num_candidates_ = 0;
   selected_ = false;
+  candidate_offsets_.clear();  // no particle has candidates until the next selection
 }
 
 namespace {
