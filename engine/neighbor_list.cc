@@ -126,16 +126,15 @@ void NeighborList::bin_particles(const Particles& p, const TriclinicBox& box) {
     ++cell_start_[c + 1];
   }
   for (int c = 0; c < total; ++c) cell_start_[c + 1] += cell_start_[c];
-  cell_particles_.resize(n);
+  order_.resize(n);  // the particles cell after cell, which sort_by_cell makes their order
   std::vector<int> fill(cell_start_.begin(), cell_start_.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) cell_particles_[fill[cell_of_[i]]++] = static_cast<int>(i);
+  for (std::size_t i = 0; i < n; ++i) order_[fill[cell_of_[i]]++] = static_cast<int>(i);
 }
 
 // The cell list's order, cell after cell, becomes the particles' order: neighbours then sit
 // close in memory, instead of the particles' order drifting away from their positions as
 // they move.
 void NeighborList::sort_by_cell(Particles& p) {
-  order_ = cell_particles_;
   p.permute(order_);
   const std::size_t n = order_.size();
   scratch_.resize(n);
@@ -143,7 +142,6 @@ void NeighborList::sort_by_cell(Particles& p) {
     for (std::size_t i = 0; i < n; ++i) scratch_[i] = (*reduced)[static_cast<std::size_t>(order_[i])];
     reduced->swap(scratch_);
   }
-  for (std::size_t i = 0; i < n; ++i) cell_particles_[i] = static_cast<int>(i);
   std::vector<int> cells(n);
   for (std::size_t i = 0; i < n; ++i) cells[i] = cell_of_[static_cast<std::size_t>(order_[i])];
   cell_of_.swap(cells);
@@ -236,7 +234,6 @@ void NeighborList::scatter_candidate_history(std::vector<double>& history) const
 
 void NeighborList::drop_candidates() {
   num_candidates_ = 0;
-  selected_ = false;
   candidate_offsets_.clear();  // no particle has candidates until the next selection
 }
 
@@ -249,7 +246,7 @@ std::size_t capacity_bytes(const Vectors&... v) {
 
 std::size_t NeighborList::memory_bytes() const {
   return capacity_bytes(offsets_, neighbors_, images_, shear_, old_offsets_, old_neighbors_, old_shear_, cell_of_,
-                        cell_start_, cell_particles_, sx_, sy_, sz_, order_, scratch_, x0_, y0_, z0_,
+                        cell_start_, sx_, sy_, sz_, order_, scratch_, x0_, y0_, z0_,
                         candidate_offsets_, candidates_, candidate_neighbors_, candidate_owners_,
                         candidate_images_, candidate_shear_, candidate_of_entry_, xc_, yc_, zc_);
 }
@@ -407,7 +404,6 @@ void NeighborList::select_candidates(const Particles& p, const TriclinicBox& box
   }
   candidate_offsets_[n] = m;
   num_candidates_ = static_cast<std::size_t>(m);
-  selected_ = true;
   xc_ = p.x;
   yc_ = p.y;
   zc_ = p.z;

@@ -90,7 +90,8 @@ class NeighborList {
   // Entry k's history (3 numbers), wherever it is kept.
   double* shear(int k) { return const_cast<double*>(std::as_const(*this).shear(k)); }
   const double* shear(int k) const {
-    const int c = selected_ ? candidate_of_entry_[static_cast<std::size_t>(k)] : -1;
+    const bool selected = !candidate_offsets_.empty();  // emptied whenever the candidates are dropped
+    const int c = selected ? candidate_of_entry_[static_cast<std::size_t>(k)] : -1;
     return c >= 0 ? candidate_shear(c) : &shear_[3 * static_cast<std::size_t>(k)];
   }
   // Candidate c's history: the same numbers as shear(candidate(c)), stored in candidate order.
@@ -134,7 +135,8 @@ class NeighborList {
 
   // Cell list over reduced coordinates.
   std::array<int, 3> ncell_{1, 1, 1};
-  std::vector<int> cell_of_, cell_start_, cell_particles_;
+  // Sorted, cell c holds the particles cell_start_[c] to cell_start_[c + 1] - 1.
+  std::vector<int> cell_of_, cell_start_;
   std::vector<double> sx_, sy_, sz_;
   std::vector<int> order_;        // this build's sort: new index -> index before it
   std::vector<double> scratch_;
@@ -148,7 +150,6 @@ class NeighborList {
   std::vector<double> candidate_shear_;  // the candidates' history; their entries' in shear_ is stale
   std::vector<int> candidate_of_entry_;  // per entry: its candidate, or -1
   std::size_t num_candidates_ = 0;       // the arrays above hold more, left from earlier selections
-  bool selected_ = false;                // whether the candidates are current
   // State at the last selection, for its criterion.
   std::vector<double> xc_, yc_, zc_;
   TriclinicBox boxc_;
