@@ -1,3 +1,7 @@
+# The cost per particle-step across system sizes, in one process (size_scaling.cc).
+add_executable(flowarrest_size_scaling size_scaling.cc)
+target_link_libraries(flowarrest_size_scaling PRIVATE flowarrest_engine CLI11::CLI11 fmt::fmt)
+
 # Micro-benchmarks (Google Benchmark): where an engine step spends its time. Not run by ctest.
 find_package(benchmark QUIET)
 if(NOT benchmark_FOUND)

@@ -13,8 +13,6 @@
 #include "campaign/progress.h"
 #include "engine/checkpoint.h"
 #include "engine/lammps_data.h"
-#include "engine/neighbor_list.h"
-#include "engine/random_start.h"
 #include "engine/run.h"
 #include "engine/run_config.h"
 
@@ -27,14 +25,6 @@ std::string config_or_demo_name(const std::string& path) {
 RunConfig load_config_or_demo(const std::string& path) {
   if (path.empty()) return parse_run_config(kDemoConfig, config_or_demo_name(path));
   return load_run_config(path);
-}
-
-std::optional<std::string> start_error_message(const std::exception& e, const std::string& config_name) {
-  // Only the start's data file is read: name the config field that points to it as well.
-  if (dynamic_cast<const DataFileError*>(&e)) return config_name + ": field 'start.path': " + e.what();
-  if (dynamic_cast<const PlacementError*>(&e)) return config_name + ": field 'start.phi': " + e.what();
-  if (dynamic_cast<const CellTooSmallError*>(&e)) return config_name + ": initial state: " + e.what();
-  return std::nullopt;
 }
 
 void add_run_command(CLI::App& app, RunCommandOptions& o) {

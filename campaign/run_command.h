@@ -1,8 +1,6 @@
 #pragma once
 // `flowarrest run`: one simulation from a JSON config to an output directory.
 #include <CLI/CLI.hpp>
-#include <exception>
-#include <optional>
 #include <string>
 
 #include "engine/run_config.h"
@@ -22,11 +20,6 @@ struct RunCommandOptions {
 // and the name error messages give it. Throws ConfigError.
 RunConfig load_config_or_demo(const std::string& path);
 std::string config_or_demo_name(const std::string& path);
-
-// The one line (without "error: ") for an error in making a run's start: a bad data file,
-// an unplaceable start.phi, a cell too small for the interaction range, naming the config
-// and its field; nothing for any other error. `run` and `start` refuse the same starts alike.
-std::optional<std::string> start_error_message(const std::exception& e, const std::string& config_name);
 
 void add_run_command(CLI::App& app, RunCommandOptions& options);
 // Returns the process exit status: 0 done, 1 the run failed, 2 bad input, 3 interrupted by

@@ -388,6 +388,14 @@ Simulation make_simulation(const RunConfig& config, SystemState state) {
 
 Simulation make_simulation(const RunConfig& config) { return make_simulation(config, initial_state(config)); }
 
+std::optional<std::string> start_error_message(const std::exception& e, const std::string& config_name) {
+  // Only the start's data file is read: name the config field that points to it as well.
+  if (dynamic_cast<const DataFileError*>(&e)) return config_name + ": field 'start.path': " + e.what();
+  if (dynamic_cast<const PlacementError*>(&e)) return config_name + ": field 'start.phi': " + e.what();
+  if (dynamic_cast<const CellTooSmallError*>(&e)) return config_name + ": initial state: " + e.what();
+  return std::nullopt;
+}
+
 fs::path partial_directory(const fs::path& out_dir) {
   fs::path partial = out_dir;
   partial += ".partial";

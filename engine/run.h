@@ -18,7 +18,9 @@
 // uninterrupted run, apart from wall-clock figures in summary.json.
 #include <atomic>
 #include <filesystem>
+#include <exception>
 #include <functional>
+#include <optional>
 #include <stdexcept>
 
 #include "engine/lammps_data.h"
@@ -84,6 +86,10 @@ SystemState initial_state(const RunConfig& config);
 // are not finite (coincident or deeply overlapping atoms), and CellTooSmallError.
 Simulation make_simulation(const RunConfig& config, SystemState state);
 Simulation make_simulation(const RunConfig& config);
+// The one line (without "error: ") for an error in making a run's start: a bad data file,
+// an unplaceable start.phi, a cell too small for the interaction range, naming the config
+// and its field; nothing for any other error. Every command refuses the same starts alike.
+std::optional<std::string> start_error_message(const std::exception& e, const std::string& config_name);
 
 RunResult run_to_directory(const RunConfig& config, const std::filesystem::path& out_dir,
                            const RunOptions& options = {});

@@ -25,6 +25,7 @@ add_executable(flowarrest_tests
   run_config_test.cc
   run_judge_test.cc
   shear_test.cc
+  size_scaling_cli_test.cc
   start_cli_test.cc
   steady_state_test.cc
   store_disk_test.cc
@@ -36,8 +37,9 @@ add_executable(flowarrest_tests
 target_link_libraries(flowarrest_tests PRIVATE flowarrest_campaign flowarrest_engine flowarrest_db flowarrest_reports SQLiteCpp GTest::gtest_main)
 target_compile_definitions(flowarrest_tests PRIVATE
   FLOWARREST_BINARY="$<TARGET_FILE:flowarrest>"
+  FLOWARREST_SIZE_SCALING_BINARY="$<TARGET_FILE:flowarrest_size_scaling>"
   FLOWARREST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(flowarrest_tests flowarrest)
+add_dependencies(flowarrest_tests flowarrest flowarrest_size_scaling)
 include(GoogleTest)
 gtest_discover_tests(flowarrest_tests DISCOVERY_TIMEOUT 60)
 

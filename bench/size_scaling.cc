@@ -1,0 +1,149 @@
+// flowarrest_size_scaling: the engine's cost per particle-step across system sizes, measured
+// in one process. Each config's simulation is built once; then every round runs one block of
+// steps of each in turn and times it. A shared machine's speed drifts by 15 to 20% over the
+// minutes a benchmark script takes, so sizes timed one after the other differ by that much for
+// no reason of their own; interleaved blocks share the drift, and the sizes' ratio survives it.
+//
+// The step loop alone is timed (no samples, no output), as in `flowarrest run` between
+// samples. The first block of each is a warm-up and is not counted.
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fmt/format.h>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/run.h"
+#include "engine/run_config.h"
+#include "engine/simulation.h"
+
+namespace flowarrest {
+namespace {
+
+struct System {
+  std::string config;
+  std::unique_ptr<Simulation> sim;
+  long block_steps = 0;
+  double seconds = 0;
+  long timed_steps = 0;
+  long first_builds = 0, first_selections = 0;
+};
+
+// Throws ConfigError for a bad config, and invalid_argument naming the config (and its field,
+// where there is one) for a start that cannot be made.
+System load_system(const std::string& path, long particle_steps) {
+  const RunConfig config = load_run_config(path);
+  System s;
+  s.config = path;
+  try {
+    s.sim = std::make_unique<Simulation>(make_simulation(config));
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(start_error_message(e, path).value_or(path + ": " + e.what()));
+  }
+  const long n = static_cast<long>(s.sim->particles().size());
+  s.block_steps = std::max(1L, particle_steps / n);
+  return s;
+}
+
+void run_block(System& s, bool timed) {
+  const auto start = std::chrono::steady_clock::now();
+  s.sim->run(s.block_steps);
+  if (!timed) {
+    s.first_builds = s.sim->neighbor_list().builds();
+    s.first_selections = s.sim->neighbor_list().candidate_selections();
+    return;
+  }
+  s.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  s.timed_steps += s.block_steps;
+}
+
+double particle_steps_per_second(const System& s) {
+  return static_cast<double>(s.sim->particles().size()) * static_cast<double>(s.timed_steps) / s.seconds;
+}
+
+void print_table(const std::vector<System>& systems) {
+  const double reference = particle_steps_per_second(systems.front());
+  std::printf("| config | N | steps timed | M particle-steps/s | throughput vs the first | cost per particle-step "
+              "vs the first | steps per build | steps per candidate selection |\n|---|---|---|---|---|---|---|---|\n");
+  for (const System& s : systems) {
+    const double rate = particle_steps_per_second(s);
+    const auto& list = s.sim->neighbor_list();
+    const double builds = static_cast<double>(list.builds() - s.first_builds);
+    const double selections = static_cast<double>(list.candidate_selections() - s.first_selections);
+    const auto per = [&](double events) {
+      return events > 0 ? fmt::format("{:.0f}", static_cast<double>(s.timed_steps) / events) : std::string("none");
+    };
+    std::printf("| %s | %zu | %ld | %.2f | %+.1f%% | %+.1f%% | %s | %s |\n", s.config.c_str(),
+                s.sim->particles().size(), s.timed_steps, rate / 1e6, 100.0 * (rate / reference - 1.0), 100.0 * (reference / rate - 1.0), per(builds).c_str(),
+                per(selections).c_str());
+  }
+}
+
+// Whether every block ran; a failure of the dynamics (a diverged or too thin cell) is told
+// with its config.
+bool run_round(std::vector<System>& systems, bool timed) {
+  for (System& s : systems) {
+    try {
+      run_block(s, timed);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "error: %s: the run failed at step %ld: %s\n", s.config.c_str(), s.sim->step_count(),
+                   e.what());
+      return false;
+    }
+  }
+  return true;
+}
+
+int measure(const std::vector<std::string>& configs, long particle_steps, int rounds, bool quiet) {
+  std::vector<System> systems;
+  for (const std::string& path : configs) systems.push_back(load_system(path, particle_steps));
+  if (!run_round(systems, false)) return 1;
+  for (int r = 1; r <= rounds; ++r) {
+    if (!run_round(systems, true)) return 1;
+    if (!quiet) std::fprintf(stderr, "round %d/%d done\n", r, rounds);
+  }
+  print_table(systems);
+  return 0;
+}
+
+}  // namespace
+}  // namespace flowarrest
+
+int main(int argc, char** argv) {
+  CLI::App app(
+      "The engine's cost per particle-step across system sizes, measured in one process: each "
+      "round runs one block of steps of every config in turn, so that the machine's drifts in "
+      "speed fall on every size alike. Prints a Markdown table; the first config is the "
+      "reference.");
+  std::vector<std::string> configs;
+  long particle_steps = 10'000'000;
+  int rounds = 8;
+  bool quiet = false;
+  app.add_option("CONFIG", configs, "Run configs (flowarrest run's JSON), one system each")->required();
+  app.add_option("--particle-steps", particle_steps, "Particle-steps per block (steps = this / N, at least 1)")
+      ->check(CLI::Range(1L, std::numeric_limits<long>::max()))
+      ->capture_default_str();
+  app.add_option("--rounds", rounds, "Timed rounds after the warm-up round")
+      ->check(CLI::Range(1, 1'000'000))
+      ->capture_default_str();
+  app.add_flag("--quiet,-q", quiet, "No progress output");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  }
+  try {
+    return flowarrest::measure(configs, particle_steps, rounds, quiet);
+  } catch (const flowarrest::ConfigError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+  }
+  return 2;
+}
