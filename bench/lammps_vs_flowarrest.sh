@@ -49,6 +49,11 @@ Options:
 Timing: LAMMPS's "Loop time" from its log and flowarrest's summary.json wall_seconds, both
 the timestep loop only (set-up, reading the data file and output files excluded). The
 process wall time of every run is printed too. OMP_NUM_THREADS=1; both run as one process.
+
+With more than one size, each case ends with flowarrest's cost per particle-step across the
+sizes measured in one process (build/bench/flowarrest_size_scaling, or $SIZE_SCALING): the
+sizes' runs above are minutes apart, and a shared machine's speed drifts by 15 to 20% in
+that time, so their ratio is less certain than the interleaved one.
 EOF
 }
 
@@ -67,6 +72,7 @@ SEED=1
 CPU=
 LMP_BIN="${LMP:-lmp}"
 FA_BIN="${FLOWARREST:-$ROOT/build/campaign/flowarrest}"
+SCALING_BIN="${SIZE_SCALING:-$ROOT/build/bench/flowarrest_size_scaling}"
 DATA_DIR="$HERE/data"
 REGENERATE=0
 GENERATE_ONLY=0
@@ -481,3 +487,22 @@ echo
 echo "| ${HEAD//|/ | } |"
 echo "|$(sed 's/[^|]*/---/g' <<<"$HEAD")|"
 for row in "${ROWS[@]}"; do echo "| ${row//|/ | } |"; done
+
+# ---- flowarrest's cost per particle-step across the sizes, in one process ----------------
+read -r -a size_list <<<"$SIZES"
+if (( ${#size_list[@]} > 1 )); then
+  if [[ ! -x "$SCALING_BIN" ]]; then
+    echo
+    echo "(no $SCALING_BIN: the sizes' cost in one process is not measured)"
+  else
+    pin=(); [[ -z "$CPU" ]] || pin=(taskset -c "$CPU")
+    for cs in $CASES; do
+      configs=()
+      for n in $SIZES; do configs+=("$DATA_DIR/$cs-N$n/flowarrest.json"); done
+      echo
+      echo "flowarrest, $cs: cost per particle-step across N in one process (blocks of 1e7 particle-steps, 8 rounds):"
+      echo
+      "${pin[@]}" "$SCALING_BIN" --quiet "${configs[@]}" || die "flowarrest_size_scaling failed for $cs"
+    done
+  fi
+fi
