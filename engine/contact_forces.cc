@@ -67,57 +67,99 @@ Chunk chunk_from(const NeighborList& list, std::size_t first, std::size_t n) {
   return {first, end, base, list.candidates_end(end - 1)};
 }
 
+// The lattice shifts by image code, one array per component, so that a loop over lanes can
+// gather from them.
+struct ImageShifts {
+  double x[27], y[27], z[27];
+  explicit ImageShifts(const std::array<Vec3, 27>& shifts) {
+    for (std::size_t k = 0; k < shifts.size(); ++k) x[k] = shifts[k][0], y[k] = shifts[k][1], z[k] = shifts[k][2];
+  }
+};
+
+// One pair into lane l of block q.
+template <bool kAffine>
+inline void collect_pair(const GatherRecord& pi, const GatherRecord& pj, int j, double shift_x, double shift_y,
+                         double shift_z, const double* __restrict history, const Mat3& L, PairBlock& q, std::size_t l) {
+  const double delx = pi.x - pj.x - shift_x;
+  const double dely = pi.y - pj.y - shift_y;
+  const double delz = pi.z - pj.z - shift_z;
+  q.j[l] = j;
+  q.delx[l] = delx;
+  q.dely[l] = dely;
+  q.delz[l] = delz;
+  q.rsq[l] = delx * delx + dely * dely + delz * delz;
+  q.radi[l] = pi.radius;
+  q.radj[l] = pj.radius;
+  q.meff[l] = pi.mass * pj.mass / (pi.mass + pj.mass);
+  double vr1 = pi.vx - pj.vx, vr2 = pi.vy - pj.vy, vr3 = pi.vz - pj.vz;
+  if constexpr (kAffine) {
+    vr1 += L(0, 0) * delx + L(0, 1) * dely + L(0, 2) * delz;
+    vr2 += L(1, 1) * dely + L(1, 2) * delz;
+    vr3 += L(2, 2) * delz;
+  }
+  q.vr1[l] = vr1;
+  q.vr2[l] = vr2;
+  q.vr3[l] = vr3;
+  q.sw1[l] = spin_sum(pi.radius, pi.wx, pj.radius, pj.wx);
+  q.sw2[l] = spin_sum(pi.radius, pi.wy, pj.radius, pj.wy);
+  q.sw3[l] = spin_sum(pi.radius, pi.wz, pj.radius, pj.wz);
+  q.s1[l] = history[0];
+  q.s2[l] = history[1];
+  q.s3[l] = history[2];
+}
+
 // Pass 1: each candidate pair's separation, its particles' data, its relative velocity (with
-// the affine part in "full" mode) and its history into the batch. One flat loop over the
-// candidates, each naming its own i: a loop per particle would end, unpredictably, after a
+// the affine part in "full" mode) and its history into the batch. The candidates are taken in
+// list order, each naming its own i: a loop per particle would end, unpredictably, after a
 // handful of candidates (about 3.3 in the bench/ shear packing), and its mispredicted exits cost
-// more than reading i's record again (measured: 4% at N = 2000, 6% at 10^5).
+// more than reading i's record again (measured: 4% at N = 2000, 6% at 10^5). One block of
+// kLanes candidates at a time, one lane each, so that the loop over the lanes vectorises: its
+// reads are gathers (which the compiler does as single loads), its arithmetic and its stores
+// into the block are vector operations (+2.3% at N = 2000 and +1.5% at 10^5 against one
+// candidate at a time, alternating in one process).
 template <bool kAffine, bool kPrefetch>
-FLOWARREST_CPU_CLONES void collect(const GatherRecord* __restrict records, const std::array<Vec3, 27>& shifts,
+FLOWARREST_CPU_CLONES void collect(const GatherRecord* __restrict records, const ImageShifts& shift,
                                    const NeighborList& list, const ForceCall& call, const Chunk& chunk,
                                    ContactBatch& b) {
-  const Mat3& L = call.velocity_gradient;
-  const double l00 = L(0, 0), l01 = L(0, 1), l02 = L(0, 2), l11 = L(1, 1), l12 = L(1, 2), l22 = L(2, 2);
+  const Mat3 L = call.velocity_gradient;
   const int last_candidate = chunk.end_candidate - 1;
-  for (int c = chunk.first_candidate; c < chunk.end_candidate; ++c) {
-    const std::size_t s = static_cast<std::size_t>(c - chunk.first_candidate);
+  const int* __restrict owners = list.candidate_owners().data();
+  const int* __restrict neighbors = list.candidate_neighbors().data();
+  const int* __restrict images = list.candidate_images().data();
+  const double* __restrict history = list.candidate_shear(0);
+  const double* __restrict sx = shift.x;
+  const double* __restrict sy = shift.y;
+  const double* __restrict sz = shift.z;
+  const std::size_t full = chunk.size() / kLanes;
+  for (std::size_t n = 0; n < full; ++n) {
+    PairBlock& q = b.blocks[n];
+    const int first = chunk.first_candidate + static_cast<int>(n * kLanes);
     if constexpr (kPrefetch) {
-      const GatherRecord* ahead = records + list.candidate_neighbor(std::min(c + kPrefetchAhead, last_candidate));
-      __builtin_prefetch(ahead, 0, 3);
-      __builtin_prefetch(reinterpret_cast<const char*>(ahead) + sizeof(GatherRecord) - 1, 0, 3);
+      for (int l = 0; l < static_cast<int>(kLanes); ++l) {
+        const GatherRecord* ahead = records + neighbors[std::min(first + l + kPrefetchAhead, last_candidate)];
+        __builtin_prefetch(ahead, 0, 3);
+        __builtin_prefetch(reinterpret_cast<const char*>(ahead) + sizeof(GatherRecord) - 1, 0, 3);
+      }
     }
-    const GatherRecord& pi = records[list.candidate_owner(c)];
-    const int j = list.candidate_neighbor(c);
-    const GatherRecord& pj = records[j];
-    const Vec3& shift = shifts[list.candidate_image(c)];
-    const double delx = pi.x - pj.x - shift[0];
-    const double dely = pi.y - pj.y - shift[1];
-    const double delz = pi.z - pj.z - shift[2];
-    const auto [q, l] = slot(b, s);
-    q.j[l] = j;
-    q.delx[l] = delx;
-    q.dely[l] = dely;
-    q.delz[l] = delz;
-    q.rsq[l] = delx * delx + dely * dely + delz * delz;
-    q.radi[l] = pi.radius;
-    q.radj[l] = pj.radius;
-    q.meff[l] = pi.mass * pj.mass / (pi.mass + pj.mass);
-    double vr1 = pi.vx - pj.vx, vr2 = pi.vy - pj.vy, vr3 = pi.vz - pj.vz;
-    if constexpr (kAffine) {
-      vr1 += l00 * delx + l01 * dely + l02 * delz;
-      vr2 += l11 * dely + l12 * delz;
-      vr3 += l22 * delz;
+#pragma GCC ivdep
+    for (int l = 0; l < static_cast<int>(kLanes); ++l) {
+      const int c = first + l;
+      const int j = neighbors[c], image = images[c];
+      collect_pair<kAffine>(records[owners[c]], records[j], j, sx[image], sy[image], sz[image], history + 3 * c, L, q,
+                            static_cast<std::size_t>(l));
     }
-    q.vr1[l] = vr1;
-    q.vr2[l] = vr2;
-    q.vr3[l] = vr3;
-    q.sw1[l] = spin_sum(pi.radius, pi.wx, pj.radius, pj.wx);
-    q.sw2[l] = spin_sum(pi.radius, pi.wy, pj.radius, pj.wy);
-    q.sw3[l] = spin_sum(pi.radius, pi.wz, pj.radius, pj.wz);
-    const double* shear = list.candidate_shear(c);
-    q.s1[l] = shear[0];
-    q.s2[l] = shear[1];
-    q.s3[l] = shear[2];
+  }
+  // The last block's lanes past the chunk's last candidate repeat it: the law's values there
+  // are never applied.
+  if (full * kLanes < chunk.size()) {
+    PairBlock& q = b.blocks[full];
+    const int first = chunk.first_candidate + static_cast<int>(full * kLanes);
+    for (int l = 0; l < static_cast<int>(kLanes); ++l) {
+      const int c = std::min(first + l, last_candidate);
+      const int j = neighbors[c], image = images[c];
+      collect_pair<kAffine>(records[owners[c]], records[j], j, sx[image], sy[image], sz[image], history + 3 * c, L, q,
+                            static_cast<std::size_t>(l));
+    }
   }
 }
 
@@ -254,7 +296,7 @@ FLOWARREST_CPU_CLONES void apply(ForceRecord* forces, NeighborList& list, const 
 template <TallyLevel kLevel, bool kPrefetch>
 void compute_in_chunks(Particles& p, const GatherRecord* records, ForceRecord* forces, const TriclinicBox& box,
                        NeighborList& list, const ForceCall& call, ContactBatch& batch, ContactTally* tally) {
-  const auto shifts = NeighborList::image_shifts(box);
+  const ImageShifts shifts(NeighborList::image_shifts(box));
   const bool affine = call.params->contact_velocity == ContactVelocity::kFull && call.velocity_gradient != Mat3::Zero();
   batch.reserve(kChunk + static_cast<std::size_t>(list.max_entries()));
   VirialSums virial;

@@ -85,6 +85,12 @@ class NeighborList {
   int candidate_owner(int c) const { return candidate_owners_[c]; }  // the i of its entry
   int candidate_image(int c) const { return candidate_images_[c]; }
   std::size_t num_candidates() const { return num_candidates_; }
+  // The candidates' columns, for loops that gather from them (at least num_candidates() long).
+  // The images are ints, like the indices beside them, so that a loop over lanes vectorises
+  // its lookups in the image shifts.
+  const std::vector<int>& candidate_owners() const { return candidate_owners_; }
+  const std::vector<int>& candidate_neighbors() const { return candidate_neighbors_; }
+  const std::vector<int>& candidate_images() const { return candidate_images_; }
   double candidate_margin() const { return margin_; }
   long candidate_selections() const { return selections_; }
   // Entry k's history (3 numbers), wherever it is kept.
@@ -146,7 +152,7 @@ class NeighborList {
   TriclinicBox box0_;
 
   std::vector<int> candidate_offsets_, candidates_, candidate_neighbors_, candidate_owners_;
-  std::vector<std::uint8_t> candidate_images_;
+  std::vector<int> candidate_images_;
   std::vector<double> candidate_shear_;  // the candidates' history; their entries' in shear_ is stale
   std::vector<int> candidate_of_entry_;  // per entry: its candidate, or -1
   std::size_t num_candidates_ = 0;       // the arrays above hold more, left from earlier selections
