@@ -19,8 +19,9 @@ class CheckpointError : public std::runtime_error {
 };
 
 // 2: the run's payload also holds the last recorded sample (checkpoints at any step) and the
-// outcome detector's bounded history.
-inline constexpr std::uint32_t kCheckpointFormatVersion = 3;
+// outcome detector's bounded history. 4: the neighbour list's adapted candidate margin and
+// the steps since its last selection.
+inline constexpr std::uint32_t kCheckpointFormatVersion = 4;
 
 // Throws CheckpointError naming the file when it cannot be written; the temporary file is then
 // removed and a previous checkpoint at `path` stays as it was.

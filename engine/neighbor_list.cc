@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <limits>
 
 #include "engine/internal/cpu_clones.h"
 #include "engine/internal/state_io.h"
@@ -265,6 +266,9 @@ void NeighborList::save(internal::BinaryWriter& w) const {
   w.put_vector(y0_);
   w.put_vector(z0_);
   internal::put_box(w, box0_);
+  w.put(margin_);
+  w.put(updates_since_selection_);
+  w.put(mean_selection_interval_);
 }
 
 void NeighborList::restore(internal::BinaryReader& r) {
@@ -282,6 +286,9 @@ void NeighborList::restore(internal::BinaryReader& r) {
   y0_ = r.get_vector<double>();
   z0_ = r.get_vector<double>();
   box0_ = internal::get_box(r);
+  margin_ = r.get<double>();
+  updates_since_selection_ = r.get<long>();
+  mean_selection_interval_ = r.get<double>();
 }
 
 namespace {
@@ -314,6 +321,7 @@ class Drift {
     const double half = (shell - strain_ * range) / 2;
     return half >= 0 ? half * half : -1.0;
   }
+  double strain() const { return strain_; }
 
  private:
   const double* __restrict x0_;
@@ -323,20 +331,40 @@ class Drift {
   Vec3 lo_, lo0_;
 };
 
-// Whether any particle has moved farther than each limit since each reference. Only whether,
-// not how far: an OR of comparisons vectorises where a running maximum would not.
+// The squared displacement since the selection beyond which one of a particle's pairs that
+// are not candidates could touch, from the smallest gap among them (surface to surface, at the
+// selection): for a pair with gap g and separation r = g + r_i + r_j, the gap closes by at
+// most |d_i| + |d_j| + strain r, so the pair cannot touch while each of its particles' |d| is
+// below (g (1 - strain) - strain * largest diameter) / 2. Per particle, so that a selection is
+// due only when a particle nears its own nearest non-candidate, not when the fastest of all
+// has moved half the margin; with every gap equal to the margin it is the list's own criterion
+// with the margin for the skin. Negative (always beyond) when the strain alone closes the gap.
+struct GapLimit {
+  double gap_factor, offset;  // the half limit is gap_factor * gap - offset
+  GapLimit(double strain, double largest_diameter)
+      : gap_factor((1 - strain) / 2), offset(strain * largest_diameter / 2) {}
+  double squared(double gap) const {
+    const double half = gap_factor * gap - offset;  // an infinite gap (no non-candidate) never closes
+    return half >= 0 ? half * half : -1.0;
+  }
+};
+
+// Whether any particle has moved farther than the build's limit since the build, or farther
+// than its own selection limit since the selection. Only whether, not how far: an OR of
+// comparisons vectorises where a running maximum would not.
 struct Moved {
   bool beyond_build, beyond_selection;
 };
 FLOWARREST_CPU_CLONES Moved moved_beyond(const Particles& p, const Drift& since_build, double build_limit,
-                                         const Drift& since_selection, double selection_limit) {
+                                         const Drift& since_selection, const GapLimit& selection_limit,
+                                         const double* __restrict gaps) {
   const double* __restrict x = p.x.data();
   const double* __restrict y = p.y.data();
   const double* __restrict z = p.z.data();
   int build = 0, selection = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     build |= since_build.squared(i, x[i], y[i], z[i]) > build_limit;
-    selection |= since_selection.squared(i, x[i], y[i], z[i]) > selection_limit;
+    selection |= since_selection.squared(i, x[i], y[i], z[i]) > selection_limit.squared(gaps[i]);
   }
   return {build != 0, selection != 0};
 }
@@ -344,25 +372,47 @@ FLOWARREST_CPU_CLONES Moved moved_beyond(const Particles& p, const Drift& since_
 }  // namespace
 
 bool NeighborList::update(Particles& p, const TriclinicBox& box) {
+  ++updates_since_selection_;
   if (x0_.size() != p.size() || xc_.size() != p.size()) {
     build(p, box);
     return true;
   }
   const Drift since_build(box, box0_, x0_, y0_, z0_);
   const Drift since_selection(box, boxc_, xc_, yc_, zc_);
-  const double candidate_range = range_ - skin_ + margin_;
+  const GapLimit selection_limit(since_selection.strain(), range_ - skin_);
   const Moved moved = moved_beyond(p, since_build, since_build.squared_limit(range_, skin_), since_selection,
-                                   since_selection.squared_limit(candidate_range, margin_));
+                                   selection_limit, nearest_gap_.data());
   if (moved.beyond_build) {
     build(p, box);
     return true;
   }
-  if (moved.beyond_selection) select_candidates(p, box);
+  // A selection that lasts long is renewed, so that the margin can thin in a packing that
+  // hardly moves (where the criterion alone would keep the first margin for good).
+  const bool stale = updates_since_selection_ >= kRenewedSelection && margin_ > kMinMarginFraction * skin_;
+  if (moved.beyond_selection || stale) {
+    adapt_margin();
+    select_candidates(p, box);
+  }
   return false;
 }
 
 // Every entry within the margin of touching becomes a candidate; every other entry's history
 // is zeroed, as the force loop would zero it when it found the pair apart.
+// Called by update() only, when its criterion asks for a selection: a selection asked for
+// from outside (after a restore, or particles moved by hand) or made by a build says nothing of
+// how fast the candidates age.
+void NeighborList::adapt_margin() {
+  constexpr double kWeight = 0.25;  // of the newest interval in the running mean
+  mean_selection_interval_ += kWeight * (static_cast<double>(updates_since_selection_) - mean_selection_interval_);
+  if (mean_selection_interval_ < kShortSelection && margin_ < kMaxMarginFraction * skin_) {
+    margin_ = std::min(2 * margin_, kMaxMarginFraction * skin_);
+    mean_selection_interval_ = kNeutralInterval;
+  } else if (mean_selection_interval_ > kLongSelection && margin_ > kMinMarginFraction * skin_) {
+    margin_ = std::max(margin_ / 2, kMinMarginFraction * skin_);
+    mean_selection_interval_ = kNeutralInterval;
+  }
+}
+
 void NeighborList::select_candidates(const Particles& p, const TriclinicBox& box) {
   const auto shifts = image_shifts(box);
   const std::size_t n = p.size();
@@ -380,6 +430,7 @@ void NeighborList::select_candidates(const Particles& p, const TriclinicBox& box
   }
   resize_with_room(candidate_images_, entries);
   resize_with_room(candidate_shear_, 3 * entries);
+  nearest_gap_.assign(n, std::numeric_limits<double>::infinity());
   int m = 0;
   for (std::size_t i = 0; i < n; ++i) {
     candidate_offsets_[i] = m;
@@ -399,7 +450,12 @@ void NeighborList::select_candidates(const Particles& p, const TriclinicBox& box
       std::copy_n(history, 3, &candidate_shear_[3 * static_cast<std::size_t>(m)]);
       candidate_of_entry_[k] = near ? m : -1;
       m += near;
-      if (!near) std::fill_n(history, 3, 0.0);
+      if (!near) {
+        std::fill_n(history, 3, 0.0);
+        const double gap = std::sqrt(delx * delx + dely * dely + delz * delz) - (rad[i] + rad[j]);
+        nearest_gap_[i] = std::min(nearest_gap_[i], gap);
+        nearest_gap_[j] = std::min(nearest_gap_[j], gap);
+      }
     }
   }
   candidate_offsets_[n] = m;
@@ -409,6 +465,7 @@ void NeighborList::select_candidates(const Particles& p, const TriclinicBox& box
   zc_ = p.z;
   boxc_ = box;
   ++selections_;
+  updates_since_selection_ = 0;
 }
 
 }  // namespace flowarrest

@@ -19,10 +19,14 @@
 // Contact candidates, a second, thinner shell inside the list: the entries whose pair was
 // within candidate_margin() of touching when they were selected, in list order. The force
 // loop tests only these, about a third of the list in a dense packing. They are reselected
-// from the list, without the cell search, by the same criterion with the margin in place of
-// the skin, measured from the positions at the selection; every other entry's history is zero
-// (its pair cannot touch before the next selection). The candidates change only which pairs
-// are tested, never a force or a history, so they are not saved in a checkpoint.
+// from the list, without the cell search, when a pair that is not a candidate could touch:
+// each particle's displacement since the selection is held against its own nearest
+// non-candidate, the smallest gap among its entries that are not candidates (at least the
+// margin), with the cell's deformation counted as in the rebuild criterion. A per-particle
+// test lets a selection last while the fastest particle has nothing near it, so that a
+// thinner margin pays. Every other entry's history is zero (its pair cannot touch before the
+// next selection). The candidates change only which pairs are tested, never a force or a
+// history, so they are not saved in a checkpoint.
 //
 // Contact history (the tangential spring) belongs to each entry. A candidate's is stored with
 // the candidates, in their order, so that the force loop reads and writes it in one stream; it
@@ -50,9 +54,22 @@ class CellTooSmallError : public std::runtime_error {
 
 class NeighborList {
  public:
-  // The candidates' margin is this fraction of the skin (tuned in bench/: their selection
-  // runs every few tens of steps instead of every few hundred, over a third of the entries).
-  static constexpr double kCandidateMarginFraction = 0.125;
+  // The candidates' margin starts at this fraction of the skin and adapts to how long the
+  // selections last (in steps, that is update() calls), as a running mean over the last few
+  // selections that the criterion asked for (a build's selection ends an interval early for
+  // reasons of its own, and does not count; one that lasts kRenewedSelection steps is renewed,
+  // and counts): it doubles when the mean falls below
+  // kShortSelection, since a thin margin then costs a selection every few steps, and halves
+  // above kLongSelection, since candidates that will not touch for that long only cost the
+  // force loop; within [kMinMarginFraction, kMaxMarginFraction] of the skin. The margin changes
+  // which pairs are tested, never a result. Tuned on the bench/ systems, alternating in one
+  // process: a fixed sixteenth beat an eighth and a thirty-second under shear (selections
+  // every 14 to 20 steps), and a thirty-second beat both in a jammed packing (selections
+  // every few hundred steps).
+  static constexpr double kCandidateMarginFraction = 0.0625;
+  static constexpr double kMinMarginFraction = 1.0 / 64, kMaxMarginFraction = 0.25;
+  static constexpr double kShortSelection = 10, kLongSelection = 40;
+  static constexpr long kRenewedSelection = 200;  // steps after which a selection is renewed anyway
 
   explicit NeighborList(double skin = 0.2) : skin_(skin), margin_(skin * kCandidateMarginFraction) {}
 
@@ -124,12 +141,18 @@ class NeighborList {
   // The candidates' history written into `history`, the entries' storage or a copy of it.
   void scatter_candidate_history(std::vector<double>& history) const;
   void drop_candidates();  // after their history went back to the entries
+  void adapt_margin();      // before a selection that update()'s criterion asked for
 
   double skin_;
   double margin_;
   double range_ = 0;  // largest diameter + skin
   long builds_ = 0;
   long selections_ = 0;
+  long updates_since_selection_ = 0;
+  // Running mean of the criterion's selection intervals; it starts, and restarts after each
+  // change of the margin, between the two limits.
+  double mean_selection_interval_ = kNeutralInterval;
+  static constexpr double kNeutralInterval = 20;
 
   std::vector<int> offsets_, neighbors_;
   int max_entries_ = 0;
@@ -156,8 +179,9 @@ class NeighborList {
   std::vector<double> candidate_shear_;  // the candidates' history; their entries' in shear_ is stale
   std::vector<int> candidate_of_entry_;  // per entry: its candidate, or -1
   std::size_t num_candidates_ = 0;       // the arrays above hold more, left from earlier selections
-  // State at the last selection, for its criterion.
-  std::vector<double> xc_, yc_, zc_;
+  // State at the last selection, for its criterion: positions, and per particle the smallest
+  // gap (surface to surface) to a partner in an entry that is not a candidate.
+  std::vector<double> xc_, yc_, zc_, nearest_gap_;
   TriclinicBox boxc_;
 };
 

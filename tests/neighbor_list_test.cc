@@ -329,5 +329,37 @@ TEST(NeighborList, CandidatesHoldEveryTouchingPairInAHotPacking) {
   expect_candidates_hold_every_touching_pair(sim, 1500);
 }
 
+// The candidates' margin adapts to how long selections last; it never changes a result (the
+// tests above check the candidates at every step, the margin adapting as they run).
+TEST(NeighborList, MarginThickensUnderFastShear) {
+  Simulation sim = parity_packing_under(RateControlledShear{.shear_rate = 0.05}, 0);
+  const double start = sim.neighbor_list().candidate_margin();
+  EXPECT_EQ(start, NeighborList::kCandidateMarginFraction * sim.neighbor_list().skin());
+  sim.run(1500);
+  EXPECT_GT(sim.neighbor_list().candidate_margin(), start);
+}
+
+TEST(NeighborList, MarginThinsToItsFloorInAStillSystemByRenewedSelections) {
+  // Spheres at rest on a lattice, 1.5 d apart: nothing moves, so only the renewal selects.
+  const TriclinicBox box(Vec3::Zero(), 6, 6, 6, 0, 0, 0);
+  Particles p;
+  long label = 1;
+  for (int a = 0; a < 4; ++a)
+    for (int b = 0; b < 4; ++b)
+      for (int c = 0; c < 4; ++c) p.add(label++, 1, 0.5, kUnitDensity, 1.5 * a + 0.2, 1.5 * b + 0.2, 1.5 * c + 0.2);
+  Simulation sim(p, box, SimulationParams{});
+  const double skin = sim.neighbor_list().skin();
+  const long selections = sim.neighbor_list().candidate_selections();
+  sim.run(NeighborList::kRenewedSelection - 1);
+  EXPECT_EQ(sim.neighbor_list().candidate_selections(), selections) << "renewed before its time";
+  sim.run(10 * NeighborList::kRenewedSelection);
+  EXPECT_EQ(sim.neighbor_list().candidate_margin(), NeighborList::kMinMarginFraction * skin);
+  // Once at the floor, a still system is not reselected any more.
+  const long at_floor = sim.neighbor_list().candidate_selections();
+  sim.run(3 * NeighborList::kRenewedSelection);
+  EXPECT_EQ(sim.neighbor_list().candidate_selections(), at_floor);
+  EXPECT_EQ(sim.neighbor_list().builds(), 1);
+}
+
 }  // namespace
 }  // namespace flowarrest
