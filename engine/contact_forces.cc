@@ -42,12 +42,7 @@ constexpr std::size_t kPrefetchFromParticles = 32768;
 // on alternating runs once the passes were flat).
 constexpr int kPrefetchAhead = 32;
 
-// Slot s of the batch: lane s % kLanes of block s / kLanes.
-struct Slot {
-  PairBlock& block;
-  std::size_t lane;
-};
-inline Slot slot(ContactBatch& b, std::size_t s) { return {b.blocks[s / kLanes], s % kLanes}; }
+// Slot s of the batch is lane s % kLanes of block s / kLanes.
 inline const PairBlock& block_of(const ContactBatch& b, std::size_t s) { return b.blocks[s / kLanes]; }
 
 // The particles [first, end) and their candidates [first_candidate, end_candidate): slot s of

@@ -396,8 +396,6 @@ bool NeighborList::update(Particles& p, const TriclinicBox& box) {
   return false;
 }
 
-// Every entry within the margin of touching becomes a candidate; every other entry's history
-// is zeroed, as the force loop would zero it when it found the pair apart.
 // Called by update() only, when its criterion asks for a selection: a selection asked for
 // from outside (after a restore, or particles moved by hand) or made by a build says nothing of
 // how fast the candidates age.
@@ -413,6 +411,9 @@ void NeighborList::adapt_margin() {
   }
 }
 
+// Every entry within the margin of touching becomes a candidate; every other entry's history
+// is zeroed, as the force loop would zero it when it found the pair apart, and its gap counts
+// towards its particles' nearest non-candidate.
 void NeighborList::select_candidates(const Particles& p, const TriclinicBox& box) {
   const auto shifts = image_shifts(box);
   const std::size_t n = p.size();

@@ -26,7 +26,8 @@
 // test lets a selection last while the fastest particle has nothing near it, so that a
 // thinner margin pays. Every other entry's history is zero (its pair cannot touch before the
 // next selection). The candidates change only which pairs are tested, never a force or a
-// history, so they are not saved in a checkpoint.
+// history, so they are not saved in a checkpoint (their margin is, so that a resumed run goes
+// on selecting as the first would have).
 //
 // Contact history (the tangential spring) belongs to each entry. A candidate's is stored with
 // the candidates, in their order, so that the force loop reads and writes it in one stream; it
@@ -56,16 +57,15 @@ class NeighborList {
  public:
   // The candidates' margin starts at this fraction of the skin and adapts to how long the
   // selections last (in steps, that is update() calls), as a running mean over the last few
-  // selections that the criterion asked for (a build's selection ends an interval early for
-  // reasons of its own, and does not count; one that lasts kRenewedSelection steps is renewed,
-  // and counts): it doubles when the mean falls below
-  // kShortSelection, since a thin margin then costs a selection every few steps, and halves
-  // above kLongSelection, since candidates that will not touch for that long only cost the
-  // force loop; within [kMinMarginFraction, kMaxMarginFraction] of the skin. The margin changes
-  // which pairs are tested, never a result. Tuned on the bench/ systems, alternating in one
-  // process: a fixed sixteenth beat an eighth and a thirty-second under shear (selections
-  // every 14 to 20 steps), and a thirty-second beat both in a jammed packing (selections
-  // every few hundred steps).
+  // selections that the criterion asked for. A build's selection ends an interval early for
+  // reasons of its own and does not count; a selection that lasts kRenewedSelection steps is
+  // renewed, and counts. The margin doubles when the mean falls below kShortSelection, since a
+  // thin margin then costs a selection every few steps, and halves above kLongSelection, since
+  // candidates that will not touch for that long only cost the force loop; it stays within
+  // [kMinMarginFraction, kMaxMarginFraction] of the skin. It changes which pairs are tested,
+  // never a result. Tuned on the bench/ systems, alternating in one process: a fixed sixteenth
+  // beat an eighth and a thirty-second under shear (selections every 14 to 20 steps), and a
+  // thirty-second beat both in a jammed packing (selections every few hundred steps).
   static constexpr double kCandidateMarginFraction = 0.0625;
   static constexpr double kMinMarginFraction = 1.0 / 64, kMaxMarginFraction = 0.25;
   static constexpr double kShortSelection = 10, kLongSelection = 40;
