@@ -19,8 +19,8 @@ class CheckpointError : public std::runtime_error {
 };
 
 // 2: the run's payload also holds the last recorded sample (checkpoints at any step) and the
-// outcome detector's bounded history. 4: the neighbour list's adapted candidate margin, the
-// steps since its last selection and their running mean.
+// outcome detector's bounded history. 4: the neighbour list's adapted candidate margin and
+// the running mean of its selections' lengths.
 inline constexpr std::uint32_t kCheckpointFormatVersion = 4;
 
 // Throws CheckpointError naming the file when it cannot be written; the temporary file is then

@@ -267,7 +267,6 @@ void NeighborList::save(internal::BinaryWriter& w) const {
   w.put_vector(z0_);
   internal::put_box(w, box0_);
   w.put(margin_);
-  w.put(updates_since_selection_);
   w.put(mean_selection_interval_);
 }
 
@@ -286,8 +285,9 @@ void NeighborList::restore(internal::BinaryReader& r) {
   y0_ = r.get_vector<double>();
   z0_ = r.get_vector<double>();
   box0_ = internal::get_box(r);
+  // The steps since the selection are not kept: the reselection that follows a restore
+  // restarts them.
   margin_ = r.get<double>();
-  updates_since_selection_ = r.get<long>();
   mean_selection_interval_ = r.get<double>();
 }
 
