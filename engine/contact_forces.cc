@@ -125,6 +125,11 @@ FLOWARREST_CPU_CLONES void collect(const GatherRecord* __restrict records, const
   const double* __restrict sx = shift.x;
   const double* __restrict sy = shift.y;
   const double* __restrict sz = shift.z;
+  const auto lane = [&](PairBlock& q, int c, int l) {
+    const int j = neighbors[c], image = images[c];
+    collect_pair<kAffine>(records[owners[c]], records[j], j, sx[image], sy[image], sz[image], history + 3 * c, L, q,
+                          static_cast<std::size_t>(l));
+  };
   const std::size_t full = chunk.size() / kLanes;
   for (std::size_t n = 0; n < full; ++n) {
     PairBlock& q = b.blocks[n];
@@ -137,24 +142,13 @@ FLOWARREST_CPU_CLONES void collect(const GatherRecord* __restrict records, const
       }
     }
 #pragma GCC ivdep
-    for (int l = 0; l < static_cast<int>(kLanes); ++l) {
-      const int c = first + l;
-      const int j = neighbors[c], image = images[c];
-      collect_pair<kAffine>(records[owners[c]], records[j], j, sx[image], sy[image], sz[image], history + 3 * c, L, q,
-                            static_cast<std::size_t>(l));
-    }
+    for (int l = 0; l < static_cast<int>(kLanes); ++l) lane(q, first + l, l);
   }
   // The last block's lanes past the chunk's last candidate repeat it: the law's values there
   // are never applied.
   if (full * kLanes < chunk.size()) {
-    PairBlock& q = b.blocks[full];
     const int first = chunk.first_candidate + static_cast<int>(full * kLanes);
-    for (int l = 0; l < static_cast<int>(kLanes); ++l) {
-      const int c = std::min(first + l, last_candidate);
-      const int j = neighbors[c], image = images[c];
-      collect_pair<kAffine>(records[owners[c]], records[j], j, sx[image], sy[image], sz[image], history + 3 * c, L, q,
-                            static_cast<std::size_t>(l));
-    }
+    for (int l = 0; l < static_cast<int>(kLanes); ++l) lane(b.blocks[full], std::min(first + l, last_candidate), l);
   }
 }
 

@@ -18,7 +18,8 @@
 //
 // Contact candidates, a second, thinner shell inside the list: the entries whose pair was
 // within candidate_margin() of touching when they were selected, in list order. The force
-// loop tests only these, about a third of the list in a dense packing. They are reselected
+// loop tests only these: in the bench/ packings about 1.1 candidates a touching pair, against
+// 1.7 (sheared) to 2.1 (jammed) entries. They are reselected
 // from the list, without the cell search, when a pair that is not a candidate could touch:
 // each particle's displacement since the selection is held against its own nearest
 // non-candidate, the smallest gap among its entries that are not candidates (at least the
