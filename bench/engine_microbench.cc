@@ -9,6 +9,7 @@
 #include "engine/contact_forces.h"
 #include "engine/lammps_data.h"
 #include "engine/reference_contact_forces.h"
+#include "engine/replicate.h"
 #include "engine/simulation.h"
 
 namespace flowarrest {
@@ -16,23 +17,7 @@ namespace {
 
 // The reference packing repeated k times along each axis.
 SystemState replicated_packing(int k) {
-  const SystemState base = read_lammps_data(std::string(FLOWARREST_SOURCE_DIR) + "/tests/lammps/data.parity");
-  const TriclinicBox& b = base.box;
-  SystemState out{Particles{}, TriclinicBox(b.lo(), k * b.lx(), k * b.ly(), k * b.lz(), k * b.xy(), k * b.xz(), k * b.yz())};
-  long id = 1;
-  for (int a = 0; a < k; ++a)
-    for (int c = 0; c < k; ++c)
-      for (int d = 0; d < k; ++d) {
-        const Vec3 shift = b.lattice_vector(a, c, d);
-        const Particles& p = base.particles;
-        for (std::size_t i = 0; i < p.size(); ++i) {
-          out.particles.add(id++, 1, p.radius[i], kUnitDensity, p.x[i] + shift[0], p.y[i] + shift[1], p.z[i] + shift[2]);
-          out.particles.vx.back() = p.vx[i];
-          out.particles.vy.back() = p.vy[i];
-          out.particles.vz.back() = p.vz[i];
-        }
-      }
-  return out;
+  return replicate(read_lammps_data(std::string(FLOWARREST_SOURCE_DIR) + "/tests/lammps/data.parity"), {k, k, k});
 }
 
 // The contact law alone (the pair kernel), on the touching pairs of the reference packing as

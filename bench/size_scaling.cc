@@ -4,6 +4,11 @@
 // minutes a benchmark script takes, so sizes timed one after the other differ by that much for
 // no reason of their own; interleaved blocks share the drift, and the sizes' ratio survives it.
 //
+// A config may name copies of its start along the cell's lattice vectors, CONFIG@AxBxC: the
+// same local structure at A B C times the size, so that what the size alone costs can be told
+// from what a different packing costs, and the same copies stacked along different axes show
+// whether the particles' order (cell after cell, the last axis slowest) matters.
+//
 // The step loop alone is timed (no samples, no output), as in `flowarrest run` between
 // samples. The first block of each is a warm-up and is not counted.
 #include <CLI/CLI.hpp>
@@ -13,9 +18,12 @@
 #include <fmt/format.h>
 #include <limits>
 #include <memory>
+#include <optional>
+#include <regex>
 #include <string>
 #include <vector>
 
+#include "engine/replicate.h"
 #include "engine/run.h"
 #include "engine/run_config.h"
 #include "engine/simulation.h"
@@ -32,16 +40,45 @@ struct System {
   long first_builds = 0, first_selections = 0;
 };
 
+inline constexpr long kMaxCopies = 1'000'000;
+
+struct ConfigArgument {
+  std::string path;
+  Copies copies{1, 1, 1};
+};
+
+// CONFIG@AxBxC: the config's path and its copies; the whole argument is the path when it does
+// not end in that form. Throws invalid_argument for a count below 1 or more than kMaxCopies
+// copies in all.
+ConfigArgument parse_config_argument(const std::string& argument) {
+  static const std::regex copies_suffix(R"((.*)@(\d+)x(\d+)x(\d+))");
+  std::smatch m;
+  if (!std::regex_match(argument, m, copies_suffix)) return {argument};
+  ConfigArgument c{m[1].str()};
+  long product = 1;
+  for (int k = 0; k < 3; ++k) {
+    const std::string digits = m[k + 2].str();
+    const int n = digits.size() > 6 ? 0 : std::stoi(digits);
+    c.copies[static_cast<std::size_t>(k)] = n;
+    product *= n;
+  }
+  if (product < 1 || product > kMaxCopies) {
+    throw std::invalid_argument(argument + ": copies: each must be at least 1 and their product at most 10^6");
+  }
+  return c;
+}
+
 // Throws ConfigError for a bad config, and invalid_argument naming the config (and its field,
 // where there is one) for a start that cannot be made.
-System load_system(const std::string& path, long particle_steps) {
-  const RunConfig config = load_run_config(path);
+System load_system(const std::string& argument, long particle_steps) {
+  const ConfigArgument arg = parse_config_argument(argument);
+  const RunConfig config = load_run_config(arg.path);
   System s;
-  s.config = path;
+  s.config = argument;
   try {
-    s.sim = std::make_unique<Simulation>(make_simulation(config));
+    s.sim = std::make_unique<Simulation>(make_simulation(config, replicate(initial_state(config), arg.copies)));
   } catch (const std::exception& e) {
-    throw std::invalid_argument(start_error_message(e, path).value_or(path + ": " + e.what()));
+    throw std::invalid_argument(start_error_message(e, arg.path).value_or(arg.path + ": " + e.what()));
   }
   const long n = static_cast<long>(s.sim->particles().size());
   s.block_steps = std::max(1L, particle_steps / n);
@@ -122,7 +159,8 @@ int main(int argc, char** argv) {
   long particle_steps = 10'000'000;
   int rounds = 8;
   bool quiet = false;
-  app.add_option("CONFIG", configs, "Run configs (flowarrest run's JSON), one system each")->required();
+  app.add_option("CONFIG", configs, "Run configs (flowarrest run's JSON), one system each; CONFIG@AxBxC runs its start repeated A, B and C "
+                 "times along the cell's lattice vectors")->required();
   app.add_option("--particle-steps", particle_steps, "Particle-steps per block (steps = this / N, at least 1)")
       ->check(CLI::Range(1L, std::numeric_limits<long>::max()))
       ->capture_default_str();

@@ -15,6 +15,7 @@ add_library(flowarrest_engine
   particles.cc
   random_start.cc
   reference_contact_forces.cc
+  replicate.cc
   run.cc
   run_config.cc
   run_judge.cc

@@ -20,6 +20,7 @@ add_executable(flowarrest_tests
   random_start_test.cc
   reference_comparison_test.cc
   refinement_test.cc
+  replicate_test.cc
   report_figures_test.cc
   report_test.cc
   run_config_test.cc

@@ -49,6 +49,16 @@ TEST_F(SizeScalingCliTest, TimesEveryConfigInBlocksOfTheGivenParticleSteps) {
   EXPECT_NE(r.out.find("| +0.0% | +0.0% |", first_row), std::string::npos) << r.out;
 }
 
+TEST_F(SizeScalingCliTest, RunsAConfigsStartRepeatedAlongItsLatticeVectors) {
+  const fs::path config = write_config("base.json", shear_config(200));
+  const std::string stacked = config.string() + "@1x2x3";
+  const CliResult r = run_tool({config.string(), stacked, "--particle-steps", "24000", "--rounds", "1", "--quiet"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  // Six copies of N = 200: 20 steps a block of 24000 particle-steps, against 120 for one.
+  EXPECT_NE(r.out.find("| " + config.string() + " | 200 | 120 | "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| " + stacked + " | 1200 | 20 | "), std::string::npos) << r.out;
+}
+
 TEST_F(SizeScalingCliTest, ShowsProgressUnlessQuiet) {
   const fs::path config = write_config("one.json", shear_config(200));
   const CliResult r = run_tool({config.string(), "--particle-steps", "2000", "--rounds", "2"});
@@ -62,6 +72,9 @@ TEST_F(SizeScalingCliTest, RefusesBadInputInOneLine) {
   expect_usage_error(run_tool({(dir_ / "missing.json").string()}), {"missing.json"});
   expect_usage_error(run_tool({good.string(), "--rounds", "0"}), {"--rounds"});
   expect_usage_error(run_tool({good.string(), "--particle-steps", "-5"}), {"--particle-steps"});
+  expect_usage_error(run_tool({good.string() + "@1x0x2"}), {"good.json@1x0x2", "copies"});
+  expect_usage_error(run_tool({good.string() + "@1000x1000x2"}), {"good.json@1000x1000x2", "copies"});
+  expect_usage_error(run_tool({(dir_ / "missing.json").string() + "@2x2x2"}), {"missing.json"});
   const fs::path bad_field = write_config("bad_field.json", R"({"N": 200, "skin": -1})");
   expect_usage_error(run_tool({bad_field.string()}), {"bad_field.json", "skin"});
   const fs::path no_data = write_config(
