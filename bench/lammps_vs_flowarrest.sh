@@ -53,7 +53,9 @@ process wall time of every run is printed too. OMP_NUM_THREADS=1; both run as on
 With more than one size, each case ends with flowarrest's cost per particle-step across the
 sizes measured in one process (build/bench/flowarrest_size_scaling, or $SIZE_SCALING): the
 sizes' runs above are minutes apart, and a shared machine's speed drifts by 15 to 20% in
-that time, so their ratio is less certain than the interleaved one.
+that time, so their ratio is less certain than the interleaved one. A second table repeats
+the smallest size's packing along z to each larger size that is a multiple of it (CONFIG@1x1xK):
+the same local structure and contacts, so what it costs more is the size alone.
 EOF
 }
 
@@ -503,6 +505,19 @@ if (( ${#size_list[@]} > 1 )); then
       echo "flowarrest, $cs: cost per particle-step across N in one process (blocks of 1e7 particle-steps, 8 rounds):"
       echo
       "${pin[@]}" "$SCALING_BIN" --quiet "${configs[@]}" || die "flowarrest_size_scaling failed for $cs"
+      # The smallest packing stacked along z to each larger size that is a multiple of it: the
+      # same local structure, so the cost that remains is the size's own.
+      base="$DATA_DIR/$cs-N${size_list[0]}/flowarrest.json"
+      stacked=("$base")
+      for n in "${size_list[@]:1}"; do
+        (( n % size_list[0] == 0 )) && stacked+=("$base@1x1x$(( n / size_list[0] ))")
+      done
+      if (( ${#stacked[@]} > 1 )); then
+        echo
+        echo "flowarrest, $cs: the N = ${size_list[0]} packing repeated along z (the same local structure), in one process:"
+        echo
+        "${pin[@]}" "$SCALING_BIN" --quiet "${stacked[@]}" || die "flowarrest_size_scaling failed for $cs (repeated)"
+      fi
     done
   fi
 fi
