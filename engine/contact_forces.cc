@@ -162,10 +162,9 @@ FLOWARREST_CPU_CLONES void fill_records(const Particles& p, std::vector<GatherRe
   }
 }
 
-// The summed forces and torques into the particles' columns, and the records zeroed for the
-// next call while their lines are at hand (one pass instead of two).
-FLOWARREST_CPU_CLONES void store_forces(std::vector<ForceRecord>& forces, Particles& p) {
-  ForceRecord* __restrict f = forces.data();
+// The summed forces and torques into the particles' columns.
+FLOWARREST_CPU_CLONES void copy_forces(const std::vector<ForceRecord>& forces, Particles& p) {
+  const ForceRecord* __restrict f = forces.data();
   double* __restrict fx = p.fx.data();
   double* __restrict fy = p.fy.data();
   double* __restrict fz = p.fz.data();
@@ -175,7 +174,6 @@ FLOWARREST_CPU_CLONES void store_forces(std::vector<ForceRecord>& forces, Partic
   for (std::size_t i = 0; i < forces.size(); ++i) {
     fx[i] = f[i].fx, fy[i] = f[i].fy, fz[i] = f[i].fz;
     tx[i] = f[i].tx, ty[i] = f[i].ty, tz[i] = f[i].tz;
-    f[i] = ForceRecord{};
   }
 }
 
@@ -283,14 +281,14 @@ FLOWARREST_CPU_CLONES void apply(ForceRecord* forces, NeighborList& list, const 
 }
 
 template <TallyLevel kLevel, bool kPrefetch>
-void compute_in_chunks(Particles& p, const GatherRecord* records, ForceRecord* forces, const TriclinicBox& box,
+void compute_in_chunks(std::size_t n, const GatherRecord* records, ForceRecord* forces, const TriclinicBox& box,
                        NeighborList& list, const ForceCall& call, ContactBatch& batch, ContactTally* tally) {
   const ImageShifts shifts(NeighborList::image_shifts(box));
   const bool affine = call.params->contact_velocity == ContactVelocity::kFull && call.velocity_gradient != Mat3::Zero();
   batch.reserve(kChunk + static_cast<std::size_t>(list.max_entries()));
   VirialSums virial;
-  for (std::size_t next = 0; next < p.size();) {
-    const Chunk chunk = chunk_from(list, next, p.size());
+  for (std::size_t next = 0; next < n;) {
+    const Chunk chunk = chunk_from(list, next, n);
     affine ? collect<true, kPrefetch>(records, shifts, list, call, chunk, batch)
            : collect<false, kPrefetch>(records, shifts, list, call, chunk, batch);
     evaluate(call, batch, chunk.size());
@@ -301,16 +299,16 @@ void compute_in_chunks(Particles& p, const GatherRecord* records, ForceRecord* f
 }
 
 template <bool kPrefetch>
-void compute_at_level(Particles& p, const GatherRecord* records, ForceRecord* forces, const TriclinicBox& box,
+void compute_at_level(std::size_t n, const GatherRecord* records, ForceRecord* forces, const TriclinicBox& box,
                       NeighborList& list, const ForceCall& call, ContactBatch& batch, ContactTally* tally,
                       TallyLevel level) {
   switch (level) {
     case TallyLevel::kNone:
-      return compute_in_chunks<TallyLevel::kNone, kPrefetch>(p, records, forces, box, list, call, batch, tally);
+      return compute_in_chunks<TallyLevel::kNone, kPrefetch>(n, records, forces, box, list, call, batch, tally);
     case TallyLevel::kVirial:
-      return compute_in_chunks<TallyLevel::kVirial, kPrefetch>(p, records, forces, box, list, call, batch, tally);
+      return compute_in_chunks<TallyLevel::kVirial, kPrefetch>(n, records, forces, box, list, call, batch, tally);
     case TallyLevel::kFull:
-      return compute_in_chunks<TallyLevel::kFull, kPrefetch>(p, records, forces, box, list, call, batch, tally);
+      return compute_in_chunks<TallyLevel::kFull, kPrefetch>(n, records, forces, box, list, call, batch, tally);
   }
 }
 
@@ -318,16 +316,29 @@ void compute_at_level(Particles& p, const GatherRecord* records, ForceRecord* fo
 
 void ContactForces::compute(Particles& p, const TriclinicBox& box, NeighborList& list, const ForceCall& call,
                             ContactTally* tally, TallyLevel level) {
+  compute_records(p, box, list, call, tally, level);
+  store_forces(p);
+}
+
+void ContactForces::compute_records(const Particles& p, const TriclinicBox& box, NeighborList& list,
+                                    const ForceCall& call, ContactTally* tally, TallyLevel level) {
   if (!tally) level = TallyLevel::kNone;
   if (tally) *tally = ContactTally{};
   const bool prefetch =
       prefetch_ == Prefetch::kAlways || (prefetch_ == Prefetch::kAuto && p.size() >= kPrefetchFromParticles);
   fill_records(p, records_);
-  // The records are zero since the last call's store, unless the particle count changed.
-  if (force_records_.size() != p.size()) force_records_.assign(p.size(), ForceRecord{});
-  prefetch ? compute_at_level<true>(p, records_.data(), force_records_.data(), box, list, call, batch_, tally, level)
-           : compute_at_level<false>(p, records_.data(), force_records_.data(), box, list, call, batch_, tally, level);
-  store_forces(force_records_, p);
+  force_records_.assign(p.size(), ForceRecord{});
+  prefetch ? compute_at_level<true>(p.size(), records_.data(), force_records_.data(), box, list, call, batch_, tally, level)
+           : compute_at_level<false>(p.size(), records_.data(), force_records_.data(), box, list, call, batch_, tally, level);
+}
+
+void ContactForces::store_forces(Particles& p) const { copy_forces(force_records_, p); }
+
+void ContactForces::load_forces(const Particles& p) {
+  force_records_.resize(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    force_records_[i] = {p.fx[i], p.fy[i], p.fz[i], p.tx[i], p.ty[i], p.tz[i]};
+  }
 }
 
 std::size_t ContactForces::memory_bytes() const {

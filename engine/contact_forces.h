@@ -89,12 +89,20 @@ class ContactForces {
   // Zeroes and recomputes forces and torques, and resets and fills *tally to the given level.
   void compute(Particles& p, const TriclinicBox& box, NeighborList& list, const ForceCall& call,
                ContactTally* tally, TallyLevel level = TallyLevel::kFull);
+  // The same forces and torques, left in force_records() and not stored into the particles'
+  // columns: a step's kicks read them there, one record a particle instead of six columns,
+  // and the columns are filled only when someone looks (store_forces).
+  void compute_records(const Particles& p, const TriclinicBox& box, NeighborList& list, const ForceCall& call,
+                       ContactTally* tally, TallyLevel level);
+  const std::vector<internal::ForceRecord>& force_records() const { return force_records_; }
+  void store_forces(Particles& p) const;  // force_records() into the columns
+  void load_forces(const Particles& p);   // the columns into force_records() (a restored state)
   std::size_t memory_bytes() const;
 
  private:
   internal::ContactBatch batch_;
   std::vector<internal::GatherRecord> records_;  // the particles' records, refilled every call
-  std::vector<internal::ForceRecord> force_records_;  // zero between calls
+  std::vector<internal::ForceRecord> force_records_;  // the last call's forces and torques
   Prefetch prefetch_;
 };
 

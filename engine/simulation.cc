@@ -36,7 +36,8 @@ inline void follow_upper(const Mat3& f, const Vec3& lo, double& x, double& y, do
 }
 
 // v <- last (v + dtf f / m) after v <- first v, and w <- w + dtfrotate t / (r^2 m).
-FLOWARREST_CPU_CLONES void kick(Particles& p, double dtf, double dtfrotate, const Mat3& first, const Mat3& last) {
+FLOWARREST_CPU_CLONES void kick(Particles& p, const std::vector<internal::ForceRecord>& forces, double dtf,
+                                double dtfrotate, const Mat3& first, const Mat3& last) {
   const std::size_t n = p.size();
   double* __restrict vx = p.vx.data();
   double* __restrict vy = p.vy.data();
@@ -44,12 +45,7 @@ FLOWARREST_CPU_CLONES void kick(Particles& p, double dtf, double dtfrotate, cons
   double* __restrict wx = p.wx.data();
   double* __restrict wy = p.wy.data();
   double* __restrict wz = p.wz.data();
-  const double* __restrict fx = p.fx.data();
-  const double* __restrict fy = p.fy.data();
-  const double* __restrict fz = p.fz.data();
-  const double* __restrict tx = p.tx.data();
-  const double* __restrict ty = p.ty.data();
-  const double* __restrict tz = p.tz.data();
+  const internal::ForceRecord* __restrict f = forces.data();
   const double* __restrict mass = p.mass.data();
   const double* __restrict radius = p.radius.data();
 #pragma GCC ivdep
@@ -57,17 +53,17 @@ FLOWARREST_CPU_CLONES void kick(Particles& p, double dtf, double dtfrotate, cons
     double x = vx[i], y = vy[i], z = vz[i];
     scale_upper(first, x, y, z);
     const double dtfm = dtf / mass[i];
-    x += dtfm * fx[i];
-    y += dtfm * fy[i];
-    z += dtfm * fz[i];
+    x += dtfm * f[i].fx;
+    y += dtfm * f[i].fy;
+    z += dtfm * f[i].fz;
     scale_upper(last, x, y, z);
     vx[i] = x;
     vy[i] = y;
     vz[i] = z;
     const double dtirotate = dtfrotate / (radius[i] * radius[i] * mass[i]);
-    wx[i] += dtirotate * tx[i];
-    wy[i] += dtirotate * ty[i];
-    wz[i] += dtirotate * tz[i];
+    wx[i] += dtirotate * f[i].tx;
+    wy[i] += dtirotate * f[i].ty;
+    wz[i] += dtirotate * f[i].tz;
   }
 }
 
@@ -162,7 +158,8 @@ void Simulation::compute_forces(bool update_history, bool tally) {
   const bool stress = std::holds_alternative<StressControlled>(params_.protocol);
   const TallyLevel level =
       tally ? TallyLevel::kFull : (stress ? TallyLevel::kVirial : TallyLevel::kNone);
-  forces_.compute(p_, box_, list_, call, &tally_, level);
+  forces_.compute_records(p_, box_, list_, call, &tally_, level);
+  forces_stored_ = false;
 }
 
 // Half a step of dP_g/dt = V (sigma_drive - sigma_a) + (2K/3N) 1 on the free components.
@@ -216,7 +213,7 @@ void Simulation::kick_particles(HalfKick order) {
   const Mat3 scaling = velocity_scaling().value_or(Mat3::Identity());
   const Mat3 first = order == HalfKick::kScaleThenKick ? scaling : Mat3::Identity();
   const Mat3 last = order == HalfKick::kKickThenScale ? scaling : Mat3::Identity();
-  kick(p_, dtf, dtfrotate, first, last);
+  kick(p_, forces_.force_records(), dtf, dtfrotate, first, last);
   // The cell kick after the outgoing half needs the kinetic tensor of these velocities (and
   // spins, in LAMMPS's mode); summed here in order (a sum that vectorised would round
   // differently from kinetic_stress_volume).
@@ -316,9 +313,10 @@ std::vector<std::vector<double>*> particle_columns(Particles& p) {
 }  // namespace
 
 void Simulation::save(internal::BinaryWriter& w) const {
+  store_forces();
   w.put_vector(p_.id);
   w.put_vector(p_.type);
-  for (const auto* column : particle_columns(const_cast<Particles&>(p_))) w.put_vector(*column);
+  for (const auto* column : particle_columns(p_)) w.put_vector(*column);
   internal::put_box(w, box_);
   internal::put_matrix(w, cell_rate_);
   w.put(applied_work_);
@@ -331,6 +329,7 @@ void Simulation::save(internal::BinaryWriter& w) const {
 
 void Simulation::restore(internal::BinaryReader& r) {
   kinetic_.reset();
+  forces_stored_ = true;  // the columns read below hold the forces, which load_forces takes
   const std::size_t n = p_.size();
   p_.id = r.get_vector<std::int64_t>();
   p_.type = r.get_vector<int>();
@@ -346,6 +345,7 @@ void Simulation::restore(internal::BinaryReader& r) {
   for (auto* column : particle_columns(p_)) {
     if (column->size() != n) throw internal::TruncatedData("particle count differs from the config's");
   }
+  forces_.load_forces(p_);
   list_.select_candidates(p_, box_);
 }
 

@@ -53,9 +53,14 @@ class Simulation {
   void step(bool tally = false);
   void run(long steps);
 
-  const Particles& particles() const { return p_; }
-  // For tests and set-up; call refresh() after.
+  const Particles& particles() const {
+    store_forces();
+    return p_;
+  }
+  // For tests and set-up; call refresh() after (the step's kicks read the forces of the last
+  // force call, not the columns).
   Particles& mutable_particles() {
+    store_forces();
     kinetic_.reset();
     return p_;
   }
@@ -101,9 +106,17 @@ class Simulation {
   TriclinicBox moved_cell(double duration);  // accumulates the applied work
   void update_neighbors();
   void compute_forces(bool update_history, bool tally);
+  // The last force call's forces into the particles' columns, once per call: the step reads
+  // them from the force call's records, and only an observer needs the columns.
+  void store_forces() const {
+    if (forces_stored_) return;
+    forces_.store_forces(p_);
+    forces_stored_ = true;
+  }
   double cell_mass() const;
 
-  Particles p_;
+  mutable Particles p_;  // mutable for its force columns alone (store_forces)
+  mutable bool forces_stored_ = true;
   TriclinicBox box_;
   SimulationParams params_;
   NeighborList list_;
