@@ -18,7 +18,6 @@
 #include <fmt/format.h>
 #include <limits>
 #include <memory>
-#include <optional>
 #include <regex>
 #include <string>
 #include <vector>
