@@ -98,14 +98,23 @@ class Manager {
     if (lost > 0) spdlog::info("requeued {} runs left running by an earlier manager", lost);
   }
 
-  // One round: record what has finished (waiting up to wait_seconds), refine when nothing is
-  // left to run, and start what is queued. Returns whether the campaign is complete.
+  // One round: record what has finished (waiting up to wait_seconds), refine once the queue
+  // is empty and a run has ended since the last refinement, and start what is queued. Returns
+  // whether the campaign is complete.
+  //
+  // Each boundary is refined as soon as its own runs are done, not once every run of the
+  // campaign is: a worker that would wait for another boundary's last run starts this one's
+  // next point instead. Each boundary's points follow from its own results alone, so the
+  // campaign's runs are the same either way.
   bool step(double wait_seconds) {
     for (const auto& c : executor_.wait(wait_seconds)) record(c);
     executor_.recorded();
-    if (executor_.running() == 0 && queued().empty()) {
-      if (refine() == 0) return true;
+    // Points whose runs are all done already (another campaign's) leave the queue empty:
+    // refine again, for the next point.
+    while (refine_due_ && queued().empty()) {
+      if (refine() == 0) refine_due_ = false;
     }
+    if (executor_.running() == 0 && queued().empty()) return true;
     if (options_.stop_requested && options_.stop_requested->load()) return false;  // start nothing new
     start_queued();
     progress_.update(store_.counts(id_), finished_here_);
@@ -154,6 +163,7 @@ class Manager {
       const db::ResultRecord result = read_run_result(out);
       store_.mark_done(run_id, result, read_downsampled_timeseries(out, read_collision_time(out)));
       ++finished_here_;
+      refine_due_ = true;
     } catch (const std::exception& e) {
       crashed(run_id, hash, fmt::format("unreadable result: {}", e.what()));
     }
@@ -169,6 +179,7 @@ class Manager {
                     run ? run->attempts : 0);
       store_.mark_failed(run_id, reason);
       ++finished_here_;
+      refine_due_ = true;
     }
   }
 
@@ -224,6 +235,7 @@ class Manager {
   Executor& executor_;
   CampaignProgress progress_;
   long finished_here_ = 0;
+  bool refine_due_ = true;  // a run has ended (or none has been seen yet) since the last refine()
 };
 
 }  // namespace

@@ -44,7 +44,8 @@ CampaignOutcome run_campaign_with(Executor& executor, db::Store& store, std::int
                                   const CampaignConfig& config, const CampaignOptions& options, double poll_seconds);
 
 // One round without waiting, for a detached campaign: records what has finished, refines
-// when nothing is left to run, submits what is queued and updates the critical values.
+// each boundary whose runs are all done, submits what is queued and updates the critical
+// values.
 // Returns whether the campaign is complete. Safe to repeat: nothing is recorded twice.
 bool sync_campaign(Executor& executor, db::Store& store, std::int64_t campaign_id, const CampaignConfig& config,
                    const CampaignOptions& options);

@@ -8,6 +8,7 @@
 
 #include "campaign/campaign_config.h"
 #include "campaign/campaign_manager.h"
+#include "campaign/local_executor.h"
 #include "campaign/run_identity.h"
 #include "db/store.h"
 #include "engine/run_config.h"
@@ -89,6 +90,78 @@ TEST(CampaignPlan, RefinementGoesOnThroughRunsAnotherCampaignDid) {
   EXPECT_EQ(points_of("first"), 2u + 2u) << "the grid and two refined points";
   EXPECT_EQ(points_of("second"), points_of("first"));
   EXPECT_EQ(store.query("SELECT count(*) FROM runs").rows.at(0).at(0), "6") << "the second campaign ran nothing";
+  fs::remove_all(dir);
+}
+
+// The real pool, except that the first mu_s = 0.5 run to end is kept "running" for a while:
+// a manager that refines each boundary as soon as its own runs are done starts the
+// mu_s = 0.3 boundary's next point meanwhile. Once nothing else can happen (the pool idle for a few
+// polls) the held run is let go, so that a manager that waits for every run still finishes.
+class HoldingExecutor final : public Executor {
+ public:
+  HoldingExecutor(const fs::path& work_dir, const std::string& program)
+      : Executor(work_dir), pool_(work_dir, program, 2) {}
+
+  std::size_t free_slots() const override { return pool_.free_slots() - (held_ ? 1 : 0); }
+  int running() const override { return pool_.running() + (held_ ? 1 : 0); }
+  std::vector<StartedRun> start(const std::vector<RunTask>& queued) override {
+    idle_polls_ = 0;
+    for (const RunTask& t : queued) {
+      const json spec = json::parse(t.spec_json);
+      const double ratio = spec["protocol"]["stress_ratio"];
+      if (spec["contact"]["mu_s"] == 0.3 && ratio != 0.1 && ratio != 0.8 && !held_group_.empty()) {
+        refined_while_the_other_boundary_ran = true;
+      }
+      if (spec["contact"]["mu_s"] == 0.5) held_group_.insert(t.hash);
+    }
+    return pool_.start(queued);
+  }
+  std::vector<RunCompletion> wait(double timeout_seconds) override {
+    std::vector<RunCompletion> out;
+    for (RunCompletion& c : pool_.wait(timeout_seconds)) {
+      if (!held_ && !held_once_ && held_group_.count(c.hash)) {
+        held_ = c;
+        held_once_ = true;
+      } else {
+        out.push_back(c);
+      }
+    }
+    if (held_ && out.empty() && pool_.running() == 0 && ++idle_polls_ > 3) {
+      out.push_back(*held_);
+      held_.reset();
+    }
+    for (const RunCompletion& c : out) held_group_.erase(c.hash);
+    return out;
+  }
+  std::vector<RunCompletion> stop() override { return pool_.stop(); }
+  bool adopts(std::int64_t, const std::string&, std::int64_t) const override { return false; }
+
+  bool refined_while_the_other_boundary_ran = false;
+
+ private:
+  LocalExecutor pool_;
+  std::optional<RunCompletion> held_;
+  bool held_once_ = false;
+  int idle_polls_ = 0;
+  std::set<std::string> held_group_;  // mu_s = 0.5 runs started and not yet reported
+};
+
+TEST(CampaignManager, RefinesEachBoundaryOnceItsOwnRunsAreDone) {
+  const fs::path dir = testing::scratch_dir("campaign_refines_each_boundary");
+  json config = tiny_campaign("two");
+  config["sweep"]["mu_s"] = {0.3, 0.5};
+  config["duration_tc"] = 3000;  // long enough for 0.1 to arrest
+  config["refinement"] = {{"max_points", 1}, {"seeds", 1}};
+  const CampaignConfig parsed = parse_campaign_config(config.dump(), "two.json");
+  db::Store store = db::Store::open((dir / "r.sqlite").string());
+  const std::int64_t id = plan_campaign(store, parsed);
+  HoldingExecutor executor(dir / "runs", FLOWARREST_BINARY);
+  CampaignOptions options;
+  options.show_progress = false;
+  const CampaignOutcome outcome = run_campaign_with(executor, store, id, parsed, options, 0.05);
+  EXPECT_EQ(outcome.runs_done, 8 + 2) << "the grid and one refined point a boundary";
+  EXPECT_EQ(outcome.runs_failed, 0);
+  EXPECT_TRUE(executor.refined_while_the_other_boundary_ran);
   fs::remove_all(dir);
 }
 
