@@ -20,6 +20,7 @@
 #include <memory>
 #include <regex>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/replicate.h"
@@ -75,7 +76,9 @@ System load_system(const std::string& argument, long particle_steps) {
   System s;
   s.config = argument;
   try {
-    s.sim = std::make_unique<Simulation>(make_simulation(config, replicate(initial_state(config), arg.copies)));
+    SystemState start = initial_state(config);
+    if (arg.copies != Copies{1, 1, 1}) start = replicate(start, arg.copies);
+    s.sim = std::make_unique<Simulation>(make_simulation(config, std::move(start)));
   } catch (const std::exception& e) {
     throw std::invalid_argument(start_error_message(e, arg.path).value_or(arg.path + ": " + e.what()));
   }
@@ -113,8 +116,8 @@ void print_table(const std::vector<System>& systems) {
       return events > 0 ? fmt::format("{:.0f}", static_cast<double>(s.timed_steps) / events) : std::string("none");
     };
     std::printf("| %s | %zu | %ld | %.2f | %+.1f%% | %+.1f%% | %s | %s |\n", s.config.c_str(),
-                s.sim->particles().size(), s.timed_steps, rate / 1e6, 100.0 * (rate / reference - 1.0), 100.0 * (reference / rate - 1.0), per(builds).c_str(),
-                per(selections).c_str());
+                s.sim->particles().size(), s.timed_steps, rate / 1e6, 100.0 * (rate / reference - 1.0),
+                100.0 * (reference / rate - 1.0), per(builds).c_str(), per(selections).c_str());
   }
 }
 

@@ -99,9 +99,7 @@ class NeighborList {
   int candidates_end(std::size_t i) const { return candidate_offsets_[i + 1]; }
   int candidate(int c) const { return candidates_[c]; }
   // The candidate's neighbor(candidate(c)) and image(candidate(c)), stored with it.
-  int candidate_neighbor(int c) const { return candidate_neighbors_[c]; }
   int candidate_owner(int c) const { return candidate_owners_[c]; }  // the i of its entry
-  int candidate_image(int c) const { return candidate_images_[c]; }
   std::size_t num_candidates() const { return num_candidates_; }
   // The candidates' columns, for loops that gather from them (at least num_candidates() long).
   // The images are ints, like the indices beside them, so that a loop over lanes vectorises

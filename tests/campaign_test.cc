@@ -102,7 +102,10 @@ class HoldingExecutor final : public Executor {
   HoldingExecutor(const fs::path& work_dir, const std::string& program)
       : Executor(work_dir), pool_(work_dir, program, 2) {}
 
-  std::size_t free_slots() const override { return pool_.free_slots() - (held_ ? 1 : 0); }
+  std::size_t free_slots() const override {
+    const std::size_t free = pool_.free_slots();  // the held run's slot is free in the pool
+    return held_ && free > 0 ? free - 1 : free;
+  }
   int running() const override { return pool_.running() + (held_ ? 1 : 0); }
   std::vector<StartedRun> start(const std::vector<RunTask>& queued) override {
     idle_polls_ = 0;
