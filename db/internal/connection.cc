@@ -92,6 +92,7 @@ void require_writable(SQLite::Database& db, const std::string& path) {
 
 SQLite::Database open_database(const std::string& path, bool writable) {
   if (!writable && !fs::exists(path)) throw store_error(path, "no such database");
+  inspect_file_header(path, writable);
   if (writable) require_write_access(path);
   return guarded(path, [&] {
     SQLite::Database db = connect(path, writable);

@@ -4,6 +4,10 @@
 #include <SQLiteCpp/Transaction.h>
 #include <sqlite3.h>
 
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+
 #include "db/internal/migrations.h"
 #include "db/internal/store_error.h"
 
@@ -14,6 +18,34 @@ namespace {
 constexpr int kApplicationId = 0x464C4152;
 
 enum class FileKind { kEmpty, kFlowarrest, kForeign };
+
+// The fields of SQLite's 100-byte file header that tell whether a file can be ours.
+struct FileHeader {
+  std::string bytes;
+  std::uint32_t word(std::size_t at) const {
+    std::uint32_t v = 0;
+    for (std::size_t k = 0; k < 4; ++k) v = v << 8 | static_cast<unsigned char>(bytes[at + k]);
+    return v;
+  }
+  bool is_sqlite() const { return bytes.size() == 100 && bytes.compare(0, 16, std::string("SQLite format 3\0", 16)) == 0; }
+  std::uint32_t page_size() const {
+    const std::uint32_t size = static_cast<unsigned char>(bytes[16]) << 8 | static_cast<unsigned char>(bytes[17]);
+    return size == 1 ? 65536 : size;
+  }
+  std::uint32_t application_id() const { return word(68); }
+  std::uint32_t user_version() const { return word(60); }
+  // The page count SQLite trusts: recorded by every SQLite since 3.7.0, valid while the
+  // change counter matches its version-valid-for number; 0 when not valid.
+  std::uint32_t page_count() const { return word(24) == word(92) ? word(28) : 0; }
+};
+
+FileHeader read_header(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  FileHeader h{std::string(100, '\0')};
+  in.read(h.bytes.data(), 100);
+  h.bytes.resize(static_cast<std::size_t>(in.gcount()));
+  return h;
+}
 
 FileKind identify(SQLite::Database& db) {
   const int application_id = db.execAndGet("PRAGMA application_id").getInt();
@@ -43,6 +75,11 @@ int applied_version(SQLite::Database& db) {
   return db.execAndGet("SELECT coalesce(max(version), 0) FROM schema_migrations").getInt();
 }
 
+// The schema version is in the header too, so that a newer file is refused before SQLite opens it.
+void record_version_in_header(SQLite::Database& db, int version) {
+  db.exec("PRAGMA user_version = " + std::to_string(version));
+}
+
 void create_migration_log(SQLite::Database& db) {
   db.exec("PRAGMA application_id = " + std::to_string(kApplicationId));
   db.exec(R"sql(
@@ -65,6 +102,7 @@ void apply(SQLite::Database& db, const Migration& step) {
   log.bind(1, step.version);
   log.bind(2, std::string(step.description));
   log.exec();
+  record_version_in_header(db, step.version);
   transaction.commit();
 }
 
@@ -84,6 +122,37 @@ void refuse_unusable_version(int version, const std::string& path, bool writable
 }  // namespace
 
 int current_schema_version() { return migrations().back().version; }
+
+void inspect_file_header(const std::string& path, bool writable) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw store_error(path, "is a directory, not a database");
+  if (!fs::exists(path, ec)) return;
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (ec) return;  // SQLite names what is wrong with it
+  if (size == 0) {
+    if (!writable) throw store_error(path, "not a flowarrest database (empty)");
+    return;
+  }
+  const FileHeader header = read_header(path);
+  if (!header.is_sqlite()) throw store_error(path, "not a flowarrest database");
+  // An SQLite file without the marker may be an empty one, which opening for writing makes a
+  // flowarrest database (SQLite tells that, from its schema); anything else is another's.
+  const std::uint32_t marker = header.application_id();
+  const bool ours = marker == static_cast<std::uint32_t>(kApplicationId);
+  if (!ours && !(writable && marker == 0)) throw store_error(path, "not a flowarrest database");
+  // With a -wal beside it, the file may be behind its WAL, which SQLite reads with it.
+  if (!fs::exists(path + "-wal", ec)) {
+    const std::uint64_t pages = header.page_count(), page_size = header.page_size();
+    if (pages * page_size > size) {
+      throw store_error(path, "truncated: " + std::to_string(size) + " bytes, where its header records " +
+                                  std::to_string(pages) + " pages of " + std::to_string(page_size) + " bytes");
+    }
+  }
+  if (ours && header.user_version() > static_cast<std::uint32_t>(current_schema_version())) {
+    refuse_unusable_version(static_cast<int>(header.user_version()), path, writable);
+  }
+}
 
 int inspect_schema(SQLite::Database& db, const std::string& path, bool writable) {
   const FileKind kind = identify_or_refuse(db, path);
