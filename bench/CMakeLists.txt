@@ -2,6 +2,13 @@
 add_executable(flowarrest_size_scaling size_scaling.cc)
 target_link_libraries(flowarrest_size_scaling PRIVATE flowarrest_engine CLI11::CLI11 fmt::fmt)
 
+# The campaign manager's own costs (planning, status, query, bookkeeping) at 10^3 to 10^5 runs,
+# with an executor that completes runs instantly (campaign_load.cc).
+add_executable(flowarrest_campaign_load campaign_load.cc)
+target_link_libraries(flowarrest_campaign_load PRIVATE flowarrest_campaign CLI11::CLI11 fmt::fmt spdlog::spdlog)
+target_compile_definitions(flowarrest_campaign_load PRIVATE FLOWARREST_BINARY="$<TARGET_FILE:flowarrest>")
+add_dependencies(flowarrest_campaign_load flowarrest)
+
 # Micro-benchmarks (Google Benchmark): where an engine step spends its time. Not run by ctest.
 find_package(benchmark QUIET)
 if(NOT benchmark_FOUND)
