@@ -1,5 +1,6 @@
 #include "campaign/campaign_command.h"
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <fcntl.h>
@@ -15,11 +16,13 @@
 #include "campaign/campaign_config.h"
 #include "campaign/campaign_manager.h"
 #include "campaign/input_errors.h"
+#include "campaign/run_command.h"
 #include "campaign/critical_values.h"
 #include "campaign/internal/subprocess.h"
 #include "campaign/slurm_executor.h"
 #include "campaign/table_format.h"
 #include "db/store.h"
+#include "engine/run.h"
 #include "engine/run_config.h"
 #include "reports/critical_table.h"
 
@@ -206,11 +209,59 @@ int run_on_slurm(db::Store& store, std::int64_t id, const CampaignConfig& config
   });
 }
 
+// The particle-steps of the initial grid (refinement adds to it).
+double grid_particle_steps(const CampaignConfig& c) {
+  double total = 0;
+  for (long n : c.sweep.n) {
+    const RunConfig run = parse_run_config(run_spec(c, c.sweep.mu_s[0], 0, c.sweep.pressure[0], n, 1).dump(), c.file);
+    total += static_cast<double>(n) * static_cast<double>(run.steps);
+  }
+  return total * static_cast<double>(c.sweep.mu_s.size() * c.sweep.stress_ratio.size() * c.sweep.pressure.size() *
+                                     c.sweep.seeds);
+}
+
+// A bad start found by --check is bad input, named as the campaign's base field.
+template <class Body>
+int with_start_errors(const std::string& file, Body&& body) {
+  try {
+    return body();
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const std::exception& e) {
+    const auto field = start_error_field(e);
+    if (!field) throw;
+    throw ConfigError(file, field->empty() ? "base" : "base." + *field, e.what());
+  }
+}
+
+// launch --check: the config is already valid in every run it plans; what remains is whether
+// the runs start. One run of each size, at the largest stress, takes its first steps.
+int check_campaign(const CampaignConfig& c) {
+  const SweepSpec& s = c.sweep;
+  const double ratio = *std::max_element(s.stress_ratio.begin(), s.stress_ratio.end());
+  const double pressure = *std::max_element(s.pressure.begin(), s.pressure.end());
+  for (long n : s.n) {
+    const RunConfig run = parse_run_config(run_spec(c, s.mu_s[0], ratio, pressure, n, 1).dump(), c.file);
+    if (const auto failure = check_first_steps(run, kCheckSteps)) {
+      std::cerr << fmt::format("error: {}: a run at N = {}, tau_a/p_a = {:g}, p_a = {:g} fails: {}\n", c.file, n,
+                               ratio, pressure, *failure);
+      return 1;
+    }
+  }
+  const std::size_t runs = s.mu_s.size() * s.stress_ratio.size() * s.pressure.size() * s.n.size() * s.seeds;
+  std::cout << fmt::format(
+      "{}: ok: {} runs in the initial grid, at most {:.3g} particle-steps, and up to {} refined state points of {} "
+      "seeds per boundary; the first {} steps of a run at each N checked; nothing written\n",
+      c.file, runs, grid_particle_steps(c), c.refinement.max_points, c.refinement.seeds, kCheckSteps);
+  return 0;
+}
+
 }  // namespace
 
 int campaign_launch(const CampaignCommandOptions& o) {
   return exit_status_of([&] {
     const CampaignConfig config = load_campaign_config(o.config_path);
+    if (o.check) return with_start_errors(config.file, [&] { return check_campaign(config); });
     if (o.executor != "slurm" && o.detach) throw std::invalid_argument("campaign launch: --detach needs --executor slurm");
     const std::optional<SlurmSettings> slurm =
         o.executor == "slurm" ? std::optional<SlurmSettings>(slurm_settings(o, config)) : std::nullopt;

@@ -23,6 +23,7 @@ struct CampaignCommandOptions {
   std::string worker_program;  // empty: this binary
   double poll_seconds = 10;
   bool detach = false;
+  bool check = false;  // launch: validate and take each size's first steps; touch nothing
 };
 
 struct QueryCommandOptions {

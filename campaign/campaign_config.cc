@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <fmt/format.h>
 
 #include "engine/json_object_reader.h"
 #include "engine/run_config.h"
@@ -14,25 +15,54 @@ using nlohmann::json;
 
 namespace {
 
-// Fields the sweep owns: a base that sets them would be silently overridden.
-void reject_swept_fields(const json& base, const std::string& file) {
-  for (const char* key : {"N", "seed", "duration_tc", "steps"}) {
-    if (base.contains(key)) {
-      throw ConfigError(file, std::string("base.") + key, "is set by the campaign (sweep or duration_tc), not by the base");
+// The base's fields the sweep writes, and what the user writes for each instead.
+struct SweptField {
+  const char* object;  // "" for a top-level field
+  const char* key;
+  const char* owner;   // the campaign's field that sets it
+};
+constexpr SweptField kSweptFields[] = {
+    {"", "N", "sweep.N"},
+    {"", "seed", "sweep.seeds"},
+    {"", "duration_tc", "duration_tc"},
+    {"", "steps", "duration_tc"},
+    {"contact", "mu_s", "sweep.mu_s"},
+    {"protocol", "pressure", "sweep.pressure"},
+    {"protocol", "stress_ratio", "sweep.stress_ratio"},
+};
+
+std::string dotted(const std::string& object, const std::string& key) {
+  return object.empty() ? key : object + "." + key;
+}
+
+// The campaign's field a run config's error is about: a swept one is named as the user wrote
+// it (sweep.mu_s, not base.contact.mu_s), any other as the base's.
+std::string campaign_field(const std::string& run_field) {
+  for (const SweptField& f : kSweptFields) {
+    if (run_field == dotted(f.object, f.key)) return f.owner;
+  }
+  return run_field.empty() ? "base" : "base." + run_field;
+}
+
+// Fields the sweep owns: a base that sets them would be silently overridden. The objects the
+// sweep writes into must be objects, and the protocol, when named, the stress protocol.
+void check_base(const json& base, const std::string& file) {
+  for (const char* object : {"contact", "protocol"}) {
+    if (base.contains(object) && !base[object].is_object()) {
+      throw ConfigError(file, std::string("base.") + object, "must be a JSON object");
     }
   }
-  if (base.contains("contact") && base["contact"].is_object() && base["contact"].contains("mu_s")) {
-    throw ConfigError(file, "base.contact.mu_s", "is set by sweep.mu_s");
+  for (const SweptField& f : kSweptFields) {
+    const bool set = *f.object ? base.contains(f.object) && base[f.object].contains(f.key)
+                               : base.contains(f.key);
+    if (set) {
+      throw ConfigError(file, "base." + dotted(f.object, f.key),
+                        std::string("is set by the campaign's ") + f.owner + ", not by the base");
+    }
   }
-  if (base.contains("protocol") && base["protocol"].is_object()) {
-    for (const char* key : {"pressure", "stress_ratio"}) {
-      if (base["protocol"].contains(key)) {
-        throw ConfigError(file, std::string("base.protocol.") + key, "is set by the sweep");
-      }
-    }
-    if (base["protocol"].value("kind", "stress") != "stress") {
-      throw ConfigError(file, "base.protocol.kind", "must be \"stress\" in a campaign");
-    }
+  if (base.contains("protocol") && base["protocol"].contains("kind") &&
+      base["protocol"]["kind"] != "stress") {
+    throw ConfigError(file, "base.protocol.kind", "must be \"stress\" in a campaign");
   }
 }
 
@@ -41,10 +71,26 @@ void reject_swept_fields(const json& base, const std::string& file) {
 void anchor_data_file(json& base, const std::string& file) {
   if (!base.contains("start") || !base["start"].is_object()) return;
   json& start = base["start"];
-  if (start.value("kind", "") != "data_file" || !start.contains("path") || !start["path"].is_string()) return;
+  if (!start.contains("kind") || start["kind"] != "data_file" || !start.contains("path") ||
+      !start["path"].is_string()) {
+    return;
+  }
   const std::filesystem::path p(start["path"].get<std::string>());
   start["path"] = std::filesystem::absolute(std::filesystem::path(file).parent_path() / p).lexically_normal().string();
 }
+
+// An integer field read within [low, high] before it is narrowed to int.
+int bounded_int(JsonObjectReader& r, const std::string& key, int fallback, long low, long high,
+                const std::string& reason) {
+  const long v = r.integer(key, fallback);
+  r.require(v >= low && v <= high, key, fmt::format("must be in [{}, {}] ({})", low, high, reason));
+  return static_cast<int>(v);
+}
+
+// Ten times the largest campaign the store's planning and queries are measured at.
+constexpr double kMaxPlannedRuns = 1e6;
+// The binomial error of an arrest fraction over 10^4 seeds is already below 1%.
+constexpr long kMaxSeeds = 10000;
 
 SweepSpec parse_sweep(const json* node, const std::string& file) {
   SweepSpec s;
@@ -54,13 +100,16 @@ SweepSpec parse_sweep(const json* node, const std::string& file) {
   s.stress_ratio = r.numbers("stress_ratio", s.stress_ratio);
   s.pressure = r.numbers("pressure", s.pressure);
   s.n = r.integers("N", s.n);
-  s.seeds = static_cast<int>(r.integer("seeds", s.seeds));
+  s.seeds = bounded_int(r, "seeds", s.seeds, 1, kMaxSeeds, "more seeds would not sharpen an arrest fraction");
   r.reject_unknown();
   for (double m : s.mu_s) r.require(m >= 0, "mu_s", "must be >= 0");
   for (double x : s.stress_ratio) r.require(x >= 0, "stress_ratio", "must be >= 0");
   for (double p : s.pressure) r.require(p > 0, "pressure", "must be positive");
   for (long n : s.n) r.require(n >= 2, "N", "must be at least 2");
-  r.require(s.seeds >= 1, "seeds", "must be at least 1");
+  const double runs = static_cast<double>(s.mu_s.size()) * s.stress_ratio.size() * s.pressure.size() *
+                      s.n.size() * s.seeds;
+  r.require(runs <= kMaxPlannedRuns, "",
+            fmt::format("plans {:g} runs (mu_s x stress_ratio x pressure x N x seeds); at most 1e6", runs));
   return s;
 }
 
@@ -69,12 +118,14 @@ RefinementSpec parse_refinement(const json* node, const std::string& file) {
   if (!node) return s;
   JsonObjectReader r(*node, file, "refinement");
   s.tolerance = r.number("tolerance", s.tolerance);
-  s.seeds = static_cast<int>(r.integer("seeds", s.seeds));
-  s.max_points = static_cast<int>(r.integer("max_points", s.max_points));
+  s.seeds = bounded_int(r, "seeds", s.seeds, 1, kMaxSeeds, "more seeds would not sharpen an arrest fraction");
+  s.max_points = bounded_int(r, "max_points", s.max_points, 0, 1000,
+                             "0 disables refinement; each point narrows the bracket, and 1000 "
+                             "halvings would pass double precision");
   r.reject_unknown();
   r.require(s.tolerance > 0, "tolerance", "must be positive");
-  r.require(s.seeds >= 1, "seeds", "must be at least 1");
-  r.require(s.max_points >= 0, "max_points", "must be >= 0 (0 disables refinement)");
+  r.require(s.tolerance <= 10, "tolerance",
+            "must be <= 10, the largest tau_a/p_a a run takes: a wider bracket is never refined");
   return s;
 }
 
@@ -82,12 +133,32 @@ ExecutorSpec parse_executor(const json* node, const std::string& file) {
   ExecutorSpec s;
   if (!node) return s;
   JsonObjectReader r(*node, file, "executor");
-  s.workers = static_cast<int>(r.integer("workers", s.workers));
-  s.max_attempts = static_cast<int>(r.integer("max_attempts", s.max_attempts));
+  s.workers = bounded_int(r, "workers", s.workers, 0, 4096,
+                          "0: one per core; each worker is a process of its own");
+  s.max_attempts = bounded_int(r, "max_attempts", s.max_attempts, 1, 100,
+                               "a run that crashed 100 times will crash again");
   r.reject_unknown();
-  r.require(s.workers >= 0, "workers", "must be >= 0 (0: one per core)");
-  r.require(s.max_attempts >= 1, "max_attempts", "must be at least 1");
   return s;
+}
+
+void check_run(const CampaignConfig& c, double mu_s, double stress_ratio, double pressure, long n) {
+  try {
+    parse_run_config(run_spec(c, mu_s, stress_ratio, pressure, n, c.sweep.seeds).dump(), c.file);
+  } catch (const ConfigError& e) {
+    throw ConfigError(c.file, campaign_field(e.field()), e.message());
+  }
+}
+
+// Every run the sweep can make must be a valid run config, checked now rather than when the
+// run is reached. The run config's only bound across two swept fields is on tau_a = ratio *
+// p_a, so every other value is checked with the other lists' first.
+void check_every_run(const CampaignConfig& c) {
+  const SweepSpec& s = c.sweep;
+  for (double mu_s : s.mu_s) check_run(c, mu_s, s.stress_ratio[0], s.pressure[0], s.n[0]);
+  for (long n : s.n) check_run(c, s.mu_s[0], s.stress_ratio[0], s.pressure[0], n);
+  for (double ratio : s.stress_ratio) {
+    for (double pressure : s.pressure) check_run(c, s.mu_s[0], ratio, pressure, s.n[0]);
+  }
 }
 
 }  // namespace
@@ -100,7 +171,7 @@ CampaignConfig parse_campaign_config(const std::string& text, const std::string&
   c.name = top.text("name", "");
   top.require(!c.name.empty(), "name", "is required (it names the campaign in the database)");
   if (const json* base = top.object("base")) c.base = *base;
-  reject_swept_fields(c.base, file);
+  check_base(c.base, file);
   anchor_data_file(c.base, file);
   c.sweep = parse_sweep(top.object("sweep"), file);
   c.duration_tc = top.number("duration_tc", c.duration_tc);
@@ -108,15 +179,7 @@ CampaignConfig parse_campaign_config(const std::string& text, const std::string&
   c.refinement = parse_refinement(top.object("refinement"), file);
   c.executor = parse_executor(top.object("executor"), file);
   top.reject_unknown();
-  // Every run the sweep can make must be a valid run config; check one now, naming the base.
-  try {
-    parse_run_config(run_spec(c, c.sweep.mu_s[0], c.sweep.stress_ratio[0], c.sweep.pressure[0],
-                              c.sweep.n[0], 1)
-                         .dump(),
-                     file);
-  } catch (const ConfigError& e) {
-    throw ConfigError(file, e.field().empty() ? "base" : "base." + e.field(), e.message());
-  }
+  check_every_run(c);
   return c;
 }
 

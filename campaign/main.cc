@@ -1,5 +1,9 @@
 // flowarrest: the command-line program.
 #include <CLI/CLI.hpp>
+#include <unistd.h>
+
+#include <cstring>
+#include <exception>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -26,13 +30,56 @@ std::string parse_error_message(const CLI::App& app, const CLI::ParseError& e) {
   return e.what();
 }
 
+// Every command turns bad input into one line and status 2 itself; anything that still
+// escapes is a defect of ours, not the user's, and gets one line and status 1, never the
+// runtime's abort (a signal and a core dump).
+void write_internal_error(const char* what) {
+  std::string line = "error: internal error: ";
+  line += what;
+  for (char& c : line) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  line += "\n";
+  (void)!::write(STDERR_FILENO, line.data(), line.size());
+}
+
+// std::terminate is reached without unwinding to main: an exception thrown through a
+// noexcept function or a destructor, or in another thread.
+[[noreturn]] void terminate_with_one_line() {
+  try {
+    if (const std::exception_ptr e = std::current_exception()) std::rethrow_exception(e);
+    write_internal_error("terminated without an exception");
+  } catch (const std::exception& e) {
+    write_internal_error(e.what());
+  } catch (...) {
+    write_internal_error("an exception of unknown type");
+  }
+  ::_exit(1);
+}
+
+int dispatch(CLI::App& app, int argc, char** argv);
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::set_terminate(terminate_with_one_line);
   CLI::App app{
       "flowarrest: maps where sheared granular materials flow and where they arrest, with an "
       "embedded discrete-element (DEM) engine for frictional spheres in a periodic triclinic "
       "cell (LAMMPS gran/hooke/history contact law)."};
+  try {
+    return dispatch(app, argc, argv);
+  } catch (const std::exception& e) {
+    write_internal_error(e.what());
+  } catch (...) {
+    write_internal_error("an exception of unknown type");
+  }
+  return 1;
+}
+
+namespace {
+
+int dispatch(CLI::App& app, int argc, char** argv) {
   app.set_version_flag("--version", std::string("flowarrest ") + flowarrest::kEngineVersion);
   app.require_subcommand(1);
   flowarrest::RunCommandOptions run_options;
@@ -80,3 +127,5 @@ int main(int argc, char** argv) {
   }
   return 2;
 }
+
+}  // namespace

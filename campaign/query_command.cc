@@ -105,11 +105,11 @@ void add_campaign_commands(CLI::App& app, CampaignCommandOptions& o, QueryComman
   sync->add_flag("--quiet,-q", o.quiet, "No progress output");
   for (CLI::App* sub : {launch, resume}) {
     sub->add_option("--workers", o.workers, "Worker processes (default: the config's, else one per core)")
-        ->check(CLI::PositiveNumber);
+        ->check(CLI::Range(1, 4096));
     sub->add_flag("--quiet,-q", o.quiet, "No progress output");
-    sub->add_option("--poll", o.poll_seconds, "Slurm: seconds between polls of squeue")
+    sub->add_option("--poll", o.poll_seconds, "Slurm: seconds between polls of squeue (0.01 to 3600)")
         ->default_str("10")
-        ->check(CLI::PositiveNumber);
+        ->check(CLI::Range(0.01, 3600.0));
   }
   launch->add_option("--executor", o.executor, "local (a process pool on this machine) or slurm (job arrays)")
       ->default_str("local")
@@ -119,19 +119,22 @@ void add_campaign_commands(CLI::App& app, CampaignCommandOptions& o, QueryComman
                      "Slurm time limit of each array task, as sbatch takes it (MM, HH:MM:SS, D-HH:MM:SS, ...); runs "
                      "cut off by it resume from their checkpoints in the next round");
   launch->add_option("--array-max", o.array_max, "Slurm: tasks of one array running at once (%K); 0: no limit")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, 1000000));
   launch->add_option("--runs-per-task", o.runs_per_task, "Slurm: runs one array task does in turn")
       ->default_str("1")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, 1000000));
   launch->add_option("--term-before", o.term_before,
                      "Slurm: seconds before the time limit at which a task is sent SIGTERM to checkpoint")
       ->default_str("120")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, 86400));
   launch->add_option("--sbatch-arg", o.sbatch_args,
                      "Slurm: an extra sbatch argument, as --sbatch-arg=--mem=2G (repeatable; passed as it is)")
       ->allow_extra_args(false);
   launch->add_option("--worker-program", o.worker_program,
                      "Slurm: the flowarrest binary the array tasks run, as the nodes see it (default: this one)");
+  launch->add_flag("--check", o.check,
+                   "Check the config without running it: validate every run it plans, build one start of "
+                   "each N and take its first steps, and print the plan's size; writes nothing, not even --db");
   launch->add_flag("--detach", o.detach,
                    "Slurm: submit the first round and return; `campaign sync` collects and submits the rest");
 

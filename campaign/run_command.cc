@@ -51,6 +51,11 @@ void add_run_command(CLI::App& app, RunCommandOptions& o) {
   run->add_flag("--quiet,-q", o.quiet, "No progress output");
   run->add_flag("--print-config", o.print_config,
                 "Print the resolved config (every default filled in) and exit without running");
+  run->add_flag("--check", o.check,
+                "Check the config without running it: validate every field, build the start and "
+                "take the first " + std::to_string(kCheckSteps) + " steps in memory; writes nothing")
+      ->excludes("--resume")
+      ->excludes("--print-config");
 }
 
 namespace {
@@ -120,6 +125,18 @@ std::string one_line(std::string text) {
   return text;
 }
 
+// --check: the first steps in memory. A run whose dynamics fail that early fails as the
+// run would (status 1); bad input is refused as the run would refuse it (status 2).
+int check_command(const RunConfig& config, const std::string& name) {
+  if (const auto failure = check_first_steps(config, kCheckSteps)) {
+    std::cerr << "error: " << name << ": the run fails: " << *failure << "\n";
+    return 1;
+  }
+  std::cout << fmt::format("{}: ok: {} steps checked of {}; nothing written\n", name,
+                           std::min(kCheckSteps, config.steps), config.steps);
+  return 0;
+}
+
 }  // namespace
 
 int run_command(const RunCommandOptions& o) {
@@ -132,6 +149,7 @@ int run_command(const RunCommandOptions& o) {
       std::cout << to_json(config).dump(2) << "\n";
       return 0;
     }
+    if (o.check) return check_command(config, config_name(o));
     const std::string out_dir = o.resume_dir.empty() ? o.out_dir : o.resume_dir;
     if (out_dir.empty()) {
       std::cerr << "error: run: --out DIR (or --resume DIR) is required\n";
@@ -168,6 +186,12 @@ int run_command(const RunCommandOptions& o) {
   } catch (const ConfigError& e) {
     std::cerr << "error: " << e.what() << "\n";
   } catch (const std::exception& e) {
+    // Not the run's fault: the campaign manager stops instead of counting it as a failure.
+    if (is_out_of_space(e)) {
+      std::cerr << "error: out of disk space: " << one_line(e.what())
+                << " (a checkpoint written earlier is kept)\n";
+      return 4;
+    }
     if (const auto message = start_error_message(e, config_name(o))) {
       std::cerr << "error: " << *message << "\n";
       return 2;

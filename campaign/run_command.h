@@ -14,7 +14,11 @@ struct RunCommandOptions {
   bool force = false;
   bool quiet = false;
   bool print_config = false;
+  bool check = false;  // validate, build the start and take the first steps; write nothing
 };
+
+// How many steps `--check` takes: enough for a bad start or an unstable step to show.
+constexpr long kCheckSteps = 100;
 
 // The run config at `path`, or the embedded default (configs/demo.json) when it is empty;
 // and the name error messages give it. Throws ConfigError.

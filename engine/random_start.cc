@@ -1,5 +1,6 @@
 #include "engine/random_start.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 #include <numbers>
@@ -14,11 +15,14 @@ namespace {
 constexpr int kAttemptsPerSphere = 20000;
 
 // A cubic grid of buckets of side >= the largest diameter, so each overlap check looks at the
-// 27 surrounding buckets only.
+// 27 surrounding buckets only. Which spheres are accepted does not depend on the grid, only
+// how fast they are checked.
 class PlacementGrid {
  public:
-  PlacementGrid(double length, double dmax)
-      : length_(length), n_(buckets_per_side(length, dmax)), buckets_(n_ * n_ * n_) {}
+  PlacementGrid(double length, double dmax, long spheres)
+      : length_(length),
+        n_(buckets_per_side(length, dmax, spheres)),
+        buckets_(static_cast<std::size_t>(n_) * n_ * n_) {}
 
   bool overlaps(const Particles& p, double x, double y, double z, double r) const {
     const int bx = bucket(x), by = bucket(y), bz = bucket(z);
@@ -40,14 +44,17 @@ class PlacementGrid {
 
  private:
   // Fewer than three buckets a side would make the 27-bucket stencil visit a bucket twice.
-  static int buckets_per_side(double length, double dmax) {
-    const int n = static_cast<int>(length / dmax);
-    return n < 3 ? 1 : n;
+  // In a very dilute cell, larger buckets (about two per sphere) keep the memory in
+  // proportion to the spheres rather than to the volume.
+  static int buckets_per_side(double length, double dmax, long spheres) {
+    const double n = std::min(std::floor(length / dmax), std::ceil(std::cbrt(2.0 * static_cast<double>(spheres))));
+    return n < 3 ? 1 : static_cast<int>(n);
   }
   int bucket(double c) const { return std::min(n_ - 1, static_cast<int>(c / length_ * n_)); }
-  int index(int a, int b, int c) const {
-    auto wrap = [this](int k) { return (k % n_ + n_) % n_; };
-    return wrap(a) + n_ * (wrap(b) + n_ * wrap(c));
+  std::size_t index(int a, int b, int c) const {
+    auto wrap = [this](int k) { return static_cast<std::size_t>((k % n_ + n_) % n_); };
+    const auto n = static_cast<std::size_t>(n_);
+    return wrap(a) + n * (wrap(b) + n * wrap(c));
   }
   double image(double d) const { return d - length_ * std::nearbyint(d / length_); }
 
@@ -69,7 +76,7 @@ RandomStart make_random_start(const RandomStartSpec& spec) {
   const double length = std::cbrt(solid / spec.phi);
   RandomStart start{Particles{}, TriclinicBox::cubic(length)};
   Particles& p = start.particles;
-  PlacementGrid grid(length, spec.diameter_max);
+  PlacementGrid grid(length, spec.diameter_max, spec.n);
   for (long i = 0; i < spec.n; ++i) {
     const double r = diameters[i] / 2;
     bool placed = false;

@@ -1,5 +1,6 @@
 #include "engine/run.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
@@ -388,12 +389,19 @@ Simulation make_simulation(const RunConfig& config, SystemState state) {
 
 Simulation make_simulation(const RunConfig& config) { return make_simulation(config, initial_state(config)); }
 
-std::optional<std::string> start_error_message(const std::exception& e, const std::string& config_name) {
-  // Only the start's data file is read: name the config field that points to it as well.
-  if (dynamic_cast<const DataFileError*>(&e)) return config_name + ": field 'start.path': " + e.what();
-  if (dynamic_cast<const PlacementError*>(&e)) return config_name + ": field 'start.phi': " + e.what();
-  if (dynamic_cast<const CellTooSmallError*>(&e)) return config_name + ": initial state: " + e.what();
+std::optional<std::string> start_error_field(const std::exception& e) {
+  // Only the start's data file is read: name the config field that points to it.
+  if (dynamic_cast<const DataFileError*>(&e)) return "start.path";
+  if (dynamic_cast<const PlacementError*>(&e)) return "start.phi";
+  if (dynamic_cast<const CellTooSmallError*>(&e)) return "";
   return std::nullopt;
+}
+
+std::optional<std::string> start_error_message(const std::exception& e, const std::string& config_name) {
+  const auto field = start_error_field(e);
+  if (!field) return std::nullopt;
+  if (field->empty()) return config_name + ": initial state: " + e.what();
+  return config_name + ": field '" + *field + "': " + e.what();
 }
 
 fs::path partial_directory(const fs::path& out_dir) {
@@ -499,6 +507,25 @@ RunResult run_to_directory(const RunConfig& config, const fs::path& out_dir,
     }
     throw;
   }
+}
+
+std::optional<std::string> check_first_steps(const RunConfig& config, long max_steps) {
+  Simulation sim = make_simulation(config);
+  if (auto failure = dynamics_failure(take_sample(sim))) return failure;
+  const long steps = std::min(max_steps, config.steps);
+  while (sim.step_count() < steps) {
+    try {
+      sim.step(true);
+    } catch (const CellTooSmallError& e) {
+      return fmt::format("at step {}: {}", sim.step_count() + 1, e.what());
+    } catch (const DivergedError& e) {
+      return fmt::format("at step {}: {}", sim.step_count() + 1, e.what());
+    }
+    if (auto failure = dynamics_failure(take_sample(sim))) {
+      return fmt::format("at step {}: {}", sim.step_count(), *failure);
+    }
+  }
+  return std::nullopt;
 }
 
 }  // namespace flowarrest

@@ -90,8 +90,16 @@ Simulation make_simulation(const RunConfig& config);
 // an unplaceable start.phi, a cell too small for the interaction range, naming the config
 // and its field; nothing for any other error. Every command refuses the same starts alike.
 std::optional<std::string> start_error_message(const std::exception& e, const std::string& config_name);
+// The config field such an error is about ("start.path", "start.phi"; "" for the cell), or
+// nothing for any other error.
+std::optional<std::string> start_error_field(const std::exception& e);
 
 RunResult run_to_directory(const RunConfig& config, const std::filesystem::path& out_dir,
                            const RunOptions& options = {});
+
+// The start and the first `max_steps` steps (at most the config's) of a run, in memory,
+// writing nothing: how `--check` tells that a config runs without running it. Throws as
+// make_simulation does for a bad start; returns why the dynamics failed, or nothing.
+std::optional<std::string> check_first_steps(const RunConfig& config, long max_steps);
 
 }  // namespace flowarrest

@@ -46,6 +46,8 @@ ConfigError::ConfigError(const std::string& file, const std::string& field,
 
 namespace {
 
+// Beyond 2^53 ~ 9e15 a step count is no longer exact as a double (times, fractions of a run).
+constexpr double kMaxSteps = 9e15;
 
 ContactParams parse_contact(const json* node, const std::string& file) {
   ContactParams c;
@@ -63,11 +65,23 @@ ContactParams parse_contact(const json* node, const std::string& file) {
   r.require(c.k_n > 0, "k_n", "must be positive");
   r.require(c.k_n <= 1e6, "k_n", "must be <= 1e6 (k_n = 1 is the unit of stiffness)");
   r.require(c.k_t >= 0, "k_t", "must be >= 0");
+  // The time step is scaled on the normal spring alone.
+  r.require(c.k_t <= 10 * c.k_n, "k_t",
+            fmt::format("must be <= 10 contact.k_n = {:g} (the time step resolves the normal "
+                        "spring only)", 10 * c.k_n));
   r.require(c.nu_n >= 0, "nu_n", "must be >= 0");
   r.require(c.nu_t >= 0, "nu_t", "must be >= 0");
   r.require(c.mu_s >= 0, "mu_s", "must be >= 0");
+  r.require(c.mu_s <= 100, "mu_s",
+            "must be <= 100 (contacts hardly ever slide beyond mu_s ~ 1, the high-friction limit)");
   r.require(2 * c.k_n - c.nu_n * c.nu_n / 4 > 0, "nu_n",
-            "overdamped contact: the collision time needs 2 k_n/m > nu_n^2/4");
+            fmt::format("overdamped contact: the collision time needs 2 contact.k_n > "
+                        "contact.nu_n^2/4 (k_n = {:g}, nu_n = {:g})", c.k_n, c.nu_n));
+  // A tangential dashpot past the normal one's overdamping bound relaxes faster than any
+  // step the collision time allows can follow.
+  r.require(c.nu_t * c.nu_t / 4 < 2 * c.k_n, "nu_t",
+            fmt::format("overdamped: needs contact.nu_t^2/4 < 2 contact.k_n (nu_t = {:g}, "
+                        "k_n = {:g})", c.nu_t, c.k_n));
   return c;
 }
 
@@ -97,18 +111,26 @@ StartSpec parse_start(JsonObjectReader& top, const std::string& file) {
     s.diameter_max = r.number("diameter_max", s.diameter_max);
     r.reject_unknown();
     r.require(s.phi > 0 && s.phi <= 0.5, "phi", "must be in (0, 0.5] for a random start");
+    // The barostat compresses a cell in proportion to its volume, so the first steps' strain
+    // grows as 1/phi: a sparser gas only spends the run collapsing, or diverges at once.
+    r.require(s.phi >= 1e-3, "phi", "must be >= 1e-3 (a sparser gas only spends the run collapsing)");
     r.require(s.diameter_min >= 0.01, "diameter_min", "must be >= 0.01 (in units of d)");
-    r.require(s.diameter_max >= s.diameter_min, "diameter_max", "must be >= diameter_min");
+    r.require(s.diameter_max >= s.diameter_min, "diameter_max",
+              fmt::format("must be >= start.diameter_min = {:g}", s.diameter_min));
     r.require(s.diameter_max <= 100, "diameter_max", "must be <= 100 (in units of d)");
+    // The cell list's cells are sized by the largest sphere: a wider spread makes the pair
+    // search scan ever more small spheres per cell.
+    r.require(s.diameter_max <= 10 * s.diameter_min, "diameter_max",
+              fmt::format("must be <= 10 start.diameter_min = {:g}", 10 * s.diameter_min));
     return s;
   }
   JsonObjectReader r(*node, file, "start");
   r.ignore("kind");
   if (kind != "data_file") r.fail("kind", "must be \"random\" or \"data_file\" (got \"" + kind + "\")");
-  top.require(!has_n, "N", "must be omitted with a data_file start (the file sets N)");
-  top.require(!has_seed, "seed", "must be omitted with a data_file start (nothing is random)");
+  top.require(!has_n, "N", "must be omitted with start.kind \"data_file\" (the file sets N)");
+  top.require(!has_seed, "seed", "must be omitted with start.kind \"data_file\" (nothing is random)");
   const std::string path = r.text("path", "");
-  r.require(!path.empty(), "path", "is required with kind \"data_file\"");
+  r.require(!path.empty(), "path", "is required with start.kind \"data_file\"");
   r.reject_unknown();
   const std::filesystem::path p(path);
   const auto base = std::filesystem::path(file).parent_path();
@@ -125,9 +147,21 @@ StressControlled parse_stress_control(JsonObjectReader& r) {
   s.cell_mass = r.number("cell_mass", s.cell_mass);
   r.require(s.pressure > 0, "pressure", "must be positive");
   r.require(s.pressure <= 1, "pressure", "must be <= 1 (in units of k_n/d; a larger pressure squeezes overlaps to the order of the diameter)");
+  r.require(s.pressure >= 1e-9, "pressure",
+            "must be >= 1e-9 (in units of k_n/d: the overlaps, ~ p_a d, must stay far above "
+            "the round-off of the positions)");
   r.require(s.stress_ratio >= 0, "stress_ratio", "must be >= 0");
+  r.require(s.stress_ratio <= 10, "stress_ratio",
+            "must be <= 10 (a granular packing's macroscopic friction tau/p stays below ~1; "
+            "far above it only drives a dilute gas)");
+  r.require(s.stress_ratio * s.pressure <= 1, "stress_ratio",
+            fmt::format("gives tau_a = protocol.stress_ratio * protocol.pressure = {:g}, which "
+                        "must be <= 1 k_n/d, as the pressure", s.stress_ratio * s.pressure));
   r.require(s.cell_mass >= 1e-3, "cell_mass",
             "must be >= 1e-3 (a lighter cell diverges within a few steps)");
+  r.require(s.cell_mass <= 1e6, "cell_mass",
+            "must be <= 1e6 (a cell that heavy takes ~1e3 times longer than the default's to "
+            "respond: longer than any run)");
   return s;
 }
 
@@ -141,6 +175,9 @@ Protocol parse_protocol(const json* node, const std::string& file) {
   } else if (kind == "shear_rate") {
     RateControlledShear s;
     s.shear_rate = r.number("shear_rate", s.shear_rate);
+    r.require(std::fabs(s.shear_rate) <= 1, "shear_rate",
+              "must be within [-1, 1] (in sqrt(k_n/m): at 1 neighbours slide past each other "
+              "within about one collision time)");
     protocol = s;
   } else if (kind == "stress") {
     protocol = parse_stress_control(r);
@@ -168,11 +205,21 @@ void parse_outcome(const json* node, const std::string& file, RunConfig& c) {
   c.blocks = static_cast<int>(blocks);
   r.reject_unknown();
   r.require(o.arrest_inertial_number > 0, "arrest_inertial_number", "must be positive");
+  // I >~ 1 is a dilute, collisional gas, no longer a dense flow to tell from arrest.
+  r.require(o.arrest_inertial_number <= 1, "arrest_inertial_number", "must be <= 1");
+  r.require(o.flow_inertial_number <= 1, "flow_inertial_number", "must be <= 1");
   r.require(o.flow_inertial_number >= o.arrest_inertial_number, "flow_inertial_number",
-            "must be >= arrest_inertial_number");
+            fmt::format("must be >= outcome.arrest_inertial_number = {:g}", o.arrest_inertial_number));
+  // Windows beyond ten times the paper's longest runs (1e6 t_c) are typos, and their length
+  // in steps would overflow.
   r.require(o.smoothing_tc > 0, "smoothing_tc", "must be positive");
+  r.require(o.smoothing_tc <= 1e7, "smoothing_tc", "must be <= 1e7 t_c");
   r.require(o.confirmation_tc >= 0, "confirmation_tc", "must be >= 0");
+  r.require(o.confirmation_tc <= 1e7, "confirmation_tc", "must be <= 1e7 t_c");
   r.require(o.steady_tolerance > 0, "steady_tolerance", "must be positive");
+  // The two quarters' means differ by at most twice their mean: 2 accepts every run.
+  r.require(o.steady_tolerance <= 2, "steady_tolerance",
+            "must be <= 2 (a relative difference of two positive means never exceeds 2)");
   r.require(c.flow_window_from >= 0 && c.flow_window_from < 1, "flow_window_from",
             "must be in [0, 1)");
 }
@@ -189,6 +236,8 @@ RunConfig parse_run_config(const std::string& text, const std::string& file) {
   c.dt_tc = top.number("dt_tc", c.dt_tc);
   top.require(c.dt_tc > 0, "dt_tc", "must be positive");
   top.require(c.dt_tc <= 0.2, "dt_tc", "must be <= 0.2 (a contact needs several steps)");
+  top.require(c.dt_tc >= 1e-6, "dt_tc",
+              "must be >= 1e-6 (a finer step only adds round-off: the default is 0.02)");
   {
     const double dt = c.dt();
     top.require(std::isfinite(dt) && dt > 0, "dt_tc",
@@ -199,13 +248,20 @@ RunConfig parse_run_config(const std::string& text, const std::string& file) {
   c.protocol = parse_protocol(top.object("protocol"), file);
   const bool has_steps = top.has("steps");
   c.steps = top.integer("steps", c.steps);
+  // Where the run's length comes from, for the messages of the fields it bounds.
+  std::string run_length = fmt::format("steps = {}", c.steps);
   if (top.has("duration_tc")) {
     top.require(!has_steps, "duration_tc", "give either steps or duration_tc, not both");
     const double duration = top.number("duration_tc", 0);
     top.require(duration >= 0, "duration_tc", "must be >= 0");
-    top.require(duration / c.dt_tc < 9e15, "duration_tc", "is too long");
+    top.require(duration / c.dt_tc <= kMaxSteps, "duration_tc",
+                fmt::format("gives more than 9e15 steps at dt_tc = {:g}", c.dt_tc));
     c.steps = std::lround(duration / c.dt_tc);
+    run_length = fmt::format("duration_tc = {:g} t_c at dt_tc = {:g} gives {} steps", duration,
+                             c.dt_tc, c.steps);
   }
+  top.require(c.steps <= kMaxSteps, "steps",
+              "must be <= 9e15 (beyond 2^53 a step count loses precision as a time)");
   top.require(!top.has("outcome") || std::holds_alternative<StressControlled>(c.protocol),
               "outcome", "applies only to the \"stress\" protocol");
   parse_outcome(top.object("outcome"), file, c);
@@ -218,10 +274,13 @@ RunConfig parse_run_config(const std::string& text, const std::string& file) {
   top.require(c.checkpoint_every_seconds >= 0, "checkpoint_every_seconds", "must be >= 0 (0 disables)");
   top.reject_unknown();
   top.require(c.skin > 0, "skin", "must be positive");
+  top.require(c.skin <= 1, "skin",
+              "must be <= 1 (in d: the list grows as the skin cubed, and past one diameter it "
+              "holds the second neighbour shell for nothing)");
   top.require(c.steps >= 0, "steps", "must be >= 0");
   top.require(c.sample_every >= 1, "sample_every", "must be >= 1");
   top.require(c.sample_every <= std::max(1L, c.steps), "sample_every",
-              "is larger than the run (" + std::to_string(c.steps) + " steps)");
+              fmt::format("= {} is longer than the run: {}", c.sample_every, run_length));
   if (std::holds_alternative<StressControlled>(c.protocol)) {
     // The detector smooths I over smoothing_tc: it needs several samples in that window.
     top.require(static_cast<double>(c.sample_every) * c.dt_tc <= c.outcome.smoothing_tc / 4,

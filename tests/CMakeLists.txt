@@ -5,6 +5,7 @@ add_executable(flowarrest_tests
   checkpoint_test.cc
   cli_test.cc
   collision_test.cc
+  config_fuzz_test.cc
   contact_forces_test.cc
   conservation_test.cc
   critical_values_test.cc

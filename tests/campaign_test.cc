@@ -187,6 +187,31 @@ TEST(CampaignConfig, BadConfigsNameTheField) {
       {"zero duration", [](json& c) { c["duration_tc"] = 0; }, "duration_tc"},
       {"bad tolerance", [](json& c) { c["refinement"]["tolerance"] = 0; }, "refinement.tolerance"},
       {"bad workers", [](json& c) { c["executor"]["workers"] = -2; }, "executor.workers"},
+      // A kind of the wrong JSON type once escaped as the JSON library's own exception.
+      {"numeric start kind", [](json& c) { c["base"]["start"] = {{"kind", 3}}; }, "base.start.kind"},
+      {"null start kind", [](json& c) { c["base"]["start"] = {{"kind", nullptr}}; }, "base.start.kind"},
+      {"numeric protocol kind", [](json& c) { c["base"]["protocol"] = {{"kind", 3}}; }, "base.protocol.kind"},
+      {"null protocol kind", [](json& c) { c["base"]["protocol"] = {{"kind", nullptr}}; }, "base.protocol.kind"},
+      {"contact not an object", [](json& c) { c["base"]["contact"] = 1; }, "base.contact"},
+      {"protocol not an object", [](json& c) { c["base"]["protocol"] = "stress"; }, "base.protocol"},
+      // A swept value is named as the sweep's field, and every one of them is checked.
+      {"huge later stress ratio", [](json& c) { c["sweep"]["stress_ratio"] = {0.1, 1e308}; }, "sweep.stress_ratio"},
+      {"huge later mu_s", [](json& c) { c["sweep"]["mu_s"] = {0.1, 1e6}; }, "sweep.mu_s"},
+      {"tiny later pressure", [](json& c) { c["sweep"]["pressure"] = {1e-4, 1e-12}; }, "sweep.pressure"},
+      {"huge later N", [](json& c) { c["sweep"]["N"] = {100, 1000000000}; }, "sweep.N"},
+      {"shear stress of the largest ratio and pressure", [](json& c) {
+         c["sweep"]["stress_ratio"] = {0.1, 5};
+         c["sweep"]["pressure"] = {1e-4, 0.5};
+       }, "sweep.stress_ratio"},
+      {"too long", [](json& c) { c["duration_tc"] = 1e300; }, "duration_tc"},
+      {"seeds beyond int", [](json& c) { c["sweep"]["seeds"] = 4294967297LL; }, "sweep.seeds"},
+      {"too many runs", [](json& c) {
+         c["sweep"]["seeds"] = 10000;
+         c["sweep"]["stress_ratio"] = json::array();
+         for (int i = 0; i < 200; ++i) c["sweep"]["stress_ratio"].push_back(0.001 * i);
+       }, "sweep"},
+      {"max_points beyond int", [](json& c) { c["refinement"]["max_points"] = 4294967297LL; }, "refinement.max_points"},
+      {"workers beyond int", [](json& c) { c["executor"]["workers"] = 4294967297LL; }, "executor.workers"},
   };
   for (const BadCampaign& b : cases) {
     json c = tiny_campaign("bad");

@@ -291,6 +291,37 @@ const ErrorCase kErrorCases[] = {
      "sample_every"},
     {"SampleEveryTooLongForASmallWindow",
      R"({"protocol": {"kind": "stress"}, "outcome": {"smoothing_tc": 4}})", "sample_every"},
+    // Every value has an upper bound with a reason: nothing accepted fails when it runs.
+    {"HugeStressRatio", R"({"protocol": {"kind": "stress", "stress_ratio": 1e308}})",
+     "protocol.stress_ratio"},
+    {"ShearStressAboveOne", R"({"protocol": {"kind": "stress", "pressure": 0.5, "stress_ratio": 3}})",
+     "protocol.stress_ratio"},
+    {"PressureBelowRoundOff", R"({"protocol": {"kind": "stress", "pressure": 1e-12}})",
+     "protocol.pressure"},
+    {"CellMassTooLarge", R"({"protocol": {"kind": "stress", "cell_mass": 1e7}})",
+     "protocol.cell_mass"},
+    {"MuSTooLarge", R"({"contact": {"mu_s": 1e3}})", "contact.mu_s"},
+    {"KtMuchStifferThanKn", R"({"contact": {"k_t": 11}})", "contact.k_t"},
+    {"OverdampedNuT", R"({"contact": {"nu_t": 3}})", "contact.nu_t"},
+    {"DiameterSpreadTooWide", R"({"start": {"diameter_min": 0.1, "diameter_max": 1.5}})",
+     "start.diameter_max"},
+    {"SkinAboveADiameter", R"({"skin": 2})", "skin"},
+    {"DtTcBelowRoundOff", R"({"dt_tc": 1e-9})", "dt_tc"},
+    {"ShearRateTooFast", R"({"protocol": {"kind": "shear_rate", "shear_rate": -2}})",
+     "protocol.shear_rate"},
+    {"StepsBeyondExactDoubles", R"({"steps": 10000000000000000})", "steps"},
+    {"DurationBeyondExactDoubles", R"({"duration_tc": 1e300})", "duration_tc"},
+    {"ArrestThresholdAboveOne", R"({"protocol": {"kind": "stress"}, "outcome": {"arrest_inertial_number": 2}})",
+     "outcome.arrest_inertial_number"},
+    {"SmoothingTooLong", R"({"protocol": {"kind": "stress"}, "outcome": {"smoothing_tc": 1e300}})",
+     "outcome.smoothing_tc"},
+    {"ConfirmationTooLong", R"({"protocol": {"kind": "stress"}, "outcome": {"confirmation_tc": 1e300}})",
+     "outcome.confirmation_tc"},
+    {"SteadyToleranceAboveTwo", R"({"protocol": {"kind": "stress"}, "outcome": {"steady_tolerance": 3}})",
+     "outcome.steady_tolerance"},
+    {"PhiTooDilute", R"({"start": {"phi": 1e-6}})", "start.phi"},
+    {"NullForANumber", R"({"contact": {"mu_s": null}})", "contact.mu_s"},
+    {"NullForAKind", R"({"start": {"kind": null}})", "start.kind"},
     // A value or key the user typed with a line break must not break the message in two.
     {"NewlineInValue", R"({"contact": {"contact_velocity": "ful\nl"}})",
      "contact.contact_velocity"},
@@ -340,6 +371,21 @@ TEST(RunConfig, SampleIntervalBounds) {
   const ConfigError e =
       parse_error(R"({"protocol": {"kind": "stress"}, "duration_tc": 1000, "sample_every": 626})");
   EXPECT_NE(std::string(e.what()).find("smoothing_tc"), std::string::npos) << e.what();
+}
+
+// A zero-length run is refused for its sample interval: the message names the field that
+// made the run short as well.
+TEST(RunConfig, AValueRefusedBecauseOfAnotherFieldNamesBoth) {
+  const ConfigError by_duration = parse_error(R"({"duration_tc": 0, "sample_every": 500})");
+  EXPECT_EQ(by_duration.field(), "sample_every");
+  EXPECT_NE(std::string(by_duration.what()).find("duration_tc = 0"), std::string::npos) << by_duration.what();
+  const ConfigError by_steps = parse_error(R"({"steps": 10, "sample_every": 500})");
+  EXPECT_NE(std::string(by_steps.what()).find("steps = 10"), std::string::npos) << by_steps.what();
+  const ConfigError by_pressure =
+      parse_error(R"({"protocol": {"kind": "stress", "pressure": 0.5, "stress_ratio": 3}})");
+  EXPECT_NE(std::string(by_pressure.what()).find("protocol.pressure"), std::string::npos) << by_pressure.what();
+  const ConfigError by_min = parse_error(R"({"start": {"diameter_min": 1.2, "diameter_max": 1.0}})");
+  EXPECT_NE(std::string(by_min.what()).find("start.diameter_min"), std::string::npos) << by_min.what();
 }
 
 // nlohmann refuses 1e999 with an out_of_range error, not a parse_error: still a ConfigError.
