@@ -31,6 +31,12 @@ constexpr std::string_view kAtomsColumns = "atom-ID atom-type diameter density x
 constexpr std::string_view kVelocitiesColumns = "atom-ID vx vy vz omegax omegay omegaz";
 constexpr std::string_view kMassesColumns = "atom-type mass";
 
+// LAMMPS counts an atom's periodic images in 10 bits a direction, so no file it writes or
+// reads holds an atom farther out of the cell; past that, wrapping it in loses its digits.
+constexpr double kMaxPeriodsOutside = 512;
+
+double sphere_volume(double r) { return 4.0 * std::numbers::pi / 3.0 * r * r * r; }
+
 bool is_number(std::string_view text) { return parse_whole<double>(text).has_value(); }
 
 std::string join(const std::vector<std::string_view>& fields, std::size_t first) {
@@ -271,9 +277,52 @@ class DataFileParser {
       }
     }
     const Vec3 lo(bounds_[0].lo, bounds_[1].lo, bounds_[2].lo);
-    box_ = TriclinicBox(lo, bounds_[0].hi - bounds_[0].lo, bounds_[1].hi - bounds_[1].lo,
-                        bounds_[2].hi - bounds_[2].lo, tilts_.xy, tilts_.xz, tilts_.yz);
+    const double lx = bounds_[0].hi - bounds_[0].lo, ly = bounds_[1].hi - bounds_[1].lo,
+                 lz = bounds_[2].hi - bounds_[2].lo;
+    check_volume(lx, ly, lz);
+    box_ = TriclinicBox(lo, lx, ly, lz, tilts_.xy, tilts_.xz, tilts_.yz);
     header_done_ = true;
+  }
+
+  // Each length may be finite and positive while their product overflows or underflows, and
+  // every density and stress divides by the volume.
+  void check_volume(double lx, double ly, double lz) const {
+    const double volume = lx * ly * lz;
+    if (!(volume > 0) || !std::isfinite(volume)) {
+      fail(fmt::format("the cell's volume {:.17g} x {:.17g} x {:.17g} (lines {}, {} and {}) is {}",
+                       lx, ly, lz, bounds_[0].line, bounds_[1].line, bounds_[2].line,
+                       volume > 0 ? "beyond the range of a double" : "too small for a double"));
+    }
+  }
+
+  // Measured against the cell's extent along each axis, tilts included, so that an absurd
+  // tilt is left to the cell's own checks instead of blaming every atom.
+  void check_near_cell(const LineFields& line, const AtomRecord& atom) const {
+    constexpr std::array<std::string_view, 3> kAxes{"x", "y", "z"};
+    const std::array<double, 3> from_lo{atom.x - box_.lo()[0], atom.y - box_.lo()[1],
+                                        atom.z - box_.lo()[2]};
+    const std::array<double, 3> extent{box_.lx() + std::fabs(box_.xy()) + std::fabs(box_.xz()),
+                                       box_.ly() + std::fabs(box_.yz()), box_.lz()};
+    for (std::size_t k = 0; k < 3; ++k) {
+      if (!(std::fabs(from_lo[k]) <= kMaxPeriodsOutside * extent[k])) {
+        line.fail(fmt::format("{} = {} lies more than {} cell lengths outside the cell (its "
+                              "periodic image cannot be found)",
+                              kAxes[k], line[4 + k], kMaxPeriodsOutside));
+      }
+    }
+  }
+
+  // The mass and the moment of inertia (up to its factor) divide every kick: a product of
+  // finite positive numbers that overflows or underflows would make them infinite.
+  static void check_mass(const LineFields& line, const AtomRecord& atom) {
+    const double r = atom.diameter / 2;
+    const double mass = sphere_volume(r) * atom.density;
+    const double inertia = mass * r * r;
+    if (!(mass > 0) || !std::isfinite(mass) || !(inertia > 0) || !std::isfinite(inertia)) {
+      line.fail(fmt::format("diameter {} and density {} give a mass {:.6g} and a moment of "
+                            "inertia {:.6g} m r^2 = {:.6g}: both must be positive finite doubles",
+                            line[2], line[3], mass, kInertiaFactor, kInertiaFactor * inertia));
+    }
   }
 
   void begin_section(long number, std::string_view name, std::string_view comment) {
@@ -327,6 +376,8 @@ class DataFileParser {
                           line.real(6, "z")};
     constexpr std::array<std::string_view, 3> kImageFlags{"ix", "iy", "iz"};
     for (std::size_t k = 0; k < 3 && line.size() == 10; ++k) line.integer(7 + k, kImageFlags[k]);
+    check_mass(line, atom);
+    check_near_cell(line, atom);
     const auto [first, inserted] = atom_lines_.emplace(atom.id, line.line());
     if (!inserted) {
       line.fail(fmt::format("duplicate atom-ID {} (first at line {})", atom.id, first->second));
@@ -380,8 +431,24 @@ class DataFileParser {
     return state;
   }
 
+  // Finite velocities can still carry an energy beyond a double, which the run's first sample
+  // would hold. Returns the atom's kinetic energy.
+  double kinetic_energy(const Particles& p, std::size_t i, const VelocityRecord& v) const {
+    const double translational = 0.5 * p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]);
+    const double rotational = 0.5 * kInertiaFactor * p.mass[i] * p.radius[i] * p.radius[i] *
+                              (p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i]);
+    if (!std::isfinite(translational) || !std::isfinite(rotational)) {
+      fail_at(v.line, fmt::format("Velocities: atom-ID {}: its kinetic energy ({:.6g} "
+                                  "translational, {:.6g} rotational) is beyond the range of a "
+                                  "double",
+                                  v.id, translational, rotational));
+    }
+    return translational + rotational;
+  }
+
   void apply_velocities(Particles* p) const {
     std::vector<bool> covered(p->size(), false);
+    double total_energy = 0;
     for (const VelocityRecord& v : velocities_) {
       const auto found = std::lower_bound(p->id.begin(), p->id.end(), v.id);
       if (found == p->id.end() || *found != v.id) {
@@ -394,6 +461,12 @@ class DataFileParser {
       p->wx[i] = v.values[3];
       p->wy[i] = v.values[4];
       p->wz[i] = v.values[5];
+      total_energy += kinetic_energy(*p, i, v);
+      if (!std::isfinite(total_energy)) {
+        fail_at(v.line, fmt::format("Velocities: the kinetic energy summed to atom-ID {} is "
+                                    "beyond the range of a double",
+                                    v.id));
+      }
       covered[i] = true;
     }
     const auto missing = std::find(covered.begin(), covered.end(), false);
@@ -419,8 +492,6 @@ class DataFileParser {
   std::vector<VelocityRecord> velocities_;
   std::unordered_map<std::int64_t, long> velocity_lines_;
 };
-
-double sphere_volume(double r) { return 4.0 * std::numbers::pi / 3.0 * r * r * r; }
 
 // A file LAMMPS or this reader would reject is better refused here, where the culprit is
 // still known.

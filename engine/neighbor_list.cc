@@ -102,8 +102,13 @@ void NeighborList::bin_particles(const Particles& p, const TriclinicBox& box) {
   // so that a cell blown up by a diverging barostat cannot overflow the counts or exhaust
   // memory; no real run comes near the bound (it is reached below phi ~ 0.004).
   std::array<double, 3> cells;
-  for (int k = 0; k < 3; ++k) cells[k] = std::max(1.0, std::floor(w[k] / range_));
   const double max_cells = std::max(double(1 << 21), 64.0 * static_cast<double>(p.size()));
+  for (int k = 0; k < 3; ++k) {
+    cells[k] = std::max(1.0, std::floor(w[k] / range_));
+    // A width whose reciprocal underflowed (a cell 1e300 long) is infinite, which halving
+    // never brings down.
+    if (!std::isfinite(cells[k])) cells[k] = max_cells;
+  }
   while (cells[0] * cells[1] * cells[2] > max_cells) {
     double& most = *std::max_element(cells.begin(), cells.end());
     most = std::max(1.0, std::floor(most / 2));

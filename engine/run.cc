@@ -382,9 +382,16 @@ SystemState initial_state(const RunConfig& config) {
 }
 
 Simulation make_simulation(const RunConfig& config, SystemState state) {
-  Simulation sim(std::move(state.particles), state.box, simulation_params(config));
-  if (const auto* file = std::get_if<DataFileStart>(&config.start)) check_initial_forces(sim, file->path);
-  return sim;
+  const auto* file = std::get_if<DataFileStart>(&config.start);
+  if (file == nullptr) return Simulation(std::move(state.particles), state.box, simulation_params(config));
+  try {
+    Simulation sim(std::move(state.particles), state.box, simulation_params(config));
+    check_initial_forces(sim, file->path);
+    return sim;
+  } catch (const CellTooSmallError& e) {
+    // The file's cell (its lengths, its tilts) or its largest atom is the culprit: name it.
+    throw DataFileError(fmt::format("{}: the cell: {}", file->path, e.what()));
+  }
 }
 
 Simulation make_simulation(const RunConfig& config) { return make_simulation(config, initial_state(config)); }

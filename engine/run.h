@@ -83,7 +83,8 @@ SystemState initial_state(const RunConfig& config);
 
 // Builds the simulation a config describes from its initial state (initial_state(config)).
 // Throws, besides initial_state's errors, DataFileError for a data file whose initial forces
-// are not finite (coincident or deeply overlapping atoms), and CellTooSmallError.
+// are not finite (coincident or deeply overlapping atoms) or whose cell is too small for the
+// interaction range, and CellTooSmallError for a random start's cell.
 Simulation make_simulation(const RunConfig& config, SystemState state);
 Simulation make_simulation(const RunConfig& config);
 // The one line (without "error: ") for an error in making a run's start: a bad data file,

@@ -230,7 +230,9 @@ RunConfig parse_run_config(const std::string& text, const std::string& file) {
   const json doc = parse_config_json(text, file);
   JsonObjectReader top(doc, file, "");
   RunConfig c;
-  top.ignore("engine_version");  // written into resolved configs; informational on input
+  // Written into resolved configs and informational on input, but still a string: a resume
+  // must not take a damaged config.json for its own.
+  top.text("engine_version", "");
   c.start = parse_start(top, file);
   c.contact = parse_contact(top.object("contact"), file);
   c.dt_tc = top.number("dt_tc", c.dt_tc);

@@ -3,17 +3,20 @@ add_executable(flowarrest_tests
   box_test.cc
   campaign_test.cc
   checkpoint_test.cc
+  checkpoint_fuzz_test.cc
   cli_test.cc
   collision_test.cc
   config_fuzz_test.cc
   contact_forces_test.cc
   conservation_test.cc
   critical_values_test.cc
+  data_file_fuzz_test.cc
   line_fit_test.cc
   determinism_test.cc
   fabric_test.cc
   flow_scaling_test.cc
   lammps_io_test.cc
+  lammps_log_fuzz_test.cc
   lammps_log_test.cc
   lammps_parity_test.cc
   neighbor_list_test.cc
