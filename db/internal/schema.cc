@@ -136,13 +136,16 @@ void inspect_file_header(const std::string& path, bool writable) {
   }
   const FileHeader header = read_header(path);
   if (!header.is_sqlite()) throw store_error(path, "not a flowarrest database");
+  // With a -wal beside it, the file may be behind its WAL, which SQLite reads with it: a
+  // database a manager has just created and still writes has its marker in the WAL only.
+  const bool behind_its_wal = fs::exists(path + "-wal", ec);
   // An SQLite file without the marker may be an empty one, which opening for writing makes a
-  // flowarrest database (SQLite tells that, from its schema); anything else is another's.
+  // flowarrest database, or one whose marker is in its WAL (SQLite tells both, from its
+  // schema); anything else is another's.
   const std::uint32_t marker = header.application_id();
   const bool ours = marker == static_cast<std::uint32_t>(kApplicationId);
-  if (!ours && !(writable && marker == 0)) throw store_error(path, "not a flowarrest database");
-  // With a -wal beside it, the file may be behind its WAL, which SQLite reads with it.
-  if (!fs::exists(path + "-wal", ec)) {
+  if (!ours && !((writable || behind_its_wal) && marker == 0)) throw store_error(path, "not a flowarrest database");
+  if (!behind_its_wal) {
     const std::uint64_t pages = header.page_count(), page_size = header.page_size();
     if (pages * page_size > size) {
       throw store_error(path, "truncated: " + std::to_string(size) + " bytes, where its header records " +
