@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
 #include <iostream>
@@ -125,7 +126,8 @@ std::vector<Mutation> header_mutations(const std::string& text) {
         {"zero length", {lo, lo}},           {"negative length", {hi, lo}},
         {"length 1e-300", {lo, lo + 1e-300}}, {"length 1e-3", {lo, lo + 1e-3}},
         {"length 1e300", {lo, lo + 1e300}},  {"length 2e308", {-1e308, 1e308}},
-        {"length 1.5e308", {-1e308, 0.5e308}}};
+        {"length 1.5e308", {-1e308, 0.5e308}}, {"hi nan", {lo, std::nan("")}},
+        {"hi inf", {lo, HUGE_VAL}}};
     for (const auto& [name, values] : boxes) {
       cases.push_back({keyword + ": " + name, with_header(text, b, numbers(values) + keyword)});
     }
@@ -135,7 +137,7 @@ std::vector<Mutation> header_mutations(const std::string& text) {
   for (int k = 0; k < 3; ++k) {
     // xy and xz tilt along x, yz along y.
     const double along = k == 2 ? lengths[1] : lengths[0];
-    for (const double tilt : {0.5 * along * (1 + 1e-12), -0.7 * along, 10 * along, 1e300, -1e300}) {
+    for (const double tilt : {0.5 * along * (1 + 1e-12), -0.7 * along, 10 * along, 1e300, -1e300, std::nan(""), -HUGE_VAL}) {
       std::vector<double> values = tilts.values;
       values.at(k) = tilt;
       cases.push_back({fmt::format("tilt {} = {:.17g}", tilt_names[k], tilt),
@@ -329,6 +331,8 @@ TEST_F(DataFileFuzzTest, AtomsFarOutsideTheCellAreRefusedAndNearOnesWrapped) {
       testing::expect_usage_error(run_shell({"start", config_.string(), "--out", start_out_.string()}),
                                   {data_.string(), "outside the cell"});
       EXPECT_FALSE(fs::exists(out_dir_) || fs::exists(start_out_));
+      fs::remove_all(out_dir_);
+      fs::remove(start_out_);
     }
   }
 }
