@@ -1,8 +1,12 @@
 #include "engine/run.h"
 
+#include <sys/statvfs.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <fmt/format.h>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -88,10 +92,34 @@ json sample_json(const Sample& s) {
           {"neighbor_builds", s.neighbor_builds}};
 }
 
+// Why a write under `dir` failed, as an errno. A stream that failed some writes ago no longer
+// holds the cause in errno, but a full disk still shows as one.
+int write_error_number(const fs::path& dir) {
+  const int error = errno;
+  if (error == ENOSPC || error == EDQUOT) return error;
+  struct statvfs disk {};
+  if (::statvfs(dir.c_str(), &disk) == 0 && disk.f_bavail == 0) return ENOSPC;
+  return error;
+}
+
+OutputError write_error(const fs::path& path, const char* what) {
+  const int error = write_error_number(path.parent_path());
+  return OutputError(fmt::format("{}: {}: {}", path.string(), what, std::strerror(error)), error);
+}
+
 std::ofstream open_output(const fs::path& path, std::ios::openmode mode = std::ios::trunc) {
   std::ofstream out(path, std::ios::out | mode);
-  if (!out) throw OutputError(fmt::format("{}: cannot open for writing", path.string()));
+  if (!out) throw write_error(path, "cannot open for writing");
   return out;
+}
+
+// A whole small file, or an OutputError: a file cut short by a full disk must not pass for
+// a result.
+void write_output(const fs::path& path, const std::string& text) {
+  std::ofstream out = open_output(path);
+  out << text;
+  out.close();
+  if (!out) throw write_error(path, "write failed");
 }
 
 // Whether a path exists; an OutputError naming it when that cannot be told (permissions).
@@ -124,7 +152,8 @@ fs::path prepare_partial_directory(const fs::path& out_dir, bool overwrite) {
   if (ec) throw OutputError(fmt::format("{}: cannot remove: {}", partial.string(), ec.message()));
   if (!fs::create_directories(partial, ec) || ec) {
     throw OutputError(fmt::format("{}: cannot create directory: {}", partial.string(),
-                                  ec ? ec.message() : "unknown error"));
+                                  ec ? ec.message() : "unknown error"),
+                      ec.value());
   }
   return partial;
 }
@@ -241,6 +270,7 @@ class RunRecorder {
     if (dump_.is_open()) dump_.close();
   }
   bool has_checkpoint() const { return has_checkpoint_; }
+  const fs::path& directory() const { return dir_; }
   double tc() const { return tc_; }
 
  private:
@@ -267,9 +297,8 @@ class RunRecorder {
   void flush_outputs() {
     series_.flush();
     if (dump_.is_open()) dump_.flush();
-    if (!series_ || (dump_.is_open() && !dump_)) {
-      throw OutputError(fmt::format("{}: write failed", dir_.string()));
-    }
+    if (!series_) throw write_error(dir_ / "timeseries.csv", "write failed");
+    if (dump_.is_open() && !dump_) throw write_error(dir_ / "dump.lammpstrj", "write failed");
   }
   void reopen_truncated(const fs::path& path, std::uint64_t size, std::ofstream& out) {
     std::error_code ec;
@@ -419,7 +448,26 @@ fs::path partial_directory(const fs::path& out_dir) {
 
 fs::path checkpoint_path(const fs::path& out_dir) { return partial_directory(out_dir) / "checkpoint.bin"; }
 
+bool is_out_of_space(const std::exception& e) {
+  int error = 0;
+  if (const auto* output = dynamic_cast<const OutputError*>(&e)) error = output->error_number();
+  if (const auto* system = dynamic_cast<const std::system_error*>(&e)) error = system->code().value();
+  return error == ENOSPC || error == EDQUOT;
+}
+
 namespace {
+
+// The checkpoint a requested stop needs. On a full disk the previous one stays in place, and
+// the run is stopped for want of space rather than failed.
+void write_checkpoint_to_stop(RunRecorder& recorder, const Simulation& sim) {
+  try {
+    recorder.write_checkpoint(sim);
+  } catch (const CheckpointError& e) {
+    const int error = write_error_number(recorder.directory());
+    if (error == ENOSPC || error == EDQUOT) throw OutputError(e.what(), error);
+    throw;
+  }
+}
 
 // The step loop, from wherever the simulation stands to the end, an arrest, a failure or a
 // requested stop.
@@ -451,7 +499,7 @@ RunResult advance(const RunConfig& config, const RunOptions& options, Simulation
     if (failure || step == config.steps) continue;
     // A requested stop is honoured at any step; the checkpoint must then be written.
     if (options.stop_requested && options.stop_requested->load()) {
-      recorder.write_checkpoint(sim);
+      write_checkpoint_to_stop(recorder, sim);
       result.interrupted = true;
       break;
     }
@@ -489,7 +537,7 @@ RunResult run_to_directory(const RunConfig& config, const fs::path& out_dir,
     if (options.resume) {
       recorder.resume(sim);
     } else {
-      open_output(partial / "config.json") << to_json(config).dump(2) << "\n";
+      write_output(partial / "config.json", to_json(config).dump(2) + "\n");
       recorder.open_fresh();
       failure = recorder.record(take_sample(sim));
       recorder.maybe_dump(sim);
@@ -501,8 +549,7 @@ RunResult run_to_directory(const RunConfig& config, const fs::path& out_dir,
       return result;
     }
     recorder.finish(result);
-    open_output(partial / "summary.json")
-        << summary_json(config, sim, result, recorder.tc()).dump(2) << "\n";
+    write_output(partial / "summary.json", summary_json(config, sim, result, recorder.tc()).dump(2) + "\n");
     recorder.close();
     publish(partial, out_dir);
     return result;

@@ -35,8 +35,18 @@ namespace flowarrest {
 // The output directory cannot be used (it exists, or cannot be written).
 class OutputError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit OutputError(const std::string& what, int error_number = 0)
+      : std::runtime_error(what), error_number_(error_number) {}
+  // The errno of the write that failed (ENOSPC: the disk is full), 0 when none applies.
+  int error_number() const { return error_number_; }
+
+ private:
+  int error_number_;
 };
+
+// Whether an error means the disk is full (ENOSPC, or a quota: EDQUOT): a run stopped by it
+// keeps its last checkpoint and can go on once there is room.
+bool is_out_of_space(const std::exception& e);
 
 struct RunOptions {
   bool overwrite = false;  // replace an existing DIR once the new run has completed
