@@ -89,8 +89,19 @@ CampaignOptions campaign_options(const CampaignCommandOptions& o) {
   return options;
 }
 
+// How to go on after the manager stopped on an error once the campaign was under way.
+std::string resume_hint(const CampaignConfig& config, const std::string& db_path) {
+  return fmt::format("campaign '{}' stopped, nothing recorded is lost; once that is fixed, continue with: "
+                     "flowarrest campaign resume --db {}",
+                     config.name, db_path);
+}
+
 int report_outcome(db::Store& store, std::int64_t id, const CampaignConfig& config, const CampaignCommandOptions& o,
                    const CampaignOutcome& outcome) {
+  if (!outcome.stopped_by.empty()) {
+    std::cerr << fmt::format("error: {}; {}\n", outcome.stopped_by, resume_hint(config, o.db_path));
+    return 1;
+  }
   if (outcome.interrupted) {
     std::cerr << fmt::format("campaign '{}' interrupted; continue with: flowarrest campaign resume --db {}\n",
                              config.name, o.db_path);
@@ -117,10 +128,30 @@ void stop_on_signals() {
   std::signal(SIGINT, request_campaign_stop);
 }
 
+// An error once the campaign is under way (a full disk, a database that can no longer be
+// written) is not bad input: status 1, as for a run that fails once started.
 int run_and_report(db::Store& store, std::int64_t id, const CampaignConfig& config, const CampaignCommandOptions& o) {
   const CampaignOptions options = campaign_options(o);
   stop_on_signals();
-  return report_outcome(store, id, config, o, run_campaign(store, id, config, campaign_work_dir(o.db_path), options));
+  CampaignOutcome outcome;
+  try {
+    outcome = run_campaign(store, id, config, campaign_work_dir(o.db_path), options);
+  } catch (const std::exception& e) {
+    std::string what = e.what();
+    std::replace(what.begin(), what.end(), '\n', ' ');
+    std::cerr << fmt::format("error: {}; {}\n", what, resume_hint(config, o.db_path));
+    return 1;
+  }
+  return report_outcome(store, id, config, o, outcome);
+}
+
+// Resume and sync continue a campaign: they never make a database of an empty file.
+void require_existing_database(const std::string& db_path) {
+  if (!std::filesystem::exists(db_path)) throw db::StoreError(fmt::format("{}: no such database", db_path));
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(db_path, ec) && std::filesystem::file_size(db_path, ec) == 0 && !ec) {
+    throw db::StoreError(fmt::format("{}: not a flowarrest database (empty): no campaign to continue", db_path));
+  }
 }
 
 // A time limit in one of sbatch's forms (M, M:S, H:M:S, D-H, D-H:M, D-H:M:S), in seconds.
@@ -280,7 +311,7 @@ int campaign_launch(const CampaignCommandOptions& o) {
 
 int campaign_resume(const CampaignCommandOptions& o) {
   return exit_status_of([&] {
-    if (!std::filesystem::exists(o.db_path)) throw db::StoreError(fmt::format("{}: no such database", o.db_path));
+    require_existing_database(o.db_path);
     ManagerLock lock(o.db_path);
     db::Store store = db::Store::open(o.db_path);
     const std::int64_t id = resolve_campaign(store, o.db_path, o.campaign);
@@ -294,7 +325,7 @@ int campaign_resume(const CampaignCommandOptions& o) {
 
 int campaign_sync(const CampaignCommandOptions& o) {
   return exit_status_of([&] {
-    if (!std::filesystem::exists(o.db_path)) throw db::StoreError(fmt::format("{}: no such database", o.db_path));
+    require_existing_database(o.db_path);
     const auto work_dir = campaign_work_dir(o.db_path);
     if (!has_slurm_settings(work_dir)) {
       throw std::invalid_argument(fmt::format(

@@ -87,12 +87,13 @@ class Manager {
         progress_(options.show_progress) {}
 
   // Runs left running by an earlier manager that the executor cannot report on go back to
-  // the queue.
+  // the queue, with their attempt back: the manager's death is not theirs to count, and its
+  // workers checkpoint when it dies.
   void requeue_lost() {
     int lost = 0;
     for (const db::RunRecord& run : store_.runs(id_, db::RunStatus::kRunning)) {
       if (executor_.adopts(run.id, run.worker_host, run.worker_pid)) continue;
-      store_.requeue(run.id, db::Store::kRequeuedAfterManagerStopped);
+      store_.requeue(run.id, db::Store::kRequeuedAfterManagerStopped, db::Store::Attempt::kRefunded);
       ++lost;
     }
     if (lost > 0) spdlog::info("requeued {} runs left running by an earlier manager", lost);
@@ -115,7 +116,7 @@ class Manager {
       if (refine() == 0) refine_due_ = false;
     }
     if (executor_.running() == 0 && queued().empty()) return true;
-    if (options_.stop_requested && options_.stop_requested->load()) return false;  // start nothing new
+    if (stopping()) return false;  // start nothing new
     start_queued();
     progress_.update(store_.counts(id_), finished_here_);
     return false;
@@ -125,10 +126,11 @@ class Manager {
     CampaignOutcome outcome;
     requeue_lost();
     for (;;) {
-      if (options_.stop_requested && options_.stop_requested->load()) {
+      if (stopping()) {
         for (const auto& c : executor_.stop()) record(c);
         executor_.recorded();
         outcome.interrupted = true;
+        outcome.stopped_by = out_of_space_;
         break;
       }
       if (step(poll_seconds)) break;
@@ -141,6 +143,11 @@ class Manager {
 
  private:
   std::vector<db::RunRecord> queued() const { return store_.runs(id_, db::RunStatus::kQueued); }
+
+  // On request, or because the disk is full: every run started now would fail for want of space.
+  bool stopping() const {
+    return !out_of_space_.empty() || (options_.stop_requested && options_.stop_requested->load());
+  }
 
   void start_queued() {
     std::vector<RunTask> tasks;
@@ -196,6 +203,13 @@ class Manager {
                               db::Store::Attempt::kRefunded);
       case RunCompletion::Kind::kCrashed:
         return crashed(c.run_id, c.hash, c.reason);
+      case RunCompletion::Kind::kNoSpace:
+        if (out_of_space_.empty()) {
+          out_of_space_ = fmt::format("{}: no space left on device: run {} could not write its files",
+                                      executor_.run_dir(c.hash).string(), c.run_id);
+        }
+        return store_.requeue(c.run_id, "stopped: no space left on device; resumes from its last checkpoint",
+                              db::Store::Attempt::kRefunded);
     }
   }
 
@@ -236,6 +250,7 @@ class Manager {
   CampaignProgress progress_;
   long finished_here_ = 0;
   bool refine_due_ = true;  // a run has ended (or none has been seen yet) since the last refine()
+  std::string out_of_space_;  // why the campaign stops: a run found the disk full
 };
 
 }  // namespace
@@ -261,7 +276,7 @@ CampaignOutcome run_campaign(db::Store& store, std::int64_t campaign_id, const C
   const double self_before = cpu_seconds(RUSAGE_SELF), children_before = cpu_seconds(RUSAGE_CHILDREN);
   LocalExecutor executor(work_dir, options.program, default_workers(config, options));
   CampaignOutcome outcome = Manager(store, campaign_id, config, executor, options).run(0.25);
-  update_critical_values(store, campaign_id);
+  if (outcome.stopped_by.empty()) update_critical_values(store, campaign_id);  // a full disk would refuse it
   outcome.workers = default_workers(config, options);
   outcome.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   outcome.worker_cpu_seconds = cpu_seconds(RUSAGE_CHILDREN) - children_before;

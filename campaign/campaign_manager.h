@@ -19,7 +19,8 @@ struct CampaignOptions {
 };
 
 struct CampaignOutcome {
-  bool interrupted = false;  // stopped on request; resume picks up from here
+  bool interrupted = false;  // stopped on request, or on its own; resume picks up from here
+  std::string stopped_by;    // why it stopped on its own (the disk is full); empty otherwise
   long runs_done = 0, runs_failed = 0;
   // How busy the pool kept the machine: the workers' CPU time against workers x wall time,
   // and the manager's own CPU time (database writes, spawning, polling), which is the

@@ -32,6 +32,7 @@ struct RunCompletion {
     kRunFailed,    // exit 1: the dynamics failed; out/ holds the record
     kInterrupted,  // stopped on request or by a time limit, checkpoint written: resume it
     kCrashed,      // anything else (a signal, bad input, out of memory, a lost node)
+    kNoSpace,      // exit 4: the disk is full; the run keeps its last checkpoint, and is not to blame
   };
   std::int64_t run_id = 0;
   std::string hash;

@@ -13,6 +13,8 @@
 #include <thread>
 #include <unistd.h>
 
+#include "campaign/internal/text_file.h"
+
 namespace flowarrest {
 
 namespace fs = std::filesystem;
@@ -31,6 +33,10 @@ RunCompletion completion_of(const RunTask& task, int wait_status, const fs::path
         return c;
       case 3:
         c.kind = RunCompletion::Kind::kInterrupted;
+        return c;
+      case 4:
+        c.kind = RunCompletion::Kind::kNoSpace;
+        c.reason = fmt::format("no space left on device for the run's files (see {})", log.string());
         return c;
       default:
         c.reason = fmt::format("worker exited with status {} (see {})", WEXITSTATUS(wait_status), log.string());
@@ -106,7 +112,8 @@ pid_t LocalExecutor::start_one(const RunTask& task) {
     close(lock_fd);
     return 0;  // a worker of an earlier manager is still finishing this run
   }
-  std::ofstream(dir / "spec.json") << task.spec_json << "\n";
+  // Checked: a spec cut short by a full disk would fail the run as bad input.
+  internal::write_atomically((dir / "spec.json").string(), task.spec_json + "\n");
   std::vector<std::string> args{program_, "run"};
   if (fs::exists(dir / "out.partial" / "checkpoint.bin")) {
     args.insert(args.end(), {"--resume", "out"});

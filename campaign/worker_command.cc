@@ -111,6 +111,7 @@ int worker_command(const WorkerCommandOptions& o) {
                                c.kind == RunCompletion::Kind::kFinished    ? "finished"
                                : c.kind == RunCompletion::Kind::kRunFailed ? "run failed (a result)"
                                : c.kind == RunCompletion::Kind::kInterrupted ? "interrupted"
+                               : c.kind == RunCompletion::Kind::kNoSpace     ? "stopped: no space left on device"
                                                                             : "crashed",
                                c.reason.empty() ? "" : ": " + c.reason)
                 << std::flush;

@@ -11,11 +11,12 @@ namespace flowarrest {
 
 namespace {
 
-constexpr std::array<std::pair<RunCompletion::Kind, const char*>, 4> kKinds{{
+constexpr std::array<std::pair<RunCompletion::Kind, const char*>, 5> kKinds{{
     {RunCompletion::Kind::kFinished, "finished"},
     {RunCompletion::Kind::kRunFailed, "run_failed"},
     {RunCompletion::Kind::kInterrupted, "interrupted"},
     {RunCompletion::Kind::kCrashed, "crashed"},
+    {RunCompletion::Kind::kNoSpace, "no_space"},
 }};
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "campaign/internal/text_file.h"
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
@@ -17,9 +19,10 @@ void write_atomically(const std::string& path, const std::string& text) {
     out << text;
     out.close();
     if (!out) {
+      const int error = errno;
       std::error_code ignored;
       std::filesystem::remove(temp, ignored);
-      throw std::invalid_argument(fmt::format("{}: cannot write", path));
+      throw std::invalid_argument(fmt::format("{}: cannot write: {}", path, std::strerror(error)));
     }
   }
   std::error_code ec;
