@@ -68,7 +68,8 @@ std::string parity_packing_part(std::size_t n) {
   return out;
 }
 
-// The line that ends with `keyword` ("atoms", "xlo xhi", ...) in the header, as a token range.
+// The header line that ends with `keyword` ("atoms", "xlo xhi", ...): where it stands, and
+// the numbers before the keyword.
 struct HeaderLine {
   std::size_t offset = std::string::npos, size = 0;
   std::vector<double> values;
