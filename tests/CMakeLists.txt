@@ -1,6 +1,8 @@
 add_executable(flowarrest_tests
   analyze_lammps_cli_test.cc
   box_test.cc
+  campaign_chaos_test.cc
+  campaign_disk_full_test.cc
   campaign_test.cc
   checkpoint_test.cc
   checkpoint_fuzz_test.cc
@@ -10,6 +12,7 @@ add_executable(flowarrest_tests
   contact_forces_test.cc
   conservation_test.cc
   critical_values_test.cc
+  database_refusal_test.cc
   data_file_fuzz_test.cc
   line_fit_test.cc
   determinism_test.cc
