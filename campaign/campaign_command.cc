@@ -145,6 +145,15 @@ int run_and_report(db::Store& store, std::int64_t id, const CampaignConfig& conf
   return report_outcome(store, id, config, o, outcome);
 }
 
+// A launch killed between recording its campaign and planning its initial grid leaves a
+// campaign without runs, which would otherwise "finish" at once. Only then: a campaign with
+// runs goes on as it was planned, also under a build whose runs hash otherwise (planning
+// again would give its state points a second set of seeds).
+void plan_if_never_planned(db::Store& store, std::int64_t id, const CampaignConfig& config) {
+  const db::StatusCounts c = store.counts(id);
+  if (c.queued + c.running + c.done + c.failed + c.lost == 0) plan_campaign(store, config);
+}
+
 // Resume and sync continue a campaign: they never make a database of an empty file.
 void require_existing_database(const std::string& db_path) {
   if (!std::filesystem::exists(db_path)) throw db::StoreError(fmt::format("{}: no such database", db_path));
@@ -317,6 +326,7 @@ int campaign_resume(const CampaignCommandOptions& o) {
     const std::int64_t id = resolve_campaign(store, o.db_path, o.campaign);
     const CampaignConfig config =
         parse_campaign_config(store.campaign_config(id), o.db_path + " (campaign config)");
+    plan_if_never_planned(store, id, config);
     const auto work_dir = campaign_work_dir(o.db_path);
     if (has_slurm_settings(work_dir)) return run_on_slurm(store, id, config, o, load_slurm_settings(work_dir));
     return run_and_report(store, id, config, o);
@@ -343,6 +353,7 @@ int campaign_sync(const CampaignCommandOptions& o) {
     const std::int64_t id = resolve_campaign(store, o.db_path, o.campaign);
     const CampaignConfig config =
         parse_campaign_config(store.campaign_config(id), o.db_path + " (campaign config)");
+    plan_if_never_planned(store, id, config);
     CampaignCommandOptions detached = o;
     detached.detach = true;
     return run_on_slurm(store, id, config, detached, load_slurm_settings(work_dir));

@@ -22,6 +22,7 @@
 #include <thread>
 #include <vector>
 
+#include "campaign/campaign_config.h"
 #include "db/store.h"
 #include "tests/campaign_record.h"
 #include "tests/cli_support.h"
@@ -254,6 +255,21 @@ TEST_F(CampaignChaos, KilledManagersAndWorkersChangeNothingInTheResults) {
     const int killed = chaos.worker_kills_of(row[0]);
     EXPECT_LE(std::stoi(row[1]), 1 + killed) << "run " << row[0] << " was killed " << killed << " times";
   }
+}
+
+// The one moment the schedule above leaves out, as a launch killed there leaves it: the
+// campaign recorded, its initial grid not yet. Resume plans what is missing and runs it.
+TEST_F(CampaignChaos, ALaunchKilledWhilePlanningIsResumedWithItsWholeGrid) {
+  json config = chaos_campaign();
+  config["duration_tc"] = 100;
+  config["refinement"] = {{"max_points", 0}};
+  const CampaignConfig parsed = parse_campaign_config(config.dump(), "chaos.json");
+  const fs::path db = dir_ / "planning.sqlite";
+  db::Store::open(db.string()).create_or_get_campaign(parsed.name, to_json(parsed).dump());
+  const auto r = testing::run_shell(testing::flowarrest_command({"campaign", "resume", "--db", db.string(), "--quiet"}), dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const db::Store store = db::Store::open(db.string(), db::Store::Mode::kReadOnly);
+  EXPECT_EQ(store.counts(*store.find_campaign("chaos")).done, 2 * 2) << "every run of the grid";
 }
 
 }  // namespace
