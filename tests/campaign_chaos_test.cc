@@ -144,23 +144,15 @@ class Chaos {
   void pause(double seconds) const { std::this_thread::sleep_for(std::chrono::duration<double>(seconds)); }
 
   // SIGKILL to one of the manager's workers, at most once a run, so that no run reaches its
-  // attempt limit (3) by the test's doing.
+  // attempt limit (3) by the test's doing. A manager just resumed may not have one yet.
   void kill_a_worker() {
-    for (const pid_t worker : testing::children_of(manager_->pid())) {
-      const std::string run = run_of(worker);
-      if (run.empty() || worker_kills_.count(run)) continue;
-      if (kill(worker, SIGKILL) == 0) ++worker_kills_[run];
-      return;
-    }
+    const pid_t worker = a_worker();
+    if (worker > 0 && kill(worker, SIGKILL) == 0) ++worker_kills_[run_of(worker)];
   }
   // A worker slow to stop (SIGSTOP): it outlives its manager, and the next starts meanwhile.
   void freeze_a_worker(FrozenWorkers& frozen) const {
-    for (const pid_t worker : testing::children_of(manager_->pid())) {
-      const std::string run = run_of(worker);
-      if (run.empty() || worker_kills_.count(run)) continue;
-      frozen.freeze(worker, run);
-      return;
-    }
+    const pid_t worker = a_worker();
+    if (worker > 0) frozen.freeze(worker, run_of(worker));
   }
   void kill_the_manager_and_resume() {
     manager_->kill_and_wait();
@@ -193,6 +185,23 @@ class Chaos {
   bool killed_a_worker() const { return !worker_kills_.empty(); }
 
  private:
+  // One of the manager's workers at work on a run none of the others killed, waiting a little
+  // for one; 0 if none comes (the campaign between rounds).
+  pid_t a_worker() const {
+    pid_t found = 0;
+    testing::wait_until(
+        [&] {
+          for (const pid_t worker : testing::children_of(manager_->pid())) {
+            const std::string run = run_of(worker);
+            if (!run.empty() && !worker_kills_.count(run)) found = worker;
+            if (found) return true;
+          }
+          return manager_->exited();
+        },
+        2);
+    return found;
+  }
+
   fs::path db_;
   std::vector<std::string> resume_;
   fs::path log_;
