@@ -58,12 +58,18 @@ std::vector<DatabaseCommand> database_commands() {
   };
 }
 
+// A scratch directory removed when the process ends.
+struct ProcessScratch {
+  fs::path dir = testing::scratch_dir("database_refusal_template");
+  ~ProcessScratch() { fs::remove_all(dir); }
+};
+
 // A good flowarrest database with enough rows to span many pages, built once per process
 // through the store and closed (so its WAL is checkpointed into it and removed).
 const fs::path& good_database() {
+  static const ProcessScratch scratch;
   static const fs::path path = [] {
-    const fs::path dir = testing::scratch_dir("database_refusal_template");
-    const fs::path file = dir / "good.sqlite";
+    const fs::path file = scratch.dir / "good.sqlite";
     db::Store store = db::Store::open(file.string());
     const std::int64_t campaign = store.create_or_get_campaign("good", R"({"name": "good"})");
     for (int k = 0; k < 40; ++k) {
