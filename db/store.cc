@@ -41,6 +41,7 @@ namespace {
 
 constexpr const char* kNow = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')";
 constexpr const char* kInterrupted = Store::kRequeuedAfterManagerStopped;
+constexpr std::int64_t kNoLimit = -1;  // SQLite's LIMIT -1
 
 }  // namespace
 
@@ -61,6 +62,26 @@ struct Store::Impl {
     if (!s.executeStep()) throw store_error(path, "no run with id " + std::to_string(run_id));
     throw store_error(path, "cannot " + action + " run " + std::to_string(run_id) +
                                 ": it is " + s.getColumn(0).getString());
+  }
+
+  // Led by the status index, so that a page of the queue costs the same in a campaign of 10^5
+  // runs, most of them done, as in a small one.
+  std::vector<RunRecord> runs_with_status(std::int64_t campaign_id, RunStatus status, std::int64_t after_run_id,
+                                          std::int64_t limit) const {
+    return guarded([&] {
+      SQLite::Statement s(db, select_runs_sql("cr.campaign_id",
+                                              "FROM runs r INDEXED BY runs_by_status CROSS JOIN campaign_runs cr"
+                                              " WHERE r.status = ?2 AND r.id > ?3"
+                                              " AND cr.campaign_id = ?1 AND cr.run_id = r.id"
+                                              " ORDER BY r.id LIMIT ?4"));
+      s.bind(1, campaign_id);
+      s.bind(2, to_string(status));
+      s.bind(3, after_run_id);
+      s.bind(4, limit);
+      std::vector<RunRecord> records;
+      while (s.executeStep()) records.push_back(read_run(s, path));
+      return records;
+    });
   }
 
   std::string path;
@@ -130,31 +151,19 @@ std::string Store::campaign_config(std::int64_t campaign_id) const {
 std::pair<std::int64_t, bool> Store::add_run(std::int64_t campaign_id, const std::string& hash,
                                              const std::string& spec_json,
                                              const RunCoordinates& at) {
+  return add_runs(campaign_id, {{hash, spec_json, at}}).front();
+}
+
+std::vector<std::pair<std::int64_t, bool>> Store::add_runs(std::int64_t campaign_id,
+                                                           const std::vector<PlannedRun>& runs) {
   return impl_->guarded([&] {
     SQLite::Transaction transaction(impl_->db, SQLite::TransactionBehavior::IMMEDIATE);
-    SQLite::Statement insert(impl_->db,
-                             "INSERT INTO runs (hash, spec_json, mu_s, stress_ratio, pressure,"
-                             " n, seed) VALUES (?, ?, ?, ?, ?, ?, ?)"
-                             " ON CONFLICT (hash) DO NOTHING");
-    insert.bind(1, hash);
-    insert.bind(2, spec_json);
-    insert.bind(3, at.mu_s);
-    insert.bind(4, at.stress_ratio);
-    insert.bind(5, at.pressure);
-    insert.bind(6, at.n);
-    insert.bind(7, at.seed);
-    const bool is_new = insert.exec() == 1;
-    SQLite::Statement find(impl_->db, "SELECT id FROM runs WHERE hash = ?");
-    find.bind(1, hash);
-    find.executeStep();
-    const std::int64_t run_id = find.getColumn(0).getInt64();
-    SQLite::Statement link(impl_->db, "INSERT OR IGNORE INTO campaign_runs (campaign_id, run_id)"
-                                      " VALUES (?, ?)");
-    link.bind(1, campaign_id);
-    link.bind(2, run_id);
-    link.exec();
+    internal::RunInserter inserter(impl_->db, campaign_id);
+    std::vector<std::pair<std::int64_t, bool>> added;
+    added.reserve(runs.size());
+    for (const PlannedRun& run : runs) added.push_back(inserter.add(run));
     transaction.commit();
-    return std::pair{run_id, is_new};
+    return added;
   });
 }
 
@@ -173,18 +182,22 @@ std::optional<RunRecord> Store::run_by_hash(const std::string& hash) const {
 
 std::vector<RunRecord> Store::runs(std::int64_t campaign_id,
                                    std::optional<RunStatus> status) const {
+  if (status) return impl_->runs_with_status(campaign_id, *status, 0, kNoLimit);
   return impl_->guarded([&] {
     SQLite::Statement s(impl_->db,
                         select_runs_sql("cr.campaign_id",
                                         "FROM campaign_runs cr JOIN runs r ON r.id = cr.run_id"
-                                        " WHERE cr.campaign_id = ?1"
-                                        " AND (?2 IS NULL OR r.status = ?2) ORDER BY r.id"));
+                                        " WHERE cr.campaign_id = ? ORDER BY r.id"));
     s.bind(1, campaign_id);
-    if (status) s.bind(2, to_string(*status));
     std::vector<RunRecord> records;
     while (s.executeStep()) records.push_back(read_run(s, impl_->path));
     return records;
   });
+}
+
+std::vector<RunRecord> Store::next_runs(std::int64_t campaign_id, RunStatus status, std::int64_t after_run_id,
+                                        std::size_t limit) const {
+  return impl_->runs_with_status(campaign_id, status, after_run_id, static_cast<std::int64_t>(limit));
 }
 
 void Store::mark_running(std::int64_t run_id, const std::string& host, std::int64_t pid) {
@@ -266,9 +279,7 @@ int Store::requeue_interrupted(std::int64_t campaign_id) {
 
 StatusCounts Store::counts(std::int64_t campaign_id) const {
   return impl_->guarded([&] {
-    SQLite::Statement s(impl_->db, "SELECT r.status, count(*) FROM campaign_runs cr"
-                                   " JOIN runs r ON r.id = cr.run_id"
-                                   " WHERE cr.campaign_id = ? GROUP BY r.status");
+    SQLite::Statement s(impl_->db, "SELECT status, runs FROM campaign_status_counts WHERE campaign_id = ?");
     s.bind(1, campaign_id);
     StatusCounts counts;
     while (s.executeStep()) {
@@ -291,6 +302,10 @@ std::optional<ResultRecord> Store::result(std::int64_t run_id) const {
 
 std::vector<StatePoint> Store::state_points(std::int64_t campaign_id) const {
   return impl_->guarded([&] { return internal::select_state_points(impl_->db, campaign_id); });
+}
+
+std::vector<StatePoint> Store::state_points(std::int64_t campaign_id, const Boundary& boundary) const {
+  return impl_->guarded([&] { return internal::select_state_points(impl_->db, campaign_id, boundary); });
 }
 
 void Store::replace_critical_values(std::int64_t campaign_id,

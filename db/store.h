@@ -3,11 +3,14 @@
 // versioned schema. Only the campaign manager process writes it; workers never do.
 // Knows nothing of the engine: runs are identified by a hash and described by their JSON spec
 // and a few indexed coordinates.
+#include <compare>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace flowarrest::db {
@@ -26,6 +29,20 @@ struct RunCoordinates {
   double pressure = 0;
   std::int64_t n = 0;
   std::int64_t seed = 0;
+};
+
+// One flow/arrest boundary: the state points at one (mu_s, pressure, n), across stress ratios.
+struct Boundary {
+  double mu_s = 0, pressure = 0;
+  std::int64_t n = 0;
+  auto operator<=>(const Boundary&) const = default;
+};
+
+// A run to add: its identity, the config a worker is given, and where it lies.
+struct PlannedRun {
+  std::string hash;
+  std::string spec_json;
+  RunCoordinates at;
 };
 
 enum class RunStatus { kQueued, kRunning, kDone, kFailed, kLost };
@@ -118,8 +135,16 @@ class Store {
   // the link table campaign_runs records membership.
   std::pair<std::int64_t, bool> add_run(std::int64_t campaign_id, const std::string& hash,
                                         const std::string& spec_json, const RunCoordinates& at);
+  // Each run as add_run adds it, in order, all in one transaction: every run is added or, when
+  // one fails, none. A hash given twice is one run, new the first time only. Returns each run's
+  // id and whether it was new.
+  std::vector<std::pair<std::int64_t, bool>> add_runs(std::int64_t campaign_id, const std::vector<PlannedRun>& runs);
   std::optional<RunRecord> run_by_hash(const std::string& hash) const;
   std::vector<RunRecord> runs(std::int64_t campaign_id, std::optional<RunStatus> status = {}) const;
+  // A page of the campaign's runs with this status: at most `limit`, with ids above
+  // after_run_id, in id order. Reads those runs only, however many the campaign holds.
+  std::vector<RunRecord> next_runs(std::int64_t campaign_id, RunStatus status, std::int64_t after_run_id,
+                                   std::size_t limit) const;
 
   // State transitions, each one short transaction.
   void mark_running(std::int64_t run_id, const std::string& host, std::int64_t pid);  // attempts += 1
@@ -136,9 +161,14 @@ class Store {
   // the reason goes to error). Returns how many.
   int requeue_interrupted(std::int64_t campaign_id);
 
+  // Kept up to date by the database itself (schema version 3), so reading them costs the same
+  // at any campaign size.
   StatusCounts counts(std::int64_t campaign_id) const;
   std::optional<ResultRecord> result(std::int64_t run_id) const;
   std::vector<StatePoint> state_points(std::int64_t campaign_id) const;
+  // One boundary's state points, in stress-ratio order: the same points as state_points() has
+  // for it, reading that boundary's runs only.
+  std::vector<StatePoint> state_points(std::int64_t campaign_id, const Boundary& boundary) const;
 
   void replace_critical_values(std::int64_t campaign_id, const std::vector<CriticalValueRecord>& values);
   std::vector<CriticalValueRecord> critical_values(std::int64_t campaign_id) const;

@@ -12,9 +12,11 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <limits>
 #include <optional>
 #include <stdexcept>
+#include <tuple>
 
 #include "tests/cli_support.h"
 #include "tests/test_support.h"
@@ -92,6 +94,49 @@ void write_file(const std::string& path, const std::string& bytes) {
   std::ofstream(path, std::ios::binary) << bytes;
 }
 
+// What migration 3 added, taken away again: a file as version 2 left it.
+void undo_version_3(SQLite::Database& raw) {
+  for (const char* trigger : {"campaign_run_added", "campaign_run_removed", "run_leaves_its_campaigns",
+                              "run_status_changed"}) {
+    raw.exec(std::string("DROP TRIGGER ") + trigger);
+  }
+  raw.exec("DROP TABLE campaign_status_counts");
+  raw.exec("DROP INDEX runs_by_boundary");
+  raw.exec("DROP INDEX runs_by_state_point");
+  raw.exec("CREATE INDEX runs_by_state_point ON runs (mu_s, stress_ratio, pressure, n)");
+  raw.exec("DROP VIEW state_points");  // it reads the index below
+  raw.exec("DROP INDEX results_for_state_points");
+  raw.exec("CREATE VIEW state_points AS SELECT 'version 2' AS outcome");
+  raw.exec("DELETE FROM schema_migrations WHERE version = 3");
+}
+
+// The counts as counted from the runs themselves.
+StatusCounts recounted(const std::string& path, std::int64_t campaign_id) {
+  const Store reader = Store::open(path, Store::Mode::kReadOnly);
+  const auto table = reader.query(
+      "SELECT r.status, count(*) FROM campaign_runs cr JOIN runs r ON r.id = cr.run_id"
+      " WHERE cr.campaign_id = ? GROUP BY r.status",
+      {std::to_string(campaign_id)});
+  StatusCounts c;
+  for (const auto& row : table.rows) {
+    const std::int64_t n = std::stoll(row[1]);
+    if (row[0] == "queued") c.queued = n;
+    if (row[0] == "running") c.running = n;
+    if (row[0] == "done") c.done = n;
+    if (row[0] == "failed") c.failed = n;
+    if (row[0] == "lost") c.lost = n;
+  }
+  return c;
+}
+
+void expect_counts(const StatusCounts& actual, const StatusCounts& expected, const std::string& when) {
+  EXPECT_EQ(actual.queued, expected.queued) << when;
+  EXPECT_EQ(actual.running, expected.running) << when;
+  EXPECT_EQ(actual.done, expected.done) << when;
+  EXPECT_EQ(actual.failed, expected.failed) << when;
+  EXPECT_EQ(actual.lost, expected.lost) << when;
+}
+
 TEST(Store, CreatesTheSchemaAndReopensWithoutChangingIt) {
   const std::string path = scratch_file("create");
   {
@@ -103,8 +148,8 @@ TEST(Store, CreatesTheSchemaAndReopensWithoutChangingIt) {
     Store store = Store::open(path);
     EXPECT_EQ(store.campaign_names(), std::vector<std::string>{"sweep"});
   }
-  EXPECT_EQ(Store::schema_version(), 2);
-  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2");
+  EXPECT_EQ(Store::schema_version(), 3);
+  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3");
   EXPECT_EQ(query_one(path, "PRAGMA journal_mode"), "wal");
   EXPECT_EQ(query_one(path, "SELECT count(*) FROM sqlite_master WHERE type = 'view'"), "2");
 }
@@ -132,14 +177,15 @@ TEST(Store, MigratesAVersion1DatabaseToStatePointsWithoutFailedRuns) {
   }
   {  // Back to version 1 as far as the log and the view go: a view version 1 never had.
     SQLite::Database raw(path, SQLite::OPEN_READWRITE);
+    undo_version_3(raw);
     raw.exec("DELETE FROM schema_migrations WHERE version = 2");
     raw.exec("DROP VIEW state_points");
     raw.exec("CREATE VIEW state_points AS SELECT 'version 1' AS outcome");
   }
   expect_store_error([&] { Store::open(path, Store::Mode::kReadOnly); }, path,
-                     "schema version 1 is older than this build's 2; open it once for writing to migrate it");
+                     "schema version 1 is older than this build's 3; open it once for writing to migrate it");
   Store::open(path);
-  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2");
+  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3");
   EXPECT_EQ(query_one(path, "SELECT outcome || ' ' || failed || ' ' || ifnull(phi, 'none') FROM state_points"),
             "failed 2 none");
 }
@@ -151,7 +197,7 @@ TEST(Store, RefusesANewerSchemaVersion) {
     SQLite::Database raw(path, SQLite::OPEN_READWRITE);
     raw.exec("INSERT INTO schema_migrations (version, description) VALUES (7, 'from the future')");
   }
-  const std::string expected = "schema version 7 is newer than this build's 2";
+  const std::string expected = "schema version 7 is newer than this build's 3";
   expect_store_error([&] { Store::open(path); }, path, expected);
   expect_store_error([&] { Store::open(path, Store::Mode::kReadOnly); }, path, expected);
 }
@@ -258,6 +304,65 @@ TEST(Store, AddRunToAMissingCampaignFails) {
   EXPECT_EQ(store.run_by_hash("hash"), std::nullopt);
 }
 
+TEST(Store, AddRunsDeduplicatesAsAddRunDoes) {
+  Store store = Store::open(scratch_file("add_runs"));
+  const auto first = store.create_or_get_campaign("first", "{}");
+  const auto second = store.create_or_get_campaign("second", "{}");
+  const auto existing = store.add_run(first, "hash-a", R"({"seed": 1})", at(0.3, 0.5, 1)).first;
+  const auto added = store.add_runs(second, {{"hash-b", R"({"seed": 2})", at(0.3, 0.5, 2)},
+                                             {"hash-a", R"({"seed": 1})", at(0.3, 0.5, 1)},
+                                             {"hash-c", R"({"seed": 3})", at(0.3, 0.6, 3)},
+                                             {"hash-b", R"({"seed": 2})", at(0.3, 0.5, 2)}});
+  ASSERT_EQ(added.size(), 4u);
+  EXPECT_TRUE(added[0].second);
+  EXPECT_EQ(added[1], std::pair(existing, false)) << "another campaign's run is shared";
+  EXPECT_TRUE(added[2].second);
+  EXPECT_EQ(added[3], std::pair(added[0].first, false)) << "a hash given twice is one run";
+  EXPECT_LT(added[0].first, added[2].first) << "new runs get their ids in the order given";
+
+  ASSERT_EQ(store.runs(second).size(), 3u);
+  EXPECT_EQ(store.runs(first).size(), 1u);
+  const RunRecord c = *store.run_by_hash("hash-c");
+  EXPECT_EQ(c.id, added[2].first);
+  EXPECT_EQ(c.spec_json, R"({"seed": 3})");
+  EXPECT_EQ(c.at.stress_ratio, 0.6);
+  EXPECT_EQ(c.at.seed, 3);
+  EXPECT_EQ(c.status, RunStatus::kQueued);
+  EXPECT_EQ(store.counts(second).queued, 3);
+  EXPECT_EQ(store.counts(first).queued, 1);
+
+  EXPECT_TRUE(store.add_runs(second, {}).empty());
+  const auto again = store.add_runs(second, {{"hash-c", R"({"seed": 99})", at(0.3, 0.6, 3)}});
+  EXPECT_EQ(again, (std::vector{std::pair(c.id, false)}));
+  EXPECT_EQ(store.run_by_hash("hash-c")->spec_json, R"({"seed": 3})") << "a run found by its hash is left as it was";
+  EXPECT_EQ(store.counts(second).queued, 3);
+}
+
+// One transaction: a batch is added whole or not at all.
+TEST(Store, AddRunsThatFailsMidwayAddsNothing) {
+  const std::string path = scratch_file("add_runs_fail");
+  Store store = Store::open(path);
+  const auto campaign = store.create_or_get_campaign("sweep", "{}");
+  store.add_run(campaign, "before", "{}", at(0.3, 0.1, 1));
+  RunCoordinates unstorable = at(0.3, 0.2, 3);
+  unstorable.mu_s = std::numeric_limits<double>::quiet_NaN();  // stored as NULL, which mu_s refuses
+  expect_store_error(
+      [&] {
+        store.add_runs(campaign, {{"first", "{}", at(0.3, 0.2, 1)},
+                                  {"second", "{}", at(0.3, 0.2, 2)},
+                                  {"third", "{}", unstorable},
+                                  {"fourth", "{}", at(0.3, 0.2, 4)}});
+      },
+      path, "NOT NULL constraint failed: runs.mu_s");
+  EXPECT_EQ(store.run_by_hash("first"), std::nullopt);
+  EXPECT_EQ(store.run_by_hash("second"), std::nullopt);
+  EXPECT_EQ(query_one(path, "SELECT count(*) FROM runs"), "1");
+  EXPECT_EQ(query_one(path, "SELECT count(*) FROM campaign_runs"), "1");
+  expect_counts(store.counts(campaign), {1, 0, 0, 0, 0}, "after the failed batch");
+  EXPECT_EQ(store.add_runs(campaign, {{"first", "{}", at(0.3, 0.2, 1)}}).front().second, true)
+      << "nothing of the failed batch is left to find";
+}
+
 TEST(Store, StatusTransitionsAndCounts) {
   const std::string path = scratch_file("transitions");
   Store store = Store::open(path);
@@ -314,6 +419,110 @@ TEST(Store, StatusTransitionsAndCounts) {
                      "no run with id 12345");
   EXPECT_EQ(store.run_by_hash("a")->attempts, 2);
   EXPECT_TRUE(store.integrity_ok());
+}
+
+TEST(Store, CountsFollowEveryChangeOfStatusAndMembership) {
+  const std::string path = scratch_file("counts");
+  Store store = Store::open(path);
+  const auto mine = store.create_or_get_campaign("mine", "{}");
+  const auto other = store.create_or_get_campaign("other", "{}");
+  const auto a = store.add_run(mine, "a", "{}", at(0.3, 0.1, 1)).first;
+  const auto b = store.add_run(mine, "b", "{}", at(0.3, 0.1, 2)).first;
+  const auto c = store.add_run(mine, "c", "{}", at(0.3, 0.1, 3)).first;
+  store.add_run(other, "a", "{}", at(0.3, 0.1, 1));  // shared
+  store.add_run(other, "d", "{}", at(0.3, 0.1, 4));
+  const auto check = [&](const std::string& when) {
+    for (const auto id : {mine, other}) expect_counts(store.counts(id), recounted(path, id), when);
+  };
+  check("planned");
+  store.mark_running(a, "host", 1);
+  store.mark_running(b, "host", 2);
+  check("running");
+  store.mark_done(a, distinct_result("flow"), {});
+  check("done");
+  store.mark_failed(b, "crashed");
+  check("failed");
+  store.requeue(b, "retry");
+  store.requeue(c, "a queued run requeued stays queued");
+  check("requeued");
+  store.mark_running(c, "host", 3);
+  store.requeue_interrupted(mine);
+  check("interrupted");
+  expect_counts(store.counts(mine), {2, 0, 1, 0, 0}, "mine");
+  expect_counts(store.counts(other), {1, 0, 1, 0, 0}, "other");
+
+  {  // Whoever deletes a run or a campaign, the counts follow.
+    SQLite::Database raw(path, SQLite::OPEN_READWRITE);
+    raw.exec("PRAGMA foreign_keys = ON");
+    raw.exec("DELETE FROM runs WHERE hash = 'a'");
+  }
+  check("a shared run deleted");
+  expect_counts(store.counts(other), {1, 0, 0, 0, 0}, "other without the shared run");
+  {
+    SQLite::Database raw(path, SQLite::OPEN_READWRITE);
+    raw.exec("PRAGMA foreign_keys = ON");
+    raw.exec("DELETE FROM campaigns WHERE name = 'mine'");
+  }
+  expect_counts(store.counts(mine), {}, "a deleted campaign");
+  expect_counts(store.counts(other), {1, 0, 0, 0, 0}, "the other campaign");
+  expect_counts(store.counts(12345), {}, "no such campaign");
+}
+
+TEST(Store, MigratesAVersion2DatabaseToCountsKeptByTheDatabase) {
+  const std::string path = scratch_file("version2");
+  {
+    Store store = Store::open(path);
+    const auto mine = store.create_or_get_campaign("mine", "{}");
+    const auto other = store.create_or_get_campaign("other", "{}");
+    finish(store, store.add_run(mine, "a", "{}", at(0.3, 0.1, 1)).first, distinct_result("arrest"));
+    store.mark_running(store.add_run(mine, "b", "{}", at(0.3, 0.1, 2)).first, "host", 1);
+    store.add_run(mine, "c", "{}", at(0.3, 0.1, 3));
+    store.add_run(other, "a", "{}", at(0.3, 0.1, 1));
+  }
+  {
+    SQLite::Database raw(path, SQLite::OPEN_READWRITE);
+    undo_version_3(raw);
+  }
+  Store store = Store::open(path);
+  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3");
+  const auto mine = *store.find_campaign("mine"), other = *store.find_campaign("other");
+  expect_counts(store.counts(mine), {1, 1, 1, 0, 0}, "mine, migrated");
+  expect_counts(store.counts(other), {0, 0, 1, 0, 0}, "other, migrated");
+  store.mark_running(store.run_by_hash("c")->id, "host", 2);
+  expect_counts(store.counts(mine), {0, 2, 1, 0, 0}, "mine, after a run started");
+  EXPECT_EQ(query_one(path, "SELECT outcome || ' ' || runs || ' ' || arrested FROM state_points WHERE campaign = 'other'"),
+            "arrest 1 1");
+  EXPECT_TRUE(store.integrity_ok());
+}
+
+TEST(Store, NextRunsPagesOneStatusOfOneCampaignInIdOrder) {
+  Store store = Store::open(scratch_file("next_runs"));
+  const auto mine = store.create_or_get_campaign("mine", "{}");
+  const auto other = store.create_or_get_campaign("other", "{}");
+  const auto q1 = store.add_run(mine, "q1", "{}", at(0.3, 0.1, 1)).first;
+  const auto elsewhere = store.add_run(other, "o1", "{}", at(0.3, 0.1, 2)).first;
+  const auto q2 = store.add_run(mine, "q2", "{}", at(0.3, 0.1, 3)).first;
+  const auto running = store.add_run(mine, "r1", "{}", at(0.3, 0.1, 4)).first;
+  store.mark_running(running, "host", 1);
+  const auto q3 = store.add_run(mine, "q3", "{}", at(0.3, 0.1, 5)).first;
+  const auto shared = store.add_run(other, "s", "{}", at(0.3, 0.1, 6)).first;
+  store.add_run(mine, "s", "{}", at(0.3, 0.1, 6));
+  const auto ids = [](const std::vector<RunRecord>& runs) {
+    std::vector<std::int64_t> out;
+    for (const RunRecord& r : runs) out.push_back(r.id);
+    return out;
+  };
+  using Ids = std::vector<std::int64_t>;
+  EXPECT_EQ(ids(store.next_runs(mine, RunStatus::kQueued, 0, 2)), (Ids{q1, q2}));
+  EXPECT_EQ(ids(store.next_runs(mine, RunStatus::kQueued, q2, 10)), (Ids{q3, shared}));
+  EXPECT_EQ(ids(store.next_runs(mine, RunStatus::kQueued, shared, 10)), Ids{});
+  EXPECT_EQ(ids(store.next_runs(mine, RunStatus::kRunning, 0, 10)), Ids{running});
+  EXPECT_EQ(ids(store.next_runs(other, RunStatus::kQueued, 0, 10)), (Ids{elsewhere, shared}));
+  EXPECT_EQ(ids(store.runs(mine, RunStatus::kQueued)), (Ids{q1, q2, q3, shared}));
+  const RunRecord page = store.next_runs(mine, RunStatus::kQueued, q3, 1).at(0);
+  EXPECT_EQ(page.campaign_id, mine) << "a shared run is listed under the campaign asked for";
+  EXPECT_EQ(page.hash, "s");
+  EXPECT_EQ(page.at.seed, 6);
 }
 
 TEST(Store, RequeueInterruptedMovesOnlyThatCampaignsRunningRuns) {
@@ -507,6 +716,65 @@ TEST(Store, StatePointsAggregateTheirSeeds) {
       {"0.6", "failed", "2", "2", "0", "0", "0", "", ""},
       {"0.7", "mixed", "2", "2", "0", "1", "0", "4", ""}};
   EXPECT_EQ(view.rows, expected);
+}
+
+void expect_same_point(const StatePoint& a, const StatePoint& b) {
+  const std::string where = "at tau_a/p_a = " + std::to_string(b.at.stress_ratio);
+  EXPECT_EQ(a.at.mu_s, b.at.mu_s) << where;
+  EXPECT_EQ(a.at.stress_ratio, b.at.stress_ratio) << where;
+  EXPECT_EQ(a.at.pressure, b.at.pressure) << where;
+  EXPECT_EQ(a.at.n, b.at.n) << where;
+  EXPECT_EQ(std::tie(a.runs, a.done, a.arrested, a.flowing, a.undecided, a.failed),
+            std::tie(b.runs, b.done, b.arrested, b.flowing, b.undecided, b.failed))
+      << where;
+  EXPECT_EQ(a.outcome, b.outcome) << where;
+  EXPECT_EQ(a.mean_t_arrest_tc, b.mean_t_arrest_tc) << where;
+  ASSERT_EQ(a.measured.size(), b.measured.size()) << where;
+  for (std::size_t i = 0; i < a.measured.size(); ++i) {
+    if (std::isnan(a.measured[i].mean) && std::isnan(b.measured[i].mean)) continue;  // not measured in either
+    EXPECT_EQ(a.measured[i].mean, b.measured[i].mean) << where << ", " << kMeasuredNames[i];
+    EXPECT_EQ(a.measured[i].error, b.measured[i].error) << where << ", " << kMeasuredNames[i];
+  }
+}
+
+TEST(Store, ABoundarysStatePointsAreTheCampaignsPointsThere) {
+  Store store = Store::open(scratch_file("boundary_points"));
+  const auto campaign = store.create_or_get_campaign("sweep", "{}");
+  const auto other = store.create_or_get_campaign("other", "{}");
+  const std::vector<Boundary> boundaries = {{0.3, 1e-4, 1000}, {0.3, 1e-4, 2000}, {0.3, 2e-4, 1000}, {0.5, 1e-4, 1000}};
+  int run = 0;
+  // Stress ratios out of order, so that ids do not follow them; some runs done, some not.
+  for (double ratio : {0.4, 0.1, 0.3, 0.2}) {
+    for (const Boundary& b : boundaries) {
+      for (std::int64_t seed = 1; seed <= 2; ++seed) {
+        ++run;
+        const auto id = store.add_run(campaign, "run" + std::to_string(run), "{}",
+                                      {b.mu_s, ratio, b.pressure, b.n, seed}).first;
+        if (run % 5 == 0) continue;
+        const std::string outcome = ratio < 0.25 ? "arrest" : (run % 3 == 0 ? "failed" : "flow");
+        finish(store, id, distinct_result(outcome, 0.01 * run));
+      }
+    }
+  }
+  // Another campaign's seed at one of the points is not this campaign's.
+  store.add_run(other, "elsewhere", "{}", {0.3, 0.1, 1e-4, 1000, 3});
+
+  const std::vector<StatePoint> all = store.state_points(campaign);
+  for (const Boundary& b : boundaries) {
+    std::vector<StatePoint> expected;
+    std::copy_if(all.begin(), all.end(), std::back_inserter(expected), [&](const StatePoint& p) {
+      return p.at.mu_s == b.mu_s && p.at.pressure == b.pressure && p.at.n == b.n;
+    });
+    const std::vector<StatePoint> points = store.state_points(campaign, b);
+    ASSERT_EQ(points.size(), 4u);
+    ASSERT_EQ(points.size(), expected.size());
+    for (std::size_t i = 0; i < points.size(); ++i) expect_same_point(points[i], expected[i]);
+    EXPECT_TRUE(std::is_sorted(points.begin(), points.end(), [](const StatePoint& x, const StatePoint& y) {
+      return x.at.stress_ratio < y.at.stress_ratio;
+    }));
+  }
+  EXPECT_TRUE(store.state_points(campaign, {0.7, 1e-4, 1000}).empty());
+  EXPECT_EQ(store.state_points(other, boundaries[0]).size(), 1u);
 }
 
 TEST(Store, CriticalValuesAreReplacedAsAWhole) {

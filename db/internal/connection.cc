@@ -20,6 +20,11 @@ namespace fs = std::filesystem;
 // Long enough to wait out the manager's short transactions.
 constexpr int kBusyTimeoutMs = 5000;
 
+// 64 MB of pages (SQLite's default is 2 MB): a campaign of 10^5 runs has some 20 MB of
+// indexes, which planning inserts into at random (by hash) and every completion updates; with
+// the default, each insertion reads back pages it evicted a moment before.
+constexpr int kCachePages = -65536;  // negative: in KiB
+
 // Checked before SQLite touches anything: it would quietly fall back to read-only access to a
 // write-protected file, and create -wal and -shm files as write-protected as the database,
 // which would then keep the store read-only after the file's permissions are restored.
@@ -63,8 +68,9 @@ std::string immutable_uri(const std::string& path) {
 }
 
 SQLite::Database connect(const std::string& path, bool writable) {
+  // A store is used by one thread at a time: no mutex around each of SQLite's calls.
   const int flags =
-      writable ? SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE : SQLite::OPEN_READONLY;
+      (writable ? SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE : SQLite::OPEN_READONLY) | SQLite::OPEN_NOMUTEX;
   try {
     if (!writable && on_read_only_filesystem(path)) {
       return SQLite::Database(immutable_uri(path), flags | SQLite::OPEN_URI, kBusyTimeoutMs);
@@ -100,6 +106,7 @@ SQLite::Database open_database(const std::string& path, bool writable) {
     const int version = inspect_schema(db, path, writable);
     db.exec("PRAGMA foreign_keys = ON");
     db.exec("PRAGMA synchronous = NORMAL");
+    db.exec("PRAGMA cache_size = " + std::to_string(kCachePages));
     if (writable) {
       require_writable(db, path);
       // Only now that the file is known to be ours: switching to WAL rewrites its header.

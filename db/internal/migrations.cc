@@ -211,12 +211,123 @@ LEFT JOIN results res ON res.run_id = r.id
 GROUP BY cr.campaign_id, r.mu_s, r.stress_ratio, r.pressure, r.n;
 )sql";
 
+// At 10^5 runs, counting a campaign's runs per status walks all of them, and the manager
+// counts after every completion: the counts are kept up to date by triggers instead, on every
+// change of a run's status or of a campaign's membership, whoever makes it. A run deleted goes
+// out of its campaigns first, while its status can still be read. A boundary's state points
+// (one mu_s, p_a, N across stress ratios), which the manager reads after each completion,
+// come from their own index. A result's row is mostly its summary's JSON (some 3 kB, about a
+// page), so the state points read their columns from an index that holds them alone, a tenth
+// of the pages; SQLite would not choose it by itself (INDEXED BY).
+constexpr std::string_view kVersion3 = R"sql(
+CREATE TABLE campaign_status_counts (
+  campaign_id INTEGER NOT NULL REFERENCES campaigns (id) ON DELETE CASCADE,
+  status      TEXT NOT NULL,
+  runs        INTEGER NOT NULL,
+  PRIMARY KEY (campaign_id, status)
+) WITHOUT ROWID;
+
+INSERT INTO campaign_status_counts (campaign_id, status, runs)
+SELECT cr.campaign_id, r.status, count(*)
+FROM campaign_runs cr JOIN runs r ON r.id = cr.run_id
+GROUP BY cr.campaign_id, r.status;
+
+CREATE TRIGGER campaign_run_added AFTER INSERT ON campaign_runs
+BEGIN
+  INSERT INTO campaign_status_counts (campaign_id, status, runs)
+  SELECT NEW.campaign_id, status, 1 FROM runs WHERE id = NEW.run_id
+  ON CONFLICT (campaign_id, status) DO UPDATE SET runs = runs + 1;
+END;
+
+CREATE TRIGGER campaign_run_removed AFTER DELETE ON campaign_runs
+BEGIN
+  UPDATE campaign_status_counts SET runs = runs - 1
+  WHERE campaign_id = OLD.campaign_id AND status = (SELECT status FROM runs WHERE id = OLD.run_id);
+END;
+
+CREATE TRIGGER run_leaves_its_campaigns BEFORE DELETE ON runs
+BEGIN
+  DELETE FROM campaign_runs WHERE run_id = OLD.id;
+END;
+
+CREATE TRIGGER run_status_changed AFTER UPDATE OF status ON runs WHEN OLD.status IS NOT NEW.status
+BEGIN
+  UPDATE campaign_status_counts SET runs = runs - 1
+  WHERE status = OLD.status AND campaign_id IN (SELECT campaign_id FROM campaign_runs WHERE run_id = NEW.id);
+  INSERT INTO campaign_status_counts (campaign_id, status, runs)
+  SELECT campaign_id, NEW.status, 1 FROM campaign_runs WHERE run_id = NEW.id
+  ON CONFLICT (campaign_id, status) DO UPDATE SET runs = runs + 1;
+END;
+
+-- With the status, in id order within a state point: state points read no run's row.
+CREATE INDEX runs_by_boundary ON runs (mu_s, pressure, n, stress_ratio, id, status);
+DROP INDEX runs_by_state_point;
+CREATE INDEX runs_by_state_point ON runs (mu_s, stress_ratio, pressure, n, id, status);
+
+-- wall_seconds early, so that the ETA's mean of it reads no further into each entry.
+CREATE INDEX results_for_state_points ON results (
+  run_id, wall_seconds, outcome, t_arrest_tc,
+  phi, phi_err, mu, mu_err, p, p_err, tau, tau_err, Z, Z_err,
+  ac, ac_err, gdot, gdot_err, I, I_err, sxx, sxx_err, syy, syy_err,
+  szz, szz_err, sxy, sxy_err, sxz, sxz_err, syz, syz_err, Axx, Axx_err,
+  Ayy, Ayy_err, Azz, Azz_err, Axy, Axy_err, Axz, Axz_err, Ayz, Ayz_err
+);
+
+DROP VIEW state_points;
+CREATE VIEW state_points AS
+SELECT
+  cr.campaign_id,
+  c.name AS campaign,
+  r.mu_s, r.stress_ratio, r.pressure, r.n,
+  count(*) AS runs,
+  count(*) FILTER (WHERE r.status = 'done') AS done,
+  count(*) FILTER (WHERE r.status = 'done' AND res.outcome = 'arrest') AS arrested,
+  count(*) FILTER (WHERE r.status = 'done' AND res.outcome = 'flow') AS flowing,
+  count(*) FILTER (WHERE r.status = 'done' AND res.outcome = 'undecided') AS undecided,
+  count(*) FILTER (WHERE r.status = 'done' AND res.outcome = 'failed') AS failed,
+  CASE
+    WHEN count(*) FILTER (WHERE r.status = 'done') < count(*) THEN 'pending'
+    WHEN count(*) FILTER (WHERE res.outcome = 'failed') = count(*) THEN 'failed'
+    WHEN count(*) FILTER (WHERE res.outcome = 'arrest') = count(*) THEN 'arrest'
+    WHEN count(*) FILTER (WHERE res.outcome = 'flow') = count(*) THEN 'flow'
+    ELSE 'mixed'
+  END AS outcome,
+  avg(res.t_arrest_tc) FILTER (WHERE r.status = 'done' AND res.outcome = 'arrest')
+    AS mean_t_arrest_tc,
+  avg(res.phi) FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS phi,
+  avg(res.mu)  FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS mu,
+  avg(res.p)   FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS p,
+  avg(res.tau) FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS tau,
+  avg(res.Z)   FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS Z,
+  avg(res.ac)  FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS ac,
+  avg(res.gdot) FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS gdot,
+  avg(res.I)   FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS I,
+  avg(res.sxx) FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS sxx,
+  avg(res.syy) FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS syy,
+  avg(res.szz) FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS szz,
+  avg(res.sxy) FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS sxy,
+  avg(res.sxz) FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS sxz,
+  avg(res.syz) FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS syz,
+  avg(res.Axx) FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS Axx,
+  avg(res.Ayy) FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS Ayy,
+  avg(res.Azz) FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS Azz,
+  avg(res.Axy) FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS Axy,
+  avg(res.Axz) FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS Axz,
+  avg(res.Ayz) FILTER (WHERE r.status = 'done' AND res.outcome <> 'failed') AS Ayz
+FROM campaign_runs cr
+JOIN campaigns c ON c.id = cr.campaign_id
+JOIN runs r ON r.id = cr.run_id
+LEFT JOIN results res INDEXED BY results_for_state_points ON res.run_id = r.id
+GROUP BY cr.campaign_id, r.mu_s, r.stress_ratio, r.pressure, r.n;
+)sql";
+
 }  // namespace
 
 const std::vector<Migration>& migrations() {
   static const std::vector<Migration> all = {
       {1, "campaigns, runs, results, time series, critical values", kVersion1},
       {2, "state points leave failed runs out", kVersion2},
+      {3, "run counts per campaign and status kept by triggers; runs indexed by boundary; state points read results from an index", kVersion3},
   };
   return all;
 }

@@ -1,7 +1,15 @@
 #include "db/internal/result_rows.h"
 
 #include <SQLiteCpp/Column.h>
+#include <SQLiteCpp/Exception.h>
 #include <SQLiteCpp/Statement.h>
+#include <sqlite3.h>
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <string>
+#include <string_view>
 
 #include "db/internal/nullable.h"
 #include "db/internal/state_point_aggregate.h"
@@ -42,26 +50,113 @@ bool same_state_point(const RunCoordinates& a, const RunCoordinates& b) {
          a.n == b.n;
 }
 
-// Columns: mu_s, stress_ratio, pressure, n, status, outcome, t_arrest_tc, measured pairs.
-const std::string& state_point_rows_sql() {
-  static const std::string sql =
-      "SELECT r.mu_s, r.stress_ratio, r.pressure, r.n, r.status, res.outcome,"
-      " res.t_arrest_tc, " + measured_columns("res.") +
-      " FROM campaign_runs cr JOIN runs r ON r.id = cr.run_id"
-      " LEFT JOIN results res ON res.run_id = r.id"
-      " WHERE cr.campaign_id = ?"
-      " ORDER BY r.mu_s, r.stress_ratio, r.pressure, r.n, r.id";
+// Columns: mu_s, stress_ratio, pressure, n, status, outcome, t_arrest_tc, measured pairs; a
+// state point's runs one after the other, in id order. `runs` is the FROM and WHERE clauses,
+// with r the runs and cr the campaign's membership rows. The results' columns come from the
+// index that holds them without the summary's JSON, which is most of a result's row.
+std::string state_point_rows_sql(const std::string& runs, const std::string& order) {
+  return "SELECT r.mu_s, r.stress_ratio, r.pressure, r.n, r.status, res.outcome,"
+         " res.t_arrest_tc, " + measured_columns("res.") + " " + runs +
+         " ORDER BY " + order;
+}
+
+// Led by the state-point index, whose order is the rows' order: sorting them instead takes
+// longer than reading them. It walks the runs of every campaign in the file, which in the
+// usual file, one campaign or a few that share their runs, are the campaign's own.
+const std::string& campaign_state_point_rows_sql() {
+  static const std::string sql = state_point_rows_sql(
+      "FROM runs r INDEXED BY runs_by_state_point CROSS JOIN campaign_runs cr"
+      " LEFT JOIN results res INDEXED BY results_for_state_points ON res.run_id = r.id"
+      " WHERE cr.campaign_id = ? AND cr.run_id = r.id",
+      "r.mu_s, r.stress_ratio, r.pressure, r.n, r.id");
   return sql;
 }
 
-PointRun read_point_run(const SQLite::Statement& s) {
-  PointRun run;
-  run.done = s.getColumn(4).getString() == "done";
-  if (!run.done) return run;
-  run.outcome = s.isColumnNull(5) ? "" : s.getColumn(5).getString();
-  run.t_arrest_tc = optional_double(s, 6);
-  run.measured = read_measured(s, 7);
-  return run;
+// Led by the boundary's index, whose order (stress ratio, then id) is the rows' order.
+const std::string& boundary_state_point_rows_sql() {
+  static const std::string sql = state_point_rows_sql(
+      "FROM runs r INDEXED BY runs_by_boundary CROSS JOIN campaign_runs cr"
+      " LEFT JOIN results res INDEXED BY results_for_state_points ON res.run_id = r.id"
+      " WHERE r.mu_s = ?1 AND r.pressure = ?2 AND r.n = ?3 AND cr.campaign_id = ?4 AND cr.run_id = r.id",
+      "r.stress_ratio, r.id");
+  return sql;
+}
+
+// The state points' rows, read through SQLite's C interface: at 10^5 rows of 47 columns,
+// SQLiteCpp's object per column read cost as much as SQLite's own reading of the rows.
+class PointRows {
+ public:
+  PointRows(const SQLite::Database& db, const std::string& sql) : db_(db.getHandle()), statement_(prepare(sql)) {}
+
+  void bind(int index, double value) { check(sqlite3_bind_double(statement_.get(), index, value)); }
+  void bind(int index, std::int64_t value) { check(sqlite3_bind_int64(statement_.get(), index, value)); }
+
+  bool next() {
+    const int rc = sqlite3_step(statement_.get());
+    if (rc == SQLITE_ROW) return true;
+    if (rc != SQLITE_DONE) throw SQLite::Exception(db_, rc);
+    return false;
+  }
+
+  RunCoordinates at() const {
+    return {real(0), real(1), real(2), sqlite3_column_int64(statement_.get(), 3), 0};
+  }
+
+  PointRun run() const {
+    PointRun run;
+    run.done = text(4) == "done";
+    if (!run.done) return run;
+    run.outcome = text(5);
+    if (!is_null(6)) run.t_arrest_tc = real(6);
+    run.measured.reserve(kMeasuredNames.size());
+    for (int column = 7; column < 7 + measured_column_count(); column += 2) {
+      run.measured.push_back({nullable(column), nullable(column + 1)});
+    }
+    return run;
+  }
+
+ private:
+  using Statement = std::unique_ptr<sqlite3_stmt, decltype(&sqlite3_finalize)>;
+
+  Statement prepare(const std::string& sql) const {
+    sqlite3_stmt* raw = nullptr;
+    const int rc = sqlite3_prepare_v2(db_, sql.c_str(), -1, &raw, nullptr);
+    Statement statement(raw, sqlite3_finalize);
+    if (rc != SQLITE_OK) throw SQLite::Exception(db_, rc);
+    return statement;
+  }
+  void check(int rc) const {
+    if (rc != SQLITE_OK) throw SQLite::Exception(db_, rc);
+  }
+  bool is_null(int column) const { return sqlite3_column_type(statement_.get(), column) == SQLITE_NULL; }
+  double real(int column) const { return sqlite3_column_double(statement_.get(), column); }
+  double nullable(int column) const { return is_null(column) ? std::numeric_limits<double>::quiet_NaN() : real(column); }
+  std::string_view text(int column) const {
+    const auto* bytes = reinterpret_cast<const char*>(sqlite3_column_text(statement_.get(), column));
+    return bytes ? std::string_view(bytes, static_cast<std::size_t>(sqlite3_column_bytes(statement_.get(), column)))
+                 : std::string_view();
+  }
+
+  sqlite3* db_;
+  Statement statement_;
+};
+
+// One state point's runs after the other.
+std::vector<StatePoint> aggregate_rows(PointRows& rows) {
+  std::vector<StatePoint> points;
+  RunCoordinates at;
+  std::vector<PointRun> point_runs;
+  while (rows.next()) {
+    const RunCoordinates row_at = rows.at();
+    if (!point_runs.empty() && !same_state_point(at, row_at)) {
+      points.push_back(aggregate_state_point(at, point_runs));
+      point_runs.clear();
+    }
+    at = row_at;
+    point_runs.push_back(rows.run());
+  }
+  if (!point_runs.empty()) points.push_back(aggregate_state_point(at, point_runs));
+  return points;
 }
 
 }  // namespace
@@ -126,23 +221,19 @@ std::optional<ResultRecord> select_result(const SQLite::Database& db, std::int64
 
 std::vector<StatePoint> select_state_points(const SQLite::Database& db,
                                             std::int64_t campaign_id) {
-  SQLite::Statement s(db, state_point_rows_sql());
-  s.bind(1, campaign_id);
-  std::vector<StatePoint> points;
-  RunCoordinates at;
-  std::vector<PointRun> point_runs;
-  while (s.executeStep()) {
-    const RunCoordinates row_at{s.getColumn(0).getDouble(), s.getColumn(1).getDouble(),
-                                s.getColumn(2).getDouble(), s.getColumn(3).getInt64(), 0};
-    if (!point_runs.empty() && !same_state_point(at, row_at)) {
-      points.push_back(aggregate_state_point(at, point_runs));
-      point_runs.clear();
-    }
-    at = row_at;
-    point_runs.push_back(read_point_run(s));
-  }
-  if (!point_runs.empty()) points.push_back(aggregate_state_point(at, point_runs));
-  return points;
+  PointRows rows(db, campaign_state_point_rows_sql());
+  rows.bind(1, campaign_id);
+  return aggregate_rows(rows);
+}
+
+std::vector<StatePoint> select_state_points(const SQLite::Database& db, std::int64_t campaign_id,
+                                            const Boundary& boundary) {
+  PointRows rows(db, boundary_state_point_rows_sql());
+  rows.bind(1, boundary.mu_s);
+  rows.bind(2, boundary.pressure);
+  rows.bind(3, boundary.n);
+  rows.bind(4, campaign_id);
+  return aggregate_rows(rows);
 }
 
 }  // namespace flowarrest::db::internal

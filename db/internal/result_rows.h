@@ -18,5 +18,8 @@ std::optional<ResultRecord> select_result(const SQLite::Database& db, std::int64
 
 // The campaign's runs grouped by (mu_s, stress_ratio, pressure, n), in that order.
 std::vector<StatePoint> select_state_points(const SQLite::Database& db, std::int64_t campaign_id);
+// One boundary's, in stress-ratio order.
+std::vector<StatePoint> select_state_points(const SQLite::Database& db, std::int64_t campaign_id,
+                                            const Boundary& boundary);
 
 }  // namespace flowarrest::db::internal

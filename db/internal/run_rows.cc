@@ -36,4 +36,37 @@ RunRecord read_run(const SQLite::Statement& s, const std::string& path) {
   return run;
 }
 
+RunInserter::RunInserter(SQLite::Database& db, std::int64_t campaign_id)
+    : db_(db),
+      campaign_id_(campaign_id),
+      insert_(db, "INSERT INTO runs (hash, spec_json, mu_s, stress_ratio, pressure, n, seed)"
+                  " VALUES (?, ?, ?, ?, ?, ?, ?) ON CONFLICT (hash) DO NOTHING"),
+      find_(db, "SELECT id FROM runs WHERE hash = ?"),
+      link_(db, "INSERT OR IGNORE INTO campaign_runs (campaign_id, run_id) VALUES (?, ?)") {}
+
+std::pair<std::int64_t, bool> RunInserter::add(const PlannedRun& run) {
+  insert_.reset();
+  insert_.bind(1, run.hash);
+  insert_.bind(2, run.spec_json);
+  insert_.bind(3, run.at.mu_s);
+  insert_.bind(4, run.at.stress_ratio);
+  insert_.bind(5, run.at.pressure);
+  insert_.bind(6, run.at.n);
+  insert_.bind(7, run.at.seed);
+  const bool is_new = insert_.exec() == 1;
+  const std::int64_t run_id = is_new ? db_.getLastInsertRowid() : id_of(run.hash);
+  link_.reset();
+  link_.bind(1, campaign_id_);
+  link_.bind(2, run_id);
+  link_.exec();
+  return {run_id, is_new};
+}
+
+std::int64_t RunInserter::id_of(const std::string& hash) {
+  find_.reset();
+  find_.bind(1, hash);
+  find_.executeStep();
+  return find_.getColumn(0).getInt64();
+}
+
 }  // namespace flowarrest::db::internal

@@ -1,10 +1,13 @@
 #pragma once
 // Rows of the runs table as RunRecords.
 #include <SQLiteCpp/Column.h>
+#include <SQLiteCpp/Database.h>
 #include <SQLiteCpp/Statement.h>
 
+#include <cstdint>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include "db/store.h"
 
@@ -16,5 +19,21 @@ RunStatus parse_status(const std::string& text, const std::string& path);
 std::string select_runs_sql(std::string_view campaign_id, std::string_view rest);
 
 RunRecord read_run(const SQLite::Statement& s, const std::string& path);
+
+// Adds runs to a campaign inside the caller's transaction, each statement prepared once.
+class RunInserter {
+ public:
+  RunInserter(SQLite::Database& db, std::int64_t campaign_id);
+  // The run's id, and whether it was new: a hash already present (in any campaign) is that run,
+  // now linked to this campaign too.
+  std::pair<std::int64_t, bool> add(const PlannedRun& run);
+
+ private:
+  std::int64_t id_of(const std::string& hash);
+
+  SQLite::Database& db_;
+  std::int64_t campaign_id_;
+  SQLite::Statement insert_, find_, link_;
+};
 
 }  // namespace flowarrest::db::internal

@@ -43,8 +43,11 @@ std::optional<double> mean_arrest_time(const std::vector<PointRun>& runs) {
 
 std::vector<Measured> combine_measured(const std::vector<PointRun>& runs) {
   std::vector<Measured> combined;
+  combined.reserve(kMeasuredNames.size());
+  std::vector<Measured> per_run;  // one buffer for every name: 10^4 points and more are aggregated at once
+  per_run.reserve(runs.size());
   for (std::size_t i = 0; i < kMeasuredNames.size(); ++i) {
-    std::vector<Measured> per_run;
+    per_run.clear();
     for (const PointRun& run : runs) {
       if (measures_a_state(run) && i < run.measured.size()) per_run.push_back(run.measured[i]);
     }
