@@ -5,9 +5,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <exception>
 #include <fmt/format.h>
+#include <set>
 #include <spdlog/spdlog.h>
 #include <thread>
+#include <utility>
 #include <unistd.h>
 
 #include "campaign/critical_values.h"
@@ -37,12 +40,39 @@ int default_workers(const CampaignConfig& config, const CampaignOptions& options
   return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
 
-std::int64_t add_run(db::Store& store, std::int64_t campaign_id, const CampaignConfig& config,
-                     const db::RunCoordinates& at) {
+db::PlannedRun planned_run(const CampaignConfig& config, const db::RunCoordinates& at) {
   const auto spec = run_spec(config, at.mu_s, at.stress_ratio, at.pressure, at.n,
                              static_cast<std::uint64_t>(at.seed));
-  return store.add_run(campaign_id, run_hash(spec, config.file), spec.dump(), at).second ? 1 : 0;
+  return {run_hash(spec, config.file), spec.dump(), at};
 }
+
+// Resolving each run's config for its hash is most of planning's time at 10^5 runs, so it is
+// shared among the cores; the runs keep their order.
+std::vector<db::PlannedRun> planned_runs(const CampaignConfig& config, const std::vector<db::RunCoordinates>& grid) {
+  std::vector<db::PlannedRun> runs(grid.size());
+  const std::size_t threads = std::clamp<std::size_t>(std::thread::hardware_concurrency(), 1, 16);
+  const std::size_t share = (grid.size() + threads - 1) / threads;
+  std::vector<std::exception_ptr> errors(threads);
+  std::vector<std::thread> pool;
+  for (std::size_t t = 0; t < threads; ++t) {
+    pool.emplace_back([&, t] {
+      try {
+        for (std::size_t i = t * share; i < std::min(grid.size(), (t + 1) * share); ++i) {
+          runs[i] = planned_run(config, grid[i]);
+        }
+      } catch (...) {
+        errors[t] = std::current_exception();
+      }
+    });
+  }
+  for (std::thread& thread : pool) thread.join();
+  for (const std::exception_ptr& error : errors) {
+    if (error) std::rethrow_exception(error);
+  }
+  return runs;
+}
+
+db::Boundary boundary_of(const db::RunCoordinates& at) { return {at.mu_s, at.pressure, at.n}; }
 
 // A live bar on a terminal; a log line per finished run otherwise.
 class CampaignProgress {
@@ -112,10 +142,8 @@ class Manager {
     executor_.recorded();
     // Points whose runs are all done already (another campaign's) leave the queue empty:
     // refine again, for the next point.
-    while (refine_due_ && queued().empty()) {
-      if (refine() == 0) refine_due_ = false;
-    }
-    if (executor_.running() == 0 && queued().empty()) return true;
+    while (refine_due() && !any_queued()) refine();
+    if (executor_.running() == 0 && !any_queued()) return true;
     if (stopping()) return false;  // start nothing new
     start_queued();
     progress_.update(store_.counts(id_), finished_here_);
@@ -142,35 +170,43 @@ class Manager {
   }
 
  private:
-  std::vector<db::RunRecord> queued() const { return store_.runs(id_, db::RunStatus::kQueued); }
+  bool any_queued() const { return !store_.next_runs(id_, db::RunStatus::kQueued, 0, 1).empty(); }
 
   // On request, or because the disk is full: every run started now would fail for want of space.
   bool stopping() const {
     return !out_of_space_.empty() || (options_.stop_requested && options_.stop_requested->load());
   }
 
+  // The queue is read a page at a time, as far as the free slots go: a campaign of 10^5 runs
+  // costs no more per round than a small one.
   void start_queued() {
+    const std::size_t free = executor_.free_slots();
     std::vector<RunTask> tasks;
-    for (const db::RunRecord& run : queued()) {
-      if (tasks.size() >= executor_.free_slots()) break;
-      if (executor_.has_result(run.hash)) {  // finished before the last manager could record it
-        store_.mark_running(run.id, "", 0);
-        ingest(run.id, run.hash);
-        continue;
+    std::int64_t after = 0;
+    while (tasks.size() < free) {
+      const auto page = store_.next_runs(id_, db::RunStatus::kQueued, after, free - tasks.size());
+      if (page.empty()) break;
+      for (const db::RunRecord& run : page) {
+        if (executor_.has_result(run.hash)) {  // finished before the last manager could record it
+          store_.mark_running(run.id, "", 0);
+          ingest(run.id, run.hash, run.at);
+          continue;
+        }
+        tasks.push_back({run.id, run.hash, run.spec_json});
       }
-      tasks.push_back({run.id, run.hash, run.spec_json});
+      after = page.back().id;
     }
     if (tasks.empty()) return;
     for (const StartedRun& s : executor_.start(tasks)) store_.mark_running(s.run_id, s.host, s.pid);
   }
 
-  void ingest(std::int64_t run_id, const std::string& hash) {
+  void ingest(std::int64_t run_id, const std::string& hash, const db::RunCoordinates& at) {
     const fs::path out = executor_.run_dir(hash) / "out";
     try {
       const db::ResultRecord result = read_run_result(out);
       store_.mark_done(run_id, result, read_downsampled_timeseries(out, read_collision_time(out)));
       ++finished_here_;
-      refine_due_ = true;
+      ended_since_refined_.insert(boundary_of(at));
     } catch (const std::exception& e) {
       crashed(run_id, hash, fmt::format("unreadable result: {}", e.what()));
     }
@@ -186,7 +222,11 @@ class Manager {
                     run ? run->attempts : 0);
       store_.mark_failed(run_id, reason);
       ++finished_here_;
-      refine_due_ = true;
+      if (run) {
+        ended_since_refined_.insert(boundary_of(run->at));
+      } else {
+        refine_everything_ = true;
+      }
     }
   }
 
@@ -197,7 +237,7 @@ class Manager {
     switch (c.kind) {
       case RunCompletion::Kind::kFinished:
       case RunCompletion::Kind::kRunFailed:
-        return ingest(c.run_id, c.hash);
+        return ingest(c.run_id, c.hash, run->at);
       case RunCompletion::Kind::kInterrupted:
         return store_.requeue(c.run_id, c.reason.empty() ? "interrupted: checkpoint written, resumes from it" : c.reason,
                               db::Store::Attempt::kRefunded);
@@ -213,16 +253,37 @@ class Manager {
     }
   }
 
-  // New state points inside each bracket; the number of state points added. They count
-  // even when every run of them is already done (shared with another campaign in the
-  // database): refinement must then go on to the next point, not end the campaign.
-  int refine() {
+  bool refine_due() const { return refine_everything_ || !ended_since_refined_.empty(); }
+
+  // The boundaries whose state points may have changed since the last refine(): every one at
+  // first (an earlier manager may have left results unrefined), then those where a run has
+  // ended or a point was added. Any other boundary's points are as they were when it last
+  // proposed nothing, so it would propose nothing again; leaving it out spares reading all
+  // the campaign's runs after every completion.
+  std::vector<std::vector<db::StatePoint>> boundaries_to_refine() {
+    if (refine_everything_) {
+      refine_everything_ = false;
+      ended_since_refined_.clear();
+      return campaign::group_by_boundary(store_.state_points(id_));
+    }
+    std::vector<std::vector<db::StatePoint>> groups;
+    for (const db::Boundary& boundary : std::exchange(ended_since_refined_, {})) {
+      groups.push_back(store_.state_points(id_, boundary));
+    }
+    return groups;
+  }
+
+  // New state points inside each bracket. A boundary that gets one is refined again next
+  // time, even when every run of the new point is already done (shared with another campaign
+  // in the database): refinement must then go on to the next point, not end the campaign.
+  void refine() {
     campaign::RefinementSettings settings;
     settings.tolerance = config_.refinement.tolerance;
     settings.seeds = config_.refinement.seeds;
     settings.max_points = config_.refinement.max_points;
-    int added = 0;
-    for (const auto& group : campaign::group_by_boundary(store_.state_points(id_))) {
+    std::vector<db::PlannedRun> runs;
+    for (const auto& group : boundaries_to_refine()) {
+      if (group.empty()) continue;
       const int already = static_cast<int>(std::count_if(group.begin(), group.end(), [&](const db::StatePoint& p) {
         const auto& grid = config_.sweep.stress_ratio;
         return std::find(grid.begin(), grid.end(), p.at.stress_ratio) == grid.end();
@@ -234,12 +295,12 @@ class Manager {
           db::RunCoordinates at = group.front().at;
           at.stress_ratio = ratio;
           at.seed = seed;
-          add_run(store_, id_, config_, at);
+          runs.push_back(planned_run(config_, at));
         }
-        ++added;
+        ended_since_refined_.insert(boundary_of(group.front().at));
       }
     }
-    return added;
+    store_.add_runs(id_, runs);
   }
 
   db::Store& store_;
@@ -249,7 +310,8 @@ class Manager {
   Executor& executor_;
   CampaignProgress progress_;
   long finished_here_ = 0;
-  bool refine_due_ = true;  // a run has ended (or none has been seen yet) since the last refine()
+  bool refine_everything_ = true;  // until the first refine()
+  std::set<db::Boundary> ended_since_refined_;  // or gained a point
   std::string out_of_space_;  // why the campaign stops: a run found the disk full
 };
 
@@ -259,13 +321,13 @@ fs::path campaign_work_dir(const std::string& db_path) { return fs::path(db_path
 
 std::int64_t plan_campaign(db::Store& store, const CampaignConfig& config) {
   const std::int64_t id = store.create_or_get_campaign(config.name, to_json(config).dump());
+  std::vector<db::RunCoordinates> grid;
   for (double mu : config.sweep.mu_s)
     for (double p : config.sweep.pressure)
       for (long n : config.sweep.n)
         for (double r : config.sweep.stress_ratio)
-          for (int seed = 1; seed <= config.sweep.seeds; ++seed) {
-            add_run(store, id, config, {mu, r, p, n, seed});
-          }
+          for (int seed = 1; seed <= config.sweep.seeds; ++seed) grid.push_back({mu, r, p, n, seed});
+  store.add_runs(id, planned_runs(config, grid));  // one transaction, not one a run
   return id;
 }
 

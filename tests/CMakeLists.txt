@@ -1,6 +1,7 @@
 add_executable(flowarrest_tests
   analyze_lammps_cli_test.cc
   box_test.cc
+  campaign_bookkeeping_test.cc
   campaign_chaos_test.cc
   campaign_disk_full_test.cc
   campaign_test.cc
