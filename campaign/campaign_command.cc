@@ -365,9 +365,10 @@ int campaign_status(const CampaignCommandOptions& o) {
     const db::Store store = db::Store::open(o.db_path, db::Store::Mode::kReadOnly);
     const std::int64_t id = resolve_campaign(store, o.db_path, o.campaign);
     const db::StatusCounts c = store.counts(id);
+    // The index that holds the results' columns without their summaries: a tenth of the pages.
     const auto table = store.query(
-        "SELECT count(*), avg(r.wall_seconds) FROM results r JOIN campaign_runs cr ON cr.run_id = r.run_id "
-        "WHERE cr.campaign_id = ?",
+        "SELECT count(*), avg(r.wall_seconds) FROM campaign_runs cr"
+        " JOIN results r INDEXED BY results_for_state_points ON r.run_id = cr.run_id WHERE cr.campaign_id = ?",
         {std::to_string(id)});
     const double mean_wall = table.rows.empty() || table.rows[0][1].empty() ? 0 : std::stod(table.rows[0][1]);
     std::cout << fmt::format("runs: {} queued, {} running, {} done, {} failed, {} lost\n", c.queued, c.running,

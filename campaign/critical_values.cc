@@ -243,17 +243,19 @@ class DivergenceProfile {
 
   double mu_c(double k) const { return largest_ratio_ + span_ * std::pow(10.0, k); }
 
+  // Evaluated some 10^3 times a boundary: the distances' buffer is kept, not allocated anew.
   LineFit line(double k) const {
-    std::vector<double> log_distances;
     const double candidate = mu_c(k);
-    for (double r : stress_ratios_) log_distances.push_back(std::log(candidate - r));
-    return fit_line(log_distances, log_times_);
+    log_distances_.clear();
+    for (double r : stress_ratios_) log_distances_.push_back(std::log(candidate - r));
+    return fit_line(log_distances_, log_times_);
   }
 
   double residual(double k) const { return line(k).residual; }
 
  private:
   std::vector<double> stress_ratios_, log_times_;
+  mutable std::vector<double> log_distances_;
   double largest_ratio_ = 0, span_ = 0;
 };
 

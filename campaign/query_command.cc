@@ -10,12 +10,16 @@ namespace flowarrest {
 
 namespace {
 
-// "(col = ? OR col = ? ...)" for the given values, appending them to the bound parameters.
+// "(col within 1e-12 of ? OR ...)" for the given values, appending the bounds to the bound
+// parameters. A range, unlike abs(col - ?), lets SQLite find the runs from an index on col
+// instead of reading every run.
 std::string any_of(const std::string& column, const std::vector<double>& values, std::vector<std::string>& params) {
+  constexpr double kTolerance = 1e-12;
   std::string clause;
   for (double v : values) {
-    clause += (clause.empty() ? "(" : " OR ") + fmt::format("abs({} - ?) < 1e-12", column);
-    params.push_back(fmt::format("{:.17g}", v));
+    clause += (clause.empty() ? "(" : " OR ") + fmt::format("({0} > ? AND {0} < ?)", column);
+    params.push_back(fmt::format("{:.17g}", v - kTolerance));
+    params.push_back(fmt::format("{:.17g}", v + kTolerance));
   }
   return clause + ")";
 }

@@ -1,5 +1,6 @@
 #include "reports/line_fit.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 #include <set>
@@ -14,7 +15,8 @@ double LineFit::slope_error() const {
 
 LineFit fit_line(const std::vector<double>& xs, const std::vector<double>& ys) {
   if (xs.size() != ys.size()) throw std::invalid_argument("fit_line: as many x as y needed");
-  if (std::set<double>(xs.begin(), xs.end()).size() < 2) {
+  // Without building a set: the arrest-time fit calls this some 10^3 times a boundary.
+  if (std::all_of(xs.begin(), xs.end(), [&](double x) { return x == xs.front(); })) {
     throw std::invalid_argument("fit_line: at least two distinct x needed");
   }
   const double n = static_cast<double>(xs.size());
