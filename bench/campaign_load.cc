@@ -76,25 +76,38 @@ struct SyntheticRun {
   double mu_c() const { return 0.1 + 0.3 * mu_s / (mu_s + 0.1) - 0.01 * std::log10(pressure / 1e-5); }
   bool arrests() const { return stress_ratio < mu_c() + 0.003 * static_cast<double>(seed % 3 - 1); }
 
+  // As large as the engine's (about 2.7 kB written compactly, as the database holds it): full
+  // precision numbers, and a block of final values like its "final".
   json summary() const {
     const double gap = std::abs(mu_c() - stress_ratio);
+    const auto noise = [&](double k) { return 1e-3 * std::sin(k + 7.0 * static_cast<double>(seed) + 100.0 * mu_s); };
     json means = json::object();
     for (std::size_t k = 0; k < db::kMeasuredNames.size(); ++k) {
-      const double value = arrests() ? 0.6 - 0.01 * static_cast<double>(k) : 0.5 + gap * static_cast<double>(k);
-      means[db::kMeasuredNames[k]] = {{"mean", value + 1e-4 * static_cast<double>(seed)}, {"error", 1e-3}};
+      const double x = static_cast<double>(k);
+      const double value = arrests() ? 0.6 - 0.01 * x : 0.5 + gap * x;
+      means[db::kMeasuredNames[k]] = {{"mean", value + noise(x)}, {"error", 1e-3 + std::abs(noise(x + 0.5))}};
     }
-    return {{"outcome", arrests() ? "arrest" : "flow"},
+    json final_values = json::object();
+    for (int k = 0; k < 40; ++k) final_values[fmt::format("value_{:02d}", k)] = 1.0 / 3.0 + noise(k);
+    return {{"N", n},
+            {"collision_time", 2.2569867895723683},
+            {"dt", 0.045139735791447366},
+            {"engine_version", "synthetic"},
+            {"final", final_values},
+            {"outcome", arrests() ? "arrest" : "flow"},
+            {"protocol", "stress"},
+            {"status", "completed"},
             {"t_arrest_tc", arrests() ? json(100.0 / (gap + 0.01)) : json(nullptr)},
-            {"steady_state", {{"means", means}}},
-            {"total_strain", arrests() ? 0.1 : 10.0},
+            {"steady_state", {{"blocks", 6}, {"means", means}}},
+            {"total_strain", arrests() ? 0.1 + noise(1) : 10.0 + noise(2)},
             {"steps", 1000000},
-            {"wall_seconds", 100.0 + static_cast<double>(n) / 10},
-            {"collision_time", 1.0}};
+            {"wall_seconds", 100.0 + static_cast<double>(n) / 10 + noise(3)}};
   }
 
+  // 200 rows: as many as the manager keeps of a long run's series.
   std::string timeseries_csv() const {
     std::string csv = "time,phi,mu,p,gdot,I,Z\n";
-    for (int row = 0; row < 20; ++row) {
+    for (int row = 0; row < 200; ++row) {
       csv += fmt::format("{},{},{},{},{},{},{}\n", 10.0 * row, 0.55 + 0.001 * row, stress_ratio, pressure,
                          arrests() ? 1e-7 : 1e-3, arrests() ? 1e-6 : 1e-2, 4.0 + 0.01 * row);
     }
