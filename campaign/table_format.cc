@@ -8,6 +8,8 @@
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 namespace flowarrest {
 
@@ -35,20 +37,27 @@ std::string readable(const std::string& cell) {
 
 void print_aligned(std::ostream& out, const TextTable& raw) {
   TextTable t{raw.columns, {}};
+  t.rows.reserve(raw.rows.size());
   for (const auto& row : raw.rows) {
     std::vector<std::string> cells;
+    cells.reserve(row.size());
     for (const auto& c : row) cells.push_back(readable(c));
-    t.rows.push_back(cells);
+    t.rows.push_back(std::move(cells));
   }
   std::vector<std::size_t> width(t.columns.size());
   for (std::size_t k = 0; k < t.columns.size(); ++k) width[k] = t.columns[k].size();
   for (const auto& row : t.rows)
     for (std::size_t k = 0; k < row.size() && k < width.size(); ++k) width[k] = std::max(width[k], row[k].size());
+  // Each line built whole and written once: a query can print 10^4 rows of some 35 cells.
+  std::string text;
   auto line = [&](const std::vector<std::string>& cells) {
+    text.clear();
     for (std::size_t k = 0; k < cells.size(); ++k) {
-      out << cells[k] << std::string(width[k] - cells[k].size() + (k + 1 < cells.size() ? 2 : 0), ' ');
+      text += cells[k];
+      text.append(width[k] - cells[k].size() + (k + 1 < cells.size() ? 2 : 0), ' ');
     }
-    out << "\n";
+    text += '\n';
+    out << text;
   };
   line(t.columns);
   std::vector<std::string> rule;

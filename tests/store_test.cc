@@ -94,8 +94,8 @@ void write_file(const std::string& path, const std::string& bytes) {
   std::ofstream(path, std::ios::binary) << bytes;
 }
 
-// What migration 3 added, taken away again: a file as version 2 left it.
-void undo_version_3(SQLite::Database& raw) {
+// What migrations 3 and 4 added, taken away again: a file as version 2 left it.
+void back_to_version_2(SQLite::Database& raw) {
   for (const char* trigger : {"campaign_run_added", "campaign_run_removed", "run_leaves_its_campaigns",
                               "run_status_changed"}) {
     raw.exec(std::string("DROP TRIGGER ") + trigger);
@@ -107,7 +107,7 @@ void undo_version_3(SQLite::Database& raw) {
   raw.exec("DROP VIEW state_points");  // it reads the index below
   raw.exec("DROP INDEX results_for_state_points");
   raw.exec("CREATE VIEW state_points AS SELECT 'version 2' AS outcome");
-  raw.exec("DELETE FROM schema_migrations WHERE version = 3");
+  raw.exec("DELETE FROM schema_migrations WHERE version >= 3");
 }
 
 // The counts as counted from the runs themselves.
@@ -148,8 +148,8 @@ TEST(Store, CreatesTheSchemaAndReopensWithoutChangingIt) {
     Store store = Store::open(path);
     EXPECT_EQ(store.campaign_names(), std::vector<std::string>{"sweep"});
   }
-  EXPECT_EQ(Store::schema_version(), 3);
-  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3");
+  EXPECT_EQ(Store::schema_version(), 4);
+  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4");
   EXPECT_EQ(query_one(path, "PRAGMA journal_mode"), "wal");
   EXPECT_EQ(query_one(path, "SELECT count(*) FROM sqlite_master WHERE type = 'view'"), "2");
 }
@@ -177,15 +177,15 @@ TEST(Store, MigratesAVersion1DatabaseToStatePointsWithoutFailedRuns) {
   }
   {  // Back to version 1 as far as the log and the view go: a view version 1 never had.
     SQLite::Database raw(path, SQLite::OPEN_READWRITE);
-    undo_version_3(raw);
+    back_to_version_2(raw);
     raw.exec("DELETE FROM schema_migrations WHERE version = 2");
     raw.exec("DROP VIEW state_points");
     raw.exec("CREATE VIEW state_points AS SELECT 'version 1' AS outcome");
   }
   expect_store_error([&] { Store::open(path, Store::Mode::kReadOnly); }, path,
-                     "schema version 1 is older than this build's 3; open it once for writing to migrate it");
+                     "schema version 1 is older than this build's 4; open it once for writing to migrate it");
   Store::open(path);
-  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3");
+  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4");
   EXPECT_EQ(query_one(path, "SELECT outcome || ' ' || failed || ' ' || ifnull(phi, 'none') FROM state_points"),
             "failed 2 none");
 }
@@ -197,7 +197,7 @@ TEST(Store, RefusesANewerSchemaVersion) {
     SQLite::Database raw(path, SQLite::OPEN_READWRITE);
     raw.exec("INSERT INTO schema_migrations (version, description) VALUES (7, 'from the future')");
   }
-  const std::string expected = "schema version 7 is newer than this build's 3";
+  const std::string expected = "schema version 7 is newer than this build's 4";
   expect_store_error([&] { Store::open(path); }, path, expected);
   expect_store_error([&] { Store::open(path, Store::Mode::kReadOnly); }, path, expected);
 }
@@ -481,10 +481,10 @@ TEST(Store, MigratesAVersion2DatabaseToCountsKeptByTheDatabase) {
   }
   {
     SQLite::Database raw(path, SQLite::OPEN_READWRITE);
-    undo_version_3(raw);
+    back_to_version_2(raw);
   }
   Store store = Store::open(path);
-  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3");
+  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4");
   const auto mine = *store.find_campaign("mine"), other = *store.find_campaign("other");
   expect_counts(store.counts(mine), {1, 1, 1, 0, 0}, "mine, migrated");
   expect_counts(store.counts(other), {0, 0, 1, 0, 0}, "other, migrated");
@@ -493,6 +493,29 @@ TEST(Store, MigratesAVersion2DatabaseToCountsKeptByTheDatabase) {
   EXPECT_EQ(query_one(path, "SELECT outcome || ' ' || runs || ' ' || arrested FROM state_points WHERE campaign = 'other'"),
             "arrest 1 1");
   EXPECT_TRUE(store.integrity_ok());
+}
+
+TEST(Store, MigratesAVersion3DatabaseToTheFasterStatePointsView) {
+  const std::string path = scratch_file("version3");
+  {
+    Store store = Store::open(path);
+    const auto campaign = store.create_or_get_campaign("sweep", "{}");
+    finish(store, store.add_run(campaign, "a", "{}", at(0.3, 0.1, 1)).first, uniform_result("arrest", 1.0, 0.1, 10.0));
+    finish(store, store.add_run(campaign, "b", "{}", at(0.3, 0.1, 2)).first, uniform_result("arrest", 3.0, 0.1, 30.0));
+    finish(store, store.add_run(campaign, "c", "{}", at(0.3, 0.5, 1)).first, uniform_result("failed", 1e-6, 0.0));
+    store.add_run(campaign, "d", "{}", at(0.3, 0.5, 2));
+  }
+  {  // Version 3 as far as the log goes, with a view version 3 never had.
+    SQLite::Database raw(path, SQLite::OPEN_READWRITE);
+    raw.exec("DELETE FROM schema_migrations WHERE version = 4");
+    raw.exec("DROP VIEW state_points");
+    raw.exec("CREATE VIEW state_points AS SELECT 'version 3' AS outcome");
+  }
+  Store::open(path);
+  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4");
+  EXPECT_EQ(query_one(path, "SELECT group_concat(outcome || ' ' || runs || ' ' || done || ' ' || ifnull(phi, 'none') || ' '"
+                            " || ifnull(mean_t_arrest_tc, 'none'), '; ') FROM state_points"),
+            "arrest 2 2 2.0 20.0; pending 2 1 none none");
 }
 
 TEST(Store, NextRunsPagesOneStatusOfOneCampaignInIdOrder) {

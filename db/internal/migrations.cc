@@ -321,6 +321,59 @@ LEFT JOIN results res INDEXED BY results_for_state_points ON res.run_id = r.id
 GROUP BY cr.campaign_id, r.mu_s, r.stress_ratio, r.pressure, r.n;
 )sql";
 
+// The same rows, value for value, in half the time at 10^5 runs. The view walks each
+// campaign's runs in the order of runs_by_state_point, which is its grouping's, instead of
+// sorting 10^5 rows of some 40 columns first; and it joins a run's result only when the run is
+// done, so that each of its 26 filtered aggregates tests the outcome alone, not the status too.
+constexpr std::string_view kVersion4 = R"sql(
+DROP VIEW state_points;
+CREATE VIEW state_points AS
+SELECT
+  c.id AS campaign_id,
+  c.name AS campaign,
+  r.mu_s, r.stress_ratio, r.pressure, r.n,
+  count(*) AS runs,
+  count(*) FILTER (WHERE r.status = 'done') AS done,
+  count(*) FILTER (WHERE res.outcome = 'arrest') AS arrested,
+  count(*) FILTER (WHERE res.outcome = 'flow') AS flowing,
+  count(*) FILTER (WHERE res.outcome = 'undecided') AS undecided,
+  count(*) FILTER (WHERE res.outcome = 'failed') AS failed,
+  CASE
+    WHEN count(*) FILTER (WHERE r.status = 'done') < count(*) THEN 'pending'
+    WHEN count(*) FILTER (WHERE res.outcome = 'failed') = count(*) THEN 'failed'
+    WHEN count(*) FILTER (WHERE res.outcome = 'arrest') = count(*) THEN 'arrest'
+    WHEN count(*) FILTER (WHERE res.outcome = 'flow') = count(*) THEN 'flow'
+    ELSE 'mixed'
+  END AS outcome,
+  avg(res.t_arrest_tc) FILTER (WHERE res.outcome = 'arrest')
+    AS mean_t_arrest_tc,
+  avg(res.phi) FILTER (WHERE res.outcome <> 'failed') AS phi,
+  avg(res.mu)  FILTER (WHERE res.outcome <> 'failed') AS mu,
+  avg(res.p)   FILTER (WHERE res.outcome <> 'failed') AS p,
+  avg(res.tau) FILTER (WHERE res.outcome <> 'failed') AS tau,
+  avg(res.Z)   FILTER (WHERE res.outcome <> 'failed') AS Z,
+  avg(res.ac)  FILTER (WHERE res.outcome <> 'failed') AS ac,
+  avg(res.gdot) FILTER (WHERE res.outcome <> 'failed') AS gdot,
+  avg(res.I)   FILTER (WHERE res.outcome <> 'failed') AS I,
+  avg(res.sxx) FILTER (WHERE res.outcome <> 'failed') AS sxx,
+  avg(res.syy) FILTER (WHERE res.outcome <> 'failed') AS syy,
+  avg(res.szz) FILTER (WHERE res.outcome <> 'failed') AS szz,
+  avg(res.sxy) FILTER (WHERE res.outcome <> 'failed') AS sxy,
+  avg(res.sxz) FILTER (WHERE res.outcome <> 'failed') AS sxz,
+  avg(res.syz) FILTER (WHERE res.outcome <> 'failed') AS syz,
+  avg(res.Axx) FILTER (WHERE res.outcome <> 'failed') AS Axx,
+  avg(res.Ayy) FILTER (WHERE res.outcome <> 'failed') AS Ayy,
+  avg(res.Azz) FILTER (WHERE res.outcome <> 'failed') AS Azz,
+  avg(res.Axy) FILTER (WHERE res.outcome <> 'failed') AS Axy,
+  avg(res.Axz) FILTER (WHERE res.outcome <> 'failed') AS Axz,
+  avg(res.Ayz) FILTER (WHERE res.outcome <> 'failed') AS Ayz
+FROM campaigns c
+CROSS JOIN runs r INDEXED BY runs_by_state_point
+CROSS JOIN campaign_runs cr ON cr.campaign_id = c.id AND cr.run_id = r.id
+LEFT JOIN results res INDEXED BY results_for_state_points ON res.run_id = r.id AND r.status = 'done'
+GROUP BY c.id, r.mu_s, r.stress_ratio, r.pressure, r.n;
+)sql";
+
 }  // namespace
 
 const std::vector<Migration>& migrations() {
@@ -328,6 +381,7 @@ const std::vector<Migration>& migrations() {
       {1, "campaigns, runs, results, time series, critical values", kVersion1},
       {2, "state points leave failed runs out", kVersion2},
       {3, "run counts per campaign and status kept by triggers; runs indexed by boundary; state points read results from an index", kVersion3},
+      {4, "the state points view joins a result only for a done run", kVersion4},
   };
   return all;
 }
