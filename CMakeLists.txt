@@ -19,6 +19,8 @@ find_package(fmt REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(SQLiteCpp REQUIRED)
+find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Math for the statistics
+find_package(GSL REQUIRED)         # the arrest-time model's optimiser
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(FLOWARREST_NATIVE)
@@ -34,6 +36,10 @@ add_subdirectory(bench)
 
 if(FLOWARREST_BUILD_TESTS)
   find_package(GTest REQUIRED)
+  include(GoogleTest)
   enable_testing()
+endif()
+add_subdirectory(analysis)
+if(FLOWARREST_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

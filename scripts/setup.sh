@@ -12,6 +12,7 @@ PACKAGES=(
   libeigen3-dev nlohmann-json3-dev libfmt-dev libspdlog-dev libcli11-dev
   libsqlite3-dev libsqlitecpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libboost-math-dev libgsl-dev
   gnuplot-nox
 )
 

@@ -1,0 +1,17 @@
+# The statistics: critical values from run records (the outcome model, the censored
+# arrest-time model, ...). Pure functions with their tests on synthetic data beside them.
+add_library(flowarrest_analysis
+  arrest_time_model.cc
+  outcome_model.cc
+)
+target_include_directories(flowarrest_analysis PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(flowarrest_analysis PUBLIC Boost::headers PRIVATE GSL::gsl fmt::fmt)
+
+if(FLOWARREST_BUILD_TESTS)
+  add_executable(flowarrest_analysis_tests
+    arrest_time_model_test.cc
+    outcome_model_test.cc
+  )
+  target_link_libraries(flowarrest_analysis_tests PRIVATE flowarrest_analysis GTest::gtest_main)
+  gtest_discover_tests(flowarrest_analysis_tests DISCOVERY_TIMEOUT 60)
+endif()

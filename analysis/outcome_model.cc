@@ -1,0 +1,236 @@
+#include "analysis/outcome_model.h"
+
+#include <algorithm>
+#include <boost/math/distributions/chi_squared.hpp>
+#include <boost/math/tools/minima.hpp>
+#include <boost/math/tools/roots.hpp>
+#include <cmath>
+#include <cstdint>
+#include <fmt/format.h>
+#include <numbers>
+#include <optional>
+#include <utility>
+
+#include "analysis/internal/normal_log_cdf.h"
+
+namespace flowarrest::analysis {
+
+std::string to_string(ThresholdFit fit) {
+  switch (fit) {
+    case ThresholdFit::kEstimated: return "estimated";
+    case ThresholdFit::kSeparated: return "separated";
+    case ThresholdFit::kOneSided: return "one-sided";
+    case ThresholdFit::kNoTrend: return "no-trend";
+    case ThresholdFit::kTooFewRuns: return "too-few-runs";
+  }
+  return "unknown";
+}
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr int kBits = 40;  // brent's precision: far finer than any interval it feeds
+constexpr double kOneSigma = 0.6826894921370859;  // the normal's mass within one standard deviation
+
+struct Span {
+  double min = kInf, max = -kInf;
+  double width() const { return max - min; }
+};
+
+Span span_of(std::span<const BinaryOutcome> runs) {
+  Span s;
+  for (const BinaryOutcome& r : runs) {
+    s.min = std::min(s.min, r.x);
+    s.max = std::max(s.max, r.x);
+  }
+  return s;
+}
+
+double log_likelihood(std::span<const BinaryOutcome> runs, double x_c, double slope) {
+  double sum = 0;
+  for (const BinaryOutcome& r : runs) {
+    const double z = slope * (x_c - r.x);
+    sum += internal::normal_log_cdf(r.arrested ? z : -z);
+  }
+  return sum;
+}
+
+// Half the log-determinant of the Fisher information of the probit in its linear parameters
+// (eta = a + b x), the Jeffreys prior whose penalty Firth (1993) adds to the log-likelihood:
+// it removes the O(1/n) bias of the estimate, keeps the slope finite under separation, and
+// its profile's intervals hold their nominal coverage in small samples (Heinze & Schemper
+// 2002). The weights phi^2 / (Phi (1 - Phi)) are formed from logarithms and scaled by the
+// largest, for a steep slope makes every one of them underflow.
+double firth_penalty(std::span<const BinaryOutcome> runs, double x_c, double slope) {
+  thread_local std::vector<double> log_w;
+  log_w.resize(runs.size());
+  double log_w_max = -kInf;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const double eta = slope * (x_c - runs[i].x);
+    log_w[i] = -eta * eta - std::log(2 * std::numbers::pi) - internal::normal_log_cdf(eta) -
+               internal::normal_log_cdf(-eta);
+    log_w_max = std::max(log_w_max, log_w[i]);
+  }
+  // The determinant sum(w) sum(w x^2) - sum(w x)^2 is sum(w) times the weighted variance of x
+  // about its weighted mean: no cancellation.
+  double sw = 0, swx = 0;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const double w = std::exp(log_w[i] - log_w_max);
+    sw += w;
+    swx += w * runs[i].x;
+  }
+  const double mean = swx / sw;
+  double swd2 = 0;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const double d = runs[i].x - mean;
+    swd2 += std::exp(log_w[i] - log_w_max) * d * d;
+  }
+  return 0.5 * (2 * log_w_max + std::log(sw) + std::log(swd2));
+}
+
+double penalised_log_likelihood(std::span<const BinaryOutcome> runs, double x_c, double slope) {
+  return log_likelihood(runs, x_c, slope) + firth_penalty(runs, x_c, slope);
+}
+
+// The slopes 1/s the profile searches, relative to the data's span: from a transition ten
+// times wider than the data to one a millionth of it.
+struct SlopeRange {
+  double log_low, log_high;
+};
+SlopeRange slope_range(double span) { return {std::log(0.1 / span), std::log(1e6 / span)}; }
+
+// At fixed x_c the log-likelihood is concave in the slope but the penalty is not, and near a
+// stress ratio that holds several runs the sum can have two maxima: a grid of one point an
+// e-fold finds the higher one's neighbourhood, and brent polishes it.
+std::pair<double, double> best_slope(std::span<const BinaryOutcome> runs, double x_c, SlopeRange range) {
+  auto minus_l = [&](double u) { return -penalised_log_likelihood(runs, x_c, std::exp(u)); };
+  const int cells = static_cast<int>(std::ceil(range.log_high - range.log_low));
+  const double h = (range.log_high - range.log_low) / cells;
+  int best = 0;
+  double best_value = kInf;
+  for (int k = 0; k <= cells; ++k) {
+    const double value = minus_l(range.log_low + k * h);
+    if (value < best_value) best_value = value, best = k;
+  }
+  std::uintmax_t iterations = 200;
+  const auto [log_slope, minimum] = boost::math::tools::brent_find_minima(
+      minus_l, range.log_low + std::max(0, best - 1) * h, range.log_low + std::min(cells, best + 1) * h, kBits,
+      iterations);
+  return {std::exp(log_slope), -minimum};
+}
+
+struct Maximum {
+  double x_c, slope, log_likelihood;
+};
+
+// The profile's maximum: a grid over the data's range finds its neighbourhood (the profile
+// need not be unimodal far from it), and brent polishes it.
+Maximum maximise_profile(std::span<const BinaryOutcome> runs, Span span, SlopeRange range) {
+  constexpr int kGrid = 80;
+  const double h = span.width() / kGrid;
+  int best = 0;
+  double best_l = -kInf;
+  for (int k = 0; k <= kGrid; ++k) {
+    const double l = best_slope(runs, span.min + k * h, range).second;
+    if (l > best_l) best_l = l, best = k;
+  }
+  std::uintmax_t iterations = 200;
+  const double lo = span.min + std::max(0, best - 1) * h, hi = span.min + std::min(kGrid, best + 1) * h;
+  const auto [x_c, minus_l] = boost::math::tools::brent_find_minima(
+      [&](double x) { return -best_slope(runs, x, range).second; }, lo, hi, kBits, iterations);
+  return {x_c, best_slope(runs, x_c, range).first, -minus_l};
+}
+
+// Where the profile falls below `target`, walking from `from` (where it is above) in
+// `direction`; infinite when it never does within a span beyond the data.
+double profile_crossing(std::span<const BinaryOutcome> runs, double from, double target, Span span,
+                        SlopeRange range, int direction) {
+  auto excess = [&](double x) { return best_slope(runs, x, range).second - target; };
+  const double step = span.width() / 100;
+  const double limit = direction < 0 ? span.min - span.width() : span.max + span.width();
+  double inside = from;
+  for (double x = from + direction * step; direction < 0 ? x >= limit : x <= limit; x += direction * step) {
+    if (excess(x) < 0) {
+      std::uintmax_t iterations = 100;
+      const auto [a, b] = boost::math::tools::toms748_solve(
+          excess, std::min(inside, x), std::max(inside, x), boost::math::tools::eps_tolerance<double>(kBits),
+          iterations);
+      return (a + b) / 2;
+    }
+    inside = x;
+  }
+  return direction < 0 ? -kInf : kInf;
+}
+
+// The x_c whose profile lies within chi^2_1(level)/2 of its maximum `top`, reached at `peak`.
+Interval profile_interval(std::span<const BinaryOutcome> runs, double peak, double top, Span span,
+                          SlopeRange range, double level) {
+  const double target = top - boost::math::quantile(boost::math::chi_squared(1), level) / 2;
+  return {profile_crossing(runs, peak, target, span, range, -1), profile_crossing(runs, peak, target, span, range, +1)};
+}
+
+std::string format_bound(const char* relation, double x) { return fmt::format("{} {:g}", relation, x); }
+
+// Too few stress ratios or one side only: no estimate. Nothing when both outcomes are there.
+std::optional<ThresholdEstimate> degenerate_cases(std::span<const BinaryOutcome> runs, Span span, Interval gap) {
+  ThresholdEstimate e;
+  e.runs = static_cast<int>(runs.size());
+  if (!(span.width() > 0)) return e;  // kTooFewRuns
+  if (!std::isfinite(gap.high) || !std::isfinite(gap.low)) {
+    e.fit = ThresholdFit::kOneSided;
+    e.bound = std::isfinite(gap.high) ? format_bound("<", gap.high) : format_bound(">", gap.low);
+    return e;
+  }
+  return std::nullopt;
+}
+
+// From the highest arrest to the lowest flow: the bracket when the first lies below the second.
+Interval arrest_flow_gap(std::span<const BinaryOutcome> runs) {
+  Interval gap{-kInf, kInf};
+  for (const BinaryOutcome& r : runs) {
+    if (r.arrested) gap.low = std::max(gap.low, r.x);
+    else gap.high = std::min(gap.high, r.x);
+  }
+  return gap;
+}
+
+Interval hull(Interval a, Interval b) { return {std::min(a.low, b.low), std::max(a.high, b.high)}; }
+
+}  // namespace
+
+double profile_log_likelihood(std::span<const BinaryOutcome> runs, double x_c) {
+  return best_slope(runs, x_c, slope_range(span_of(runs).width())).second;
+}
+
+ThresholdEstimate fit_outcome_model(std::span<const BinaryOutcome> runs) {
+  const Span span = span_of(runs);
+  const Interval gap = arrest_flow_gap(runs);
+  if (auto degenerate = degenerate_cases(runs, span, gap)) return *degenerate;
+  const SlopeRange range = slope_range(span.width());
+  const Maximum m = maximise_profile(runs, span, range);
+  ThresholdEstimate e;
+  e.runs = static_cast<int>(runs.size());
+  // A slope at the range's shallow end: arrests sit above flows as much as below them.
+  if (std::log(m.slope) <= range.log_low + 1e-6) {
+    e.fit = ThresholdFit::kNoTrend;
+    return e;
+  }
+  e.interval68 = profile_interval(runs, m.x_c, m.log_likelihood, span, range, kOneSigma);
+  e.interval95 = profile_interval(runs, m.x_c, m.log_likelihood, span, range, 0.95);
+  if (gap.low <= gap.high) {
+    // Every arrest at or below every flow: the likelihood alone has no maximum at a finite
+    // slope, and the penalty's is the prior's doing. Report the bracket's midpoint, and
+    // intervals that hold at least the bracket.
+    e.fit = ThresholdFit::kSeparated;
+    e.x_c = (gap.low + gap.high) / 2;
+    e.interval68 = hull(e.interval68, gap);
+    e.interval95 = hull(e.interval95, gap);
+    return e;
+  }
+  e.fit = ThresholdFit::kEstimated;
+  e.x_c = m.x_c;
+  e.width = 1 / m.slope;
+  return e;
+}
+
+}  // namespace flowarrest::analysis
