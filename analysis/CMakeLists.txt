@@ -2,6 +2,7 @@
 # arrest-time model, ...). Pure functions with their tests on synthetic data beside them.
 add_library(flowarrest_analysis
   arrest_time_model.cc
+  critical_point.cc
   outcome_model.cc
 )
 target_include_directories(flowarrest_analysis PUBLIC ${PROJECT_SOURCE_DIR})
@@ -10,6 +11,7 @@ target_link_libraries(flowarrest_analysis PUBLIC Boost::headers PRIVATE GSL::gsl
 if(FLOWARREST_BUILD_TESTS)
   add_executable(flowarrest_analysis_tests
     arrest_time_model_test.cc
+    critical_point_test.cc
     outcome_model_test.cc
   )
   target_link_libraries(flowarrest_analysis_tests PRIVATE flowarrest_analysis GTest::gtest_main)

@@ -5,6 +5,7 @@
 namespace flowarrest::analysis {
 
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 struct Interval {
   double low = -std::numeric_limits<double>::infinity();
