@@ -97,7 +97,7 @@ TEST(ArrestTimeModel, IntervalsCoverTheTruthAtTheirNominalRate) {
   EXPECT_LT(std::fabs(mean), 3 * sd / std::sqrt(c.estimated)) << "mean error " << mean << ", spread " << sd;
 }
 
-TEST(ArrestTimeModel, TheProfileFallsByTheChiSquaredQuantileAtTheIntervalEnds) {
+TEST(ArrestTimeModel, TheProfileFallsByItsSmallSampleDropAtTheIntervalEnds) {
   std::mt19937_64 rng(9);
   const std::vector<TimedOutcome> runs = campaign({0.3, std::log(30.0), 1.5, 0.3, 1.5e4}, rng);
   const DivergenceEstimate e = fit_arrest_time_model(runs);
