@@ -37,59 +37,76 @@ struct Span {
   double width() const { return max - min; }
 };
 
-Span span_of(std::span<const BinaryOutcome> runs) {
+// The runs of a boundary with the distinct stress ratios they sit at: a campaign runs several
+// seeds at each, and the terms of the likelihood and the penalty are the same for all of them,
+// so each evaluation computes its log Phi and weights once a stress ratio, not once a run.
+struct Runs {
+  std::span<const BinaryOutcome> runs;
+  std::vector<double> x;     // the distinct stress ratios
+  std::vector<int> level;    // the index in x of each run's
+};
+
+Runs runs_of(std::span<const BinaryOutcome> runs) {
+  Runs r{runs, {}, std::vector<int>(runs.size())};
+  std::vector<int> order(runs.size());
+  for (std::size_t i = 0; i < runs.size(); ++i) order[i] = static_cast<int>(i);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return runs[a].x < runs[b].x; });
+  for (int i : order) {
+    if (r.x.empty() || r.x.back() != runs[i].x) r.x.push_back(runs[i].x);
+    r.level[i] = static_cast<int>(r.x.size()) - 1;
+  }
+  return r;
+}
+
+Span span_of(const Runs& r) {
   Span s;
-  for (const BinaryOutcome& r : runs) {
-    s.min = std::min(s.min, r.x);
-    s.max = std::max(s.max, r.x);
+  for (double x : r.x) {
+    s.min = std::min(s.min, x);
+    s.max = std::max(s.max, x);
   }
   return s;
 }
 
-double log_likelihood(std::span<const BinaryOutcome> runs, double x_c, double slope) {
-  double sum = 0;
-  for (const BinaryOutcome& r : runs) {
-    const double z = slope * (x_c - r.x);
-    sum += internal::normal_log_cdf(r.arrested ? z : -z);
-  }
-  return sum;
-}
-
-// Half the log-determinant of the Fisher information of the probit in its linear parameters
-// (eta = a + b x), the Jeffreys prior whose penalty Firth (1993) adds to the log-likelihood:
-// it removes the O(1/n) bias of the estimate, keeps the slope finite under separation, and
-// its profile's intervals hold their nominal coverage in small samples (Heinze & Schemper
-// 2002). The weights phi^2 / (Phi (1 - Phi)) are formed from logarithms and scaled by the
-// largest, for a steep slope makes every one of them underflow.
-double firth_penalty(std::span<const BinaryOutcome> runs, double x_c, double slope) {
-  thread_local std::vector<double> log_w;
-  log_w.resize(runs.size());
+// The log-likelihood plus Firth's (1993) penalty: half the log-determinant of the Fisher
+// information of the probit in its linear parameters (eta = a + b x), the Jeffreys prior. It
+// removes the O(1/n) bias of the estimate, keeps the slope finite under separation, and its
+// profile's intervals hold their nominal coverage in small samples (Heinze & Schemper 2002).
+// The weights phi^2 / (Phi (1 - Phi)) are formed from logarithms and scaled by the largest,
+// for a steep slope makes every one of them underflow; the log Phi that give them are the
+// likelihood's own. The terms come from the table of stress ratios but are summed run by
+// run, in the runs' order: the same sums, to the last bit, as one term a run would give.
+double penalised_log_likelihood(const Runs& r, double x_c, double slope) {
+  thread_local std::vector<double> log_p, log_q, log_w;
+  const std::size_t levels = r.x.size();
+  log_p.resize(levels);
+  log_q.resize(levels);
+  log_w.resize(levels);
   double log_w_max = -kInf;
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    const double eta = slope * (x_c - runs[i].x);
-    log_w[i] = -eta * eta - std::log(2 * std::numbers::pi) - internal::normal_log_cdf(eta) -
-               internal::normal_log_cdf(-eta);
-    log_w_max = std::max(log_w_max, log_w[i]);
+  for (std::size_t j = 0; j < levels; ++j) {
+    const double eta = slope * (x_c - r.x[j]);
+    log_p[j] = internal::normal_log_cdf(eta);
+    log_q[j] = internal::normal_log_cdf(-eta);
+    log_w[j] = -eta * eta - std::log(2 * std::numbers::pi) - log_p[j] - log_q[j];
+    log_w_max = std::max(log_w_max, log_w[j]);
   }
+  double log_likelihood = 0;
+  for (std::size_t i = 0; i < r.runs.size(); ++i) log_likelihood += r.runs[i].arrested ? log_p[r.level[i]] : log_q[r.level[i]];
   // The determinant sum(w) sum(w x^2) - sum(w x)^2 is sum(w) times the weighted variance of x
   // about its weighted mean: no cancellation.
+  for (std::size_t j = 0; j < levels; ++j) log_w[j] = std::exp(log_w[j] - log_w_max);  // now the weight
+  const std::vector<double>& w = log_w;
   double sw = 0, swx = 0;
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    const double w = std::exp(log_w[i] - log_w_max);
-    sw += w;
-    swx += w * runs[i].x;
+  for (std::size_t i = 0; i < r.runs.size(); ++i) {
+    sw += w[r.level[i]];
+    swx += w[r.level[i]] * r.runs[i].x;
   }
   const double mean = swx / sw;
   double swd2 = 0;
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    const double d = runs[i].x - mean;
-    swd2 += std::exp(log_w[i] - log_w_max) * d * d;
+  for (std::size_t i = 0; i < r.runs.size(); ++i) {
+    const double d = r.runs[i].x - mean;
+    swd2 += w[r.level[i]] * d * d;
   }
-  return 0.5 * (2 * log_w_max + std::log(sw) + std::log(swd2));
-}
-
-double penalised_log_likelihood(std::span<const BinaryOutcome> runs, double x_c, double slope) {
-  return log_likelihood(runs, x_c, slope) + firth_penalty(runs, x_c, slope);
+  return log_likelihood + 0.5 * (2 * log_w_max + std::log(sw) + std::log(swd2));
 }
 
 // The slopes 1/s the profile searches, relative to the data's span: from a transition ten
@@ -102,7 +119,7 @@ SlopeRange slope_range(double span) { return {std::log(0.1 / span), std::log(1e6
 // At fixed x_c the log-likelihood is concave in the slope but the penalty is not, and near a
 // stress ratio that holds several runs the sum can have two maxima: a grid of one point an
 // e-fold finds the higher one's neighbourhood, and brent polishes it.
-std::pair<double, double> best_slope(std::span<const BinaryOutcome> runs, double x_c, SlopeRange range) {
+std::pair<double, double> best_slope(const Runs& runs, double x_c, SlopeRange range) {
   auto minus_l = [&](double u) { return -penalised_log_likelihood(runs, x_c, std::exp(u)); };
   const int cells = static_cast<int>(std::ceil(range.log_high - range.log_low));
   const double h = (range.log_high - range.log_low) / cells;
@@ -125,7 +142,7 @@ struct Maximum {
 
 // The profile's maximum: a grid over the data's range finds its neighbourhood (the profile
 // need not be unimodal far from it), and brent polishes it.
-Maximum maximise_profile(std::span<const BinaryOutcome> runs, Span span, SlopeRange range) {
+Maximum maximise_profile(const Runs& runs, Span span, SlopeRange range) {
   constexpr int kGrid = 80;
   const double h = span.width() / kGrid;
   int best = 0;
@@ -143,7 +160,7 @@ Maximum maximise_profile(std::span<const BinaryOutcome> runs, Span span, SlopeRa
 
 // Where the profile falls below `target`, walking from `from` (where it is above) in
 // `direction`; infinite when it never does within a span beyond the data.
-double profile_crossing(std::span<const BinaryOutcome> runs, double from, double target, Span span,
+double profile_crossing(const Runs& runs, double from, double target, Span span,
                         SlopeRange range, int direction) {
   auto excess = [&](double x) { return best_slope(runs, x, range).second - target; };
   const double step = span.width() / 100;
@@ -163,7 +180,7 @@ double profile_crossing(std::span<const BinaryOutcome> runs, double from, double
 }
 
 // The x_c whose profile lies within chi^2_1(level)/2 of its maximum `top`, reached at `peak`.
-Interval profile_interval(std::span<const BinaryOutcome> runs, double peak, double top, Span span,
+Interval profile_interval(const Runs& runs, double peak, double top, Span span,
                           SlopeRange range, double level) {
   const double target = top - boost::math::quantile(boost::math::chi_squared(1), level) / 2;
   return {profile_crossing(runs, peak, target, span, range, -1), profile_crossing(runs, peak, target, span, range, +1)};
@@ -199,17 +216,19 @@ Interval hull(Interval a, Interval b) { return {std::min(a.low, b.low), std::max
 }  // namespace
 
 double profile_log_likelihood(std::span<const BinaryOutcome> runs, double x_c) {
-  return best_slope(runs, x_c, slope_range(span_of(runs).width())).second;
+  const Runs r = runs_of(runs);
+  return best_slope(r, x_c, slope_range(span_of(r).width())).second;
 }
 
-ThresholdEstimate fit_outcome_model(std::span<const BinaryOutcome> runs) {
+ThresholdEstimate fit_outcome_model(std::span<const BinaryOutcome> outcomes) {
+  const Runs runs = runs_of(outcomes);
   const Span span = span_of(runs);
-  const Interval gap = arrest_flow_gap(runs);
-  if (auto degenerate = degenerate_cases(runs, span, gap)) return *degenerate;
+  const Interval gap = arrest_flow_gap(outcomes);
+  if (auto degenerate = degenerate_cases(outcomes, span, gap)) return *degenerate;
   const SlopeRange range = slope_range(span.width());
   const Maximum m = maximise_profile(runs, span, range);
   ThresholdEstimate e;
-  e.runs = static_cast<int>(runs.size());
+  e.runs = static_cast<int>(outcomes.size());
   // A slope at the range's shallow end: arrests sit above flows as much as below them.
   if (std::log(m.slope) <= range.log_low + 1e-6) {
     e.fit = ThresholdFit::kNoTrend;

@@ -5,11 +5,9 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_
 
 # Campaign logic without I/O (critical values, refinement), shared by the program and the tests.
 add_library(flowarrest_campaign_core
-  critical_values.cc
   refinement.cc
-  state_point_groups.cc
 )
-target_link_libraries(flowarrest_campaign_core PUBLIC flowarrest_db flowarrest_engine PRIVATE flowarrest_reports)
+target_link_libraries(flowarrest_campaign_core PUBLIC flowarrest_db flowarrest_engine flowarrest_analysis)
 
 # Campaigns: configs, run identity, the executors (local process pool, Slurm arrays), the
 # manager and the commands.
@@ -31,6 +29,6 @@ add_library(flowarrest_campaign
 )
 target_link_libraries(flowarrest_campaign PUBLIC flowarrest_campaign_core flowarrest_reports CLI11::CLI11 spdlog::spdlog)
 
-add_executable(flowarrest main.cc run_command.cc progress.cc start_command.cc analyze_lammps_command.cc
+add_executable(flowarrest main.cc dump_command.cc run_command.cc progress.cc start_command.cc analyze_lammps_command.cc
   judgement_text.cc)
 target_link_libraries(flowarrest PRIVATE flowarrest_campaign flowarrest_engine CLI11::CLI11 spdlog::spdlog)

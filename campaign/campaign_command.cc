@@ -17,7 +17,7 @@
 #include "campaign/campaign_manager.h"
 #include "campaign/input_errors.h"
 #include "campaign/run_command.h"
-#include "campaign/critical_values.h"
+#include "analysis/bracket.h"
 #include "campaign/internal/subprocess.h"
 #include "campaign/slurm_executor.h"
 #include "campaign/table_format.h"
@@ -390,7 +390,7 @@ int campaign_status(const CampaignCommandOptions& o) {
     }
     std::cout << "\n";
     // Estimated live from the state points so far: a running campaign's brackets move.
-    print_table(std::cout, critical_value_table(campaign::estimate_critical_values(store.state_points(id))),
+    print_table(std::cout, critical_value_table(analysis::estimate_critical_values(store.state_points(id))),
                 TableFormat::kTable);
     return 0;
   });

@@ -13,12 +13,12 @@
 #include <utility>
 #include <unistd.h>
 
-#include "campaign/critical_values.h"
+#include "analysis/bracket.h"
 #include "campaign/local_executor.h"
 #include "campaign/refinement.h"
 #include "campaign/run_identity.h"
 #include "campaign/run_results.h"
-#include "campaign/state_point_groups.h"
+#include "analysis/state_point_groups.h"
 
 namespace flowarrest {
 
@@ -264,7 +264,7 @@ class Manager {
     if (refine_everything_) {
       refine_everything_ = false;
       ended_since_refined_.clear();
-      return campaign::group_by_boundary(store_.state_points(id_));
+      return analysis::group_by_boundary(store_.state_points(id_));
     }
     std::vector<std::vector<db::StatePoint>> groups;
     for (const db::Boundary& boundary : std::exchange(ended_since_refined_, {})) {
@@ -363,7 +363,7 @@ bool sync_campaign(Executor& executor, db::Store& store, std::int64_t campaign_i
 }
 
 void update_critical_values(db::Store& store, std::int64_t campaign_id) {
-  store.replace_critical_values(campaign_id, campaign::estimate_critical_values(store.state_points(campaign_id)));
+  store.replace_critical_values(campaign_id, analysis::estimate_critical_values(store.state_points(campaign_id)));
 }
 
 }  // namespace flowarrest

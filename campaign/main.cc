@@ -10,6 +10,7 @@
 
 #include "campaign/analyze_lammps_command.h"
 #include "campaign/campaign_command.h"
+#include "campaign/dump_command.h"
 #include "campaign/report_command.h"
 #include "campaign/run_command.h"
 #include "campaign/start_command.h"
@@ -91,6 +92,8 @@ int dispatch(CLI::App& app, int argc, char** argv) {
   flowarrest::CampaignCommandOptions campaign_options;
   flowarrest::QueryCommandOptions query_options;
   flowarrest::add_campaign_commands(app, campaign_options, query_options);
+  flowarrest::DumpCommandOptions dump_options;
+  flowarrest::add_dump_commands(*app.get_subcommand("campaign"), dump_options);
   flowarrest::ReportCommandOptions report_options;
   flowarrest::add_report_commands(app, report_options);
   flowarrest::WorkerCommandOptions worker_options;
@@ -124,6 +127,8 @@ int dispatch(CLI::App& app, int argc, char** argv) {
     if (campaign->got_subcommand("resume")) return flowarrest::campaign_resume(campaign_options);
     if (campaign->got_subcommand("status")) return flowarrest::campaign_status(campaign_options);
     if (campaign->got_subcommand("sync")) return flowarrest::campaign_sync(campaign_options);
+    if (campaign->got_subcommand("dump")) return flowarrest::campaign_dump(dump_options);
+    if (campaign->got_subcommand("restore")) return flowarrest::campaign_restore(dump_options);
   }
   return 2;
 }

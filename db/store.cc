@@ -6,7 +6,7 @@
 #include <SQLiteCpp/Transaction.h>
 
 #include "db/internal/connection.h"
-#include "db/internal/nullable.h"
+#include "db/internal/critical_value_rows.h"
 #include "db/internal/result_rows.h"
 #include "db/internal/run_rows.h"
 #include "db/internal/schema.h"
@@ -15,27 +15,10 @@
 
 namespace flowarrest::db {
 
-using internal::bind_optional;
-using internal::optional_double;
 using internal::parse_status;
 using internal::read_run;
 using internal::select_runs_sql;
 using internal::store_error;
-
-const std::vector<std::string> kMeasuredNames = {
-    "phi", "mu",  "p",   "tau", "Z",   "ac",  "gdot", "I",   "sxx", "syy",
-    "szz", "sxy", "sxz", "syz", "Axx", "Ayy", "Azz",  "Axy", "Axz", "Ayz"};
-
-std::string to_string(RunStatus s) {
-  switch (s) {
-    case RunStatus::kQueued: return "queued";
-    case RunStatus::kRunning: return "running";
-    case RunStatus::kDone: return "done";
-    case RunStatus::kFailed: return "failed";
-    case RunStatus::kLost: return "lost";
-  }
-  return "unknown";
-}
 
 namespace {
 
@@ -308,47 +291,21 @@ std::vector<StatePoint> Store::state_points(std::int64_t campaign_id, const Boun
   return impl_->guarded([&] { return internal::select_state_points(impl_->db, campaign_id, boundary); });
 }
 
+std::vector<BoundaryRunRecord> Store::done_runs(std::int64_t campaign_id) const {
+  return impl_->guarded([&] { return internal::select_done_runs(impl_->db, campaign_id); });
+}
+
 void Store::replace_critical_values(std::int64_t campaign_id,
                                     const std::vector<CriticalValueRecord>& values) {
   impl_->guarded([&] {
     SQLite::Transaction transaction(impl_->db, SQLite::TransactionBehavior::IMMEDIATE);
-    SQLite::Statement clear(impl_->db, "DELETE FROM critical_values WHERE campaign_id = ?");
-    clear.bind(1, campaign_id);
-    clear.exec();
-    SQLite::Statement insert(impl_->db,
-                             "INSERT INTO critical_values (campaign_id, mu_s, pressure, n, name,"
-                             " value, error, bound, note) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
-    for (const CriticalValueRecord& v : values) {
-      insert.bind(1, campaign_id);
-      insert.bind(2, v.mu_s);
-      insert.bind(3, v.pressure);
-      insert.bind(4, v.n);
-      insert.bind(5, v.name);
-      bind_optional(insert, 6, v.value);
-      insert.bind(7, v.error);
-      insert.bind(8, v.bound);
-      insert.bind(9, v.note);
-      insert.exec();
-      insert.reset();
-    }
+    internal::replace_critical_value_rows(impl_->db, campaign_id, values);
     transaction.commit();
   });
 }
 
 std::vector<CriticalValueRecord> Store::critical_values(std::int64_t campaign_id) const {
-  return impl_->guarded([&] {
-    SQLite::Statement s(impl_->db, "SELECT mu_s, pressure, n, name, value, error, bound, note"
-                                   " FROM critical_values WHERE campaign_id = ? ORDER BY id");
-    s.bind(1, campaign_id);
-    std::vector<CriticalValueRecord> values;
-    while (s.executeStep()) {
-      values.push_back({s.getColumn(0).getDouble(), s.getColumn(1).getDouble(),
-                        s.getColumn(2).getInt64(), s.getColumn(3).getString(),
-                        optional_double(s, 4), s.getColumn(5).getDouble(),
-                        s.getColumn(6).getString(), s.getColumn(7).getString()});
-    }
-    return values;
-  });
+  return impl_->guarded([&] { return internal::select_critical_value_rows(impl_->db, campaign_id); });
 }
 
 Store::Table Store::query(const std::string& sql,

@@ -3,7 +3,6 @@
 // versioned schema. Only the campaign manager process writes it; workers never do.
 // Knows nothing of the engine: runs are identified by a hash and described by their JSON spec
 // and a few indexed coordinates.
-#include <compare>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -13,6 +12,8 @@
 #include <utility>
 #include <vector>
 
+#include "db/records.h"
+
 namespace flowarrest::db {
 
 // A database that cannot be used: not a flowarrest database, a newer schema, unreadable or
@@ -20,95 +21,6 @@ namespace flowarrest::db {
 class StoreError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
-};
-
-// The coordinates of a run in the phase diagram, stored in indexed columns.
-struct RunCoordinates {
-  double mu_s = 0;
-  double stress_ratio = 0;
-  double pressure = 0;
-  std::int64_t n = 0;
-  std::int64_t seed = 0;
-};
-
-// One flow/arrest boundary: the state points at one (mu_s, pressure, n), across stress ratios.
-struct Boundary {
-  double mu_s = 0, pressure = 0;
-  std::int64_t n = 0;
-  auto operator<=>(const Boundary&) const = default;
-};
-
-// A run to add: its identity, the config a worker is given, and where it lies.
-struct PlannedRun {
-  std::string hash;
-  std::string spec_json;
-  RunCoordinates at;
-};
-
-enum class RunStatus { kQueued, kRunning, kDone, kFailed, kLost };
-std::string to_string(RunStatus s);
-
-struct RunRecord {
-  std::int64_t id = 0;
-  std::int64_t campaign_id = 0;
-  std::string hash;
-  std::string spec_json;
-  RunCoordinates at;
-  RunStatus status = RunStatus::kQueued;
-  int attempts = 0;
-  std::string error;
-  std::string worker_host;
-  std::int64_t worker_pid = 0;
-};
-
-// One steady-state observable: mean and standard error.
-struct Measured {
-  double mean = 0;
-  double error = 0;
-};
-
-// The names of the measured observables, which are also the column names (name, name_err).
-extern const std::vector<std::string> kMeasuredNames;  // phi mu p tau Z ac gdot I sxx ... Ayz
-
-struct ResultRecord {
-  std::string outcome;                   // arrest | flow | undecided | failed
-  std::optional<double> t_arrest_tc;
-  std::vector<Measured> measured;        // in kMeasuredNames order
-  double strain = 0;
-  std::int64_t steps = 0;
-  double wall_seconds = 0;
-  std::string summary_json;              // the run's whole summary.json
-};
-
-struct TimeseriesPoint {
-  double time_tc, phi, mu, p, gdot, inertial_number, z;
-};
-
-// A state point (mu_s, stress_ratio, pressure, n) of a campaign, aggregated over its seeds.
-struct StatePoint {
-  RunCoordinates at;  // seed unused
-  int runs = 0, done = 0, arrested = 0, flowing = 0, undecided = 0, failed = 0;
-  // arrest | flow (every run) | failed (every run: no physical outcome) | mixed (otherwise) |
-  // pending (not every run done).
-  std::string outcome;
-  // Over the done runs that did not fail: mean of the run means, and the standard error of
-  // that mean (combining the runs' own errors and their scatter).
-  std::vector<Measured> measured;  // in kMeasuredNames order
-  std::optional<double> mean_t_arrest_tc;
-};
-
-struct CriticalValueRecord {
-  double mu_s = 0, pressure = 0;
-  std::int64_t n = 0;
-  std::string name;              // mu_c, phi_c, Z_c, ac_c, phi_J, Z_J, mu_c_fit, ...
-  std::optional<double> value;   // empty when unbracketed
-  double error = 0;
-  std::string bound;             // "" bracketed, or e.g. "> 0.45" / "< 0.1" when unbracketed
-  std::string note;
-};
-
-struct StatusCounts {
-  std::int64_t queued = 0, running = 0, done = 0, failed = 0, lost = 0;
 };
 
 class Store {
@@ -170,6 +82,12 @@ class Store {
   // for it, reading that boundary's runs only.
   std::vector<StatePoint> state_points(std::int64_t campaign_id, const Boundary& boundary) const;
 
+  // Every run of the campaign that is done with an outcome other than failed (arrest, flow,
+  // undecided), ordered by (mu_s, pressure, n, stress_ratio, seed): what the estimators fit.
+  // Reads index entries only, no run's or result's row.
+  std::vector<BoundaryRunRecord> done_runs(std::int64_t campaign_id) const;
+
+  // Replaced as a whole for the campaign, every method's together.
   void replace_critical_values(std::int64_t campaign_id, const std::vector<CriticalValueRecord>& values);
   std::vector<CriticalValueRecord> critical_values(std::int64_t campaign_id) const;
 

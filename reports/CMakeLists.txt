@@ -2,10 +2,10 @@
 add_library(flowarrest_reports
   bundle.cc
   critical_table.cc
+  estimates_table.cc
   figures.cc
   flow_scaling.cc
   gnuplot.cc
-  line_fit.cc
   reference_comparison.cc
   reference_values.cc
   table_text.cc
@@ -19,4 +19,4 @@ add_library(flowarrest_reports
   internal/scaling_panel.cc
   internal/timeseries_figure.cc
 )
-target_link_libraries(flowarrest_reports PUBLIC flowarrest_db PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
+target_link_libraries(flowarrest_reports PUBLIC flowarrest_db flowarrest_analysis PRIVATE fmt::fmt nlohmann_json::nlohmann_json)

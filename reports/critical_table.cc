@@ -66,10 +66,16 @@ std::pair<std::string, std::string> rounded(double value, double error) {
 
 }  // namespace
 
-CriticalTable build_critical_table(const std::vector<db::CriticalValueRecord>& records) {
+CriticalTable build_critical_table(const std::vector<db::CriticalValueRecord>& records, const std::string& method) {
   using Key = std::tuple<double, double, std::int64_t>;
   std::map<Key, std::map<std::string, const db::CriticalValueRecord*>> by_boundary;
-  for (const auto& r : records) by_boundary[{r.mu_s, r.pressure, r.n}][r.name] = &r;
+  // The method's records, and the bracket's for the names the method does not estimate.
+  for (const auto& r : records) {
+    if (r.method == method) by_boundary[{r.mu_s, r.pressure, r.n}][r.name] = &r;
+  }
+  for (const auto& r : records) {
+    if (r.method == "bracket") by_boundary[{r.mu_s, r.pressure, r.n}].emplace(r.name, &r);
+  }
   CriticalTable table;
   for (const auto& [key, m] : by_boundary) {
     CriticalRow row;

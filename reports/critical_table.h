@@ -41,7 +41,11 @@ struct CriticalTable {
   std::vector<CriticalRow> rows;  // sorted by (mu_s, p_a, N)
 };
 
-CriticalTable build_critical_table(const std::vector<db::CriticalValueRecord>& records);
+// The table of one estimator's records (bracket, outcome_model or arrest_time; see
+// docs/critical-values.md), with the bracket's records for the quantities it does not estimate
+// (phi_J, Z_J, the counts and the bracket itself).
+CriticalTable build_critical_table(const std::vector<db::CriticalValueRecord>& records,
+                                   const std::string& method = "bracket");
 
 // The row of boundary (mu_s, p_a, N), or nullptr.
 const CriticalRow* find_row(const CriticalTable& table, double mu_s, double pressure, std::int64_t n);

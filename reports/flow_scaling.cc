@@ -29,7 +29,7 @@ void fit(ScalingSeries& series, const std::string& missing) {
     series.fit = {.fit = std::nullopt, .why_not = missing};
     return;
   }
-  series.fit = fit_power_law(series.x, series.y);
+  series.fit = analysis::fit_power_law(series.x, series.y);
 }
 
 FlowScaling scaling_of(const CriticalRow& row, const std::vector<db::StatePoint>& points, const FitCritical& from) {
@@ -86,7 +86,7 @@ std::vector<FlowScaling> flow_scalings(const std::vector<db::StatePoint>& points
   return out;
 }
 
-std::string display(const PowerLawFit& fit) {
+std::string display(const analysis::PowerLawFit& fit) {
   if (!fit.fit) return "not fitted: " + fit.why_not;
   const auto& f = *fit.fit;
   const std::string value = f.exponent_error > 0 ? with_error(f.exponent, f.exponent_error)

@@ -16,7 +16,7 @@
 
 #include "db/store.h"
 #include "reports/critical_table.h"
-#include "reports/line_fit.h"
+#include "analysis/line_fit.h"
 
 namespace flowarrest::reports {
 
@@ -24,7 +24,7 @@ namespace flowarrest::reports {
 // with the observables measured (y may be <= 0; the fit ignores those points).
 struct ScalingSeries {
   std::vector<double> x, y, y_error;
-  PowerLawFit fit;
+  analysis::PowerLawFit fit;
 };
 
 struct FlowScaling {
@@ -59,7 +59,7 @@ std::vector<FlowScaling> flow_scalings(const std::vector<db::StatePoint>& points
                                        const FitCritical& fit_critical = {});
 
 // "0.45 ± 0.03 (5 points)", or "not fitted: <reason>".
-std::string display(const PowerLawFit& fit);
+std::string display(const analysis::PowerLawFit& fit);
 
 // Markdown: mu_s, p_a, N, flowing points, one column per law, then where mu_c and phi_c came
 // from. CSV: mu_s,p_a,N, flowing_points, per law L: L,L_err,L_amplitude,L_points,L_why_not,

@@ -24,7 +24,7 @@ void measure(Comparison& c, const CriticalRow& row, const std::vector<FlowScalin
   if (const ScalingLaw* law = scaling_law(c.reference.quantity)) {
     for (const auto& s : scalings) {
       if (s.mu_s != row.mu_s || s.pressure != row.pressure || s.n != row.n) continue;
-      const PowerLawFit& fit = (s.*law->series).fit;
+      const analysis::PowerLawFit& fit = (s.*law->series).fit;
       c.measured_display = display(fit);
       c.why_not_measured = fit.fit ? "fitted on 2 points, without an error to judge by" : fit.why_not;
       // Two points give an exponent without an error estimate: nothing to judge against.

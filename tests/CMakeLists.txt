@@ -12,10 +12,10 @@ add_executable(flowarrest_tests
   config_fuzz_test.cc
   contact_forces_test.cc
   conservation_test.cc
-  critical_values_test.cc
   database_refusal_test.cc
+  dump_command_test.cc
+  dump_test.cc
   data_file_fuzz_test.cc
-  line_fit_test.cc
   determinism_test.cc
   fabric_test.cc
   flow_scaling_test.cc
@@ -39,6 +39,8 @@ add_executable(flowarrest_tests
   start_cli_test.cc
   steady_state_test.cc
   store_disk_test.cc
+  store_critical_values_test.cc
+  store_done_runs_test.cc
   store_test.cc
   stress_control_test.cc
   stress_runs_test.cc

@@ -14,7 +14,7 @@
 #include "campaign/campaign_manager.h"
 #include "campaign/executor.h"
 #include "campaign/refinement.h"
-#include "campaign/state_point_groups.h"
+#include "analysis/state_point_groups.h"
 #include "db/store.h"
 #include "tests/test_support.h"
 
@@ -120,7 +120,7 @@ TEST(CampaignBookkeeping, EveryBoundaryIsRefinedToTheEndAndAFreshManagerFindsNot
   }
   campaign::RefinementSettings settings{config.refinement.tolerance, config.refinement.seeds,
                                         config.refinement.max_points};
-  const auto groups = campaign::group_by_boundary(store.state_points(id));
+  const auto groups = analysis::group_by_boundary(store.state_points(id));
   EXPECT_EQ(groups.size(), 4u * 2u * 2u);
   for (const auto& group : groups) {
     int added = 0;

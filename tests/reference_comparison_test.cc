@@ -137,8 +137,8 @@ TEST(ReferenceComparison, ExponentsComeFromTheFlowingStateFitsWithThreePointsOrM
   scaling.mu_s = 0;
   scaling.pressure = 1e-4;
   scaling.n = 2000;
-  scaling.xi.fit.fit = reports::PowerLaw{.amplitude = 1, .exponent = 3.6, .exponent_error = 0.1, .points = 4};
-  scaling.alpha.fit.fit = reports::PowerLaw{.amplitude = 1, .exponent = 0.5, .exponent_error = 0, .points = 2};
+  scaling.xi.fit.fit = analysis::PowerLaw{.amplitude = 1, .exponent = 3.6, .exponent_error = 0.1, .points = 4};
+  scaling.alpha.fit.fit = analysis::PowerLaw{.amplitude = 1, .exponent = 0.5, .exponent_error = 0, .points = 2};
   const auto rows = reports::compare_with_reference(
       reference(R"({"quantity": "xi", "mu_s": 0, "stated": "3.8"}, {"quantity": "alpha", "mu_s": 0, "stated": "0.5"})"),
       table, {scaling});

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "campaign/critical_values.h"
+#include "analysis/bracket.h"
 #include "db/store.h"
 #include "reports/bundle.h"
 #include "reports/critical_table.h"
@@ -87,11 +87,11 @@ class ReportFigures : public ::testing::Test {
       add_done_run(store, sweep, mu_s, 0.4, 2, true);  // mixed
       for (double ratio : {0.5, 0.6, 0.7}) add_done_run(store, sweep, mu_s, ratio, 1, false);
     }
-    store.replace_critical_values(sweep, campaign::estimate_critical_values(store.state_points(sweep)));
+    store.replace_critical_values(sweep, analysis::estimate_critical_values(store.state_points(sweep)));
     const auto single = store.create_or_get_campaign("single", "{}");
     for (double ratio : {0.2, 0.3}) add_done_run(store, single, 0.3, ratio, 3, true);
     for (double ratio : {0.5, 0.6}) add_done_run(store, single, 0.3, ratio, 3, false);
-    store.replace_critical_values(single, campaign::estimate_critical_values(store.state_points(single)));
+    store.replace_critical_values(single, analysis::estimate_critical_values(store.state_points(single)));
     const auto flowing = store.create_or_get_campaign("flowing", "{}");
     add_done_run(store, flowing, 0.3, 0.6, 1, false);
     add_done_run(store, flowing, 0.3, 0.7, 1, false);
@@ -336,7 +336,7 @@ TEST_F(ReportFigures, CliReportAllFitsAgainstTheCriticalValuesOfTheCampaignNamed
     const auto longer = store.create_or_get_campaign("longer", "{}");
     for (double ratio : {0.2, 0.45}) add_done_run(store, longer, 0.3, ratio, 4, true);
     add_done_run(store, longer, 0.3, 0.5, 4, false);
-    store.replace_critical_values(longer, campaign::estimate_critical_values(store.state_points(longer)));
+    store.replace_critical_values(longer, analysis::estimate_critical_values(store.state_points(longer)));
   }
   const fs::path out = dir_ / "reports" / "single";
   auto flow_scaling_row = [&](const std::string& extra) {

@@ -94,8 +94,34 @@ void write_file(const std::string& path, const std::string& bytes) {
   std::ofstream(path, std::ios::binary) << bytes;
 }
 
-// What migrations 3 and 4 added, taken away again: a file as version 2 left it.
+// What migration 5 changed, taken back: a file as version 4 left it, but for the critical view,
+// which becomes one version 4 never had (migration 5 replaces it).
+void back_to_version_4(SQLite::Database& raw) {
+  raw.exec(R"sql(
+    DROP VIEW critical;
+    CREATE TABLE critical_values_v4 (
+      id INTEGER PRIMARY KEY, campaign_id INTEGER NOT NULL REFERENCES campaigns (id) ON DELETE CASCADE,
+      mu_s REAL NOT NULL, pressure REAL NOT NULL, n INTEGER NOT NULL, name TEXT NOT NULL, value REAL,
+      error REAL NOT NULL DEFAULT 0, bound TEXT NOT NULL DEFAULT '', note TEXT NOT NULL DEFAULT '',
+      computed_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')),
+      UNIQUE (campaign_id, mu_s, pressure, n, name));
+    INSERT INTO critical_values_v4 SELECT id, campaign_id, mu_s, pressure, n, name, value, error, bound, note,
+      computed_at FROM critical_values;
+    DROP TABLE critical_values;
+    ALTER TABLE critical_values_v4 RENAME TO critical_values;
+    CREATE VIEW critical AS SELECT 'version 4' AS shown;
+    DROP TRIGGER result_added;
+    DROP TRIGGER result_changed;
+    DROP TABLE result_durations;
+    DROP INDEX runs_by_boundary;
+    CREATE INDEX runs_by_boundary ON runs (mu_s, pressure, n, stress_ratio, id, status);
+    DELETE FROM schema_migrations WHERE version = 5;
+  )sql");
+}
+
+// What migrations 3 to 5 added, taken away again: a file as version 2 left it.
 void back_to_version_2(SQLite::Database& raw) {
+  back_to_version_4(raw);
   for (const char* trigger : {"campaign_run_added", "campaign_run_removed", "run_leaves_its_campaigns",
                               "run_status_changed"}) {
     raw.exec(std::string("DROP TRIGGER ") + trigger);
@@ -148,8 +174,8 @@ TEST(Store, CreatesTheSchemaAndReopensWithoutChangingIt) {
     Store store = Store::open(path);
     EXPECT_EQ(store.campaign_names(), std::vector<std::string>{"sweep"});
   }
-  EXPECT_EQ(Store::schema_version(), 4);
-  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4");
+  EXPECT_EQ(Store::schema_version(), 5);
+  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4,5");
   EXPECT_EQ(query_one(path, "PRAGMA journal_mode"), "wal");
   EXPECT_EQ(query_one(path, "SELECT count(*) FROM sqlite_master WHERE type = 'view'"), "2");
 }
@@ -183,9 +209,9 @@ TEST(Store, MigratesAVersion1DatabaseToStatePointsWithoutFailedRuns) {
     raw.exec("CREATE VIEW state_points AS SELECT 'version 1' AS outcome");
   }
   expect_store_error([&] { Store::open(path, Store::Mode::kReadOnly); }, path,
-                     "schema version 1 is older than this build's 4; open it once for writing to migrate it");
+                     "schema version 1 is older than this build's 5; open it once for writing to migrate it");
   Store::open(path);
-  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4");
+  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4,5");
   EXPECT_EQ(query_one(path, "SELECT outcome || ' ' || failed || ' ' || ifnull(phi, 'none') FROM state_points"),
             "failed 2 none");
 }
@@ -197,7 +223,7 @@ TEST(Store, RefusesANewerSchemaVersion) {
     SQLite::Database raw(path, SQLite::OPEN_READWRITE);
     raw.exec("INSERT INTO schema_migrations (version, description) VALUES (7, 'from the future')");
   }
-  const std::string expected = "schema version 7 is newer than this build's 4";
+  const std::string expected = "schema version 7 is newer than this build's 5";
   expect_store_error([&] { Store::open(path); }, path, expected);
   expect_store_error([&] { Store::open(path, Store::Mode::kReadOnly); }, path, expected);
 }
@@ -484,7 +510,7 @@ TEST(Store, MigratesAVersion2DatabaseToCountsKeptByTheDatabase) {
     back_to_version_2(raw);
   }
   Store store = Store::open(path);
-  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4");
+  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4,5");
   const auto mine = *store.find_campaign("mine"), other = *store.find_campaign("other");
   expect_counts(store.counts(mine), {1, 1, 1, 0, 0}, "mine, migrated");
   expect_counts(store.counts(other), {0, 0, 1, 0, 0}, "other, migrated");
@@ -507,12 +533,13 @@ TEST(Store, MigratesAVersion3DatabaseToTheFasterStatePointsView) {
   }
   {  // Version 3 as far as the log goes, with a view version 3 never had.
     SQLite::Database raw(path, SQLite::OPEN_READWRITE);
+    back_to_version_4(raw);
     raw.exec("DELETE FROM schema_migrations WHERE version = 4");
     raw.exec("DROP VIEW state_points");
     raw.exec("CREATE VIEW state_points AS SELECT 'version 3' AS outcome");
   }
   Store::open(path);
-  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4");
+  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4,5");
   EXPECT_EQ(query_one(path, "SELECT group_concat(outcome || ' ' || runs || ' ' || done || ' ' || ifnull(phi, 'none') || ' '"
                             " || ifnull(mean_t_arrest_tc, 'none'), '; ') FROM state_points"),
             "arrest 2 2 2.0 20.0; pending 2 1 none none");

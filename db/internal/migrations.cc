@@ -374,6 +374,92 @@ LEFT JOIN results res INDEXED BY results_for_state_points ON res.run_id = r.id A
 GROUP BY c.id, r.mu_s, r.stress_ratio, r.pressure, r.n;
 )sql";
 
+// Several estimators (the bracket, the outcome model, the censored arrest-time model) store
+// their estimates of the same name side by side, each with its settings and, where it has
+// them, 68% and 95% confidence intervals (an end the data do not bound is -inf or +inf, which
+// SQLite keeps as REAL). SQLite cannot change a UNIQUE constraint in place: the table is
+// rebuilt, its rows kept as the bracket's. The estimators read every done run with how long it
+// ran (steps x dt / collision_time, from the summary's JSON, some 3 kB a run): at 10^5 runs,
+// reading that from every result's row each time costs a whole pass over the results, so a
+// trigger keeps it in a table of its own, filled here once; and the boundary index carries the
+// seed, so that the runs are read from it without their rows.
+constexpr std::string_view kVersion5 = R"sql(
+DROP VIEW critical;
+CREATE TABLE critical_values_v5 (
+  id          INTEGER PRIMARY KEY,
+  campaign_id INTEGER NOT NULL REFERENCES campaigns (id) ON DELETE CASCADE,
+  mu_s        REAL NOT NULL,
+  pressure    REAL NOT NULL,
+  n           INTEGER NOT NULL,
+  method      TEXT NOT NULL DEFAULT 'bracket',
+  name        TEXT NOT NULL,
+  value       REAL,
+  error       REAL NOT NULL DEFAULT 0,
+  bound       TEXT NOT NULL DEFAULT '',
+  note        TEXT NOT NULL DEFAULT '',
+  low68       REAL,
+  high68      REAL,
+  low95       REAL,
+  high95      REAL,
+  settings    TEXT NOT NULL DEFAULT '',
+  computed_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')),
+  UNIQUE (campaign_id, mu_s, pressure, n, method, name)
+);
+INSERT INTO critical_values_v5 (id, campaign_id, mu_s, pressure, n, method, name, value, error, bound, note,
+                                computed_at)
+SELECT id, campaign_id, mu_s, pressure, n, 'bracket', name, value, error, bound, note, computed_at
+FROM critical_values ORDER BY id;
+DROP TABLE critical_values;
+ALTER TABLE critical_values_v5 RENAME TO critical_values;
+
+CREATE VIEW critical AS
+SELECT
+  c.name AS campaign,
+  cv.mu_s, cv.pressure, cv.n, cv.method, cv.name,
+  cv.value, cv.error, cv.bound,
+  cv.low68, cv.high68, cv.low95, cv.high95,
+  CASE WHEN cv.value IS NULL THEN 'unbracketed ' || cv.bound
+       WHEN cv.low95 IS NOT NULL AND cv.high95 IS NOT NULL
+         THEN printf('%.6g [%.6g, %.6g]', cv.value, cv.low95, cv.high95)
+       ELSE printf('%.6g +- %.2g', cv.value, cv.error)
+  END AS shown,
+  cv.note, cv.computed_at,
+  cv.campaign_id
+FROM critical_values cv
+JOIN campaigns c ON c.id = cv.campaign_id;
+
+CREATE TABLE result_durations (
+  run_id      INTEGER PRIMARY KEY REFERENCES results (run_id) ON DELETE CASCADE,
+  duration_tc REAL
+);
+INSERT INTO result_durations (run_id, duration_tc)
+SELECT run_id,
+       CASE WHEN json_valid(summary_json)
+         THEN steps * json_extract(summary_json, '$.dt') / json_extract(summary_json, '$.collision_time') END
+FROM results;
+
+CREATE TRIGGER result_added AFTER INSERT ON results
+BEGIN
+  INSERT OR REPLACE INTO result_durations (run_id, duration_tc)
+  VALUES (NEW.run_id,
+          CASE WHEN json_valid(NEW.summary_json)
+            THEN NEW.steps * json_extract(NEW.summary_json, '$.dt') / json_extract(NEW.summary_json, '$.collision_time')
+          END);
+END;
+
+CREATE TRIGGER result_changed AFTER UPDATE OF steps, summary_json ON results
+BEGIN
+  INSERT OR REPLACE INTO result_durations (run_id, duration_tc)
+  VALUES (NEW.run_id,
+          CASE WHEN json_valid(NEW.summary_json)
+            THEN NEW.steps * json_extract(NEW.summary_json, '$.dt') / json_extract(NEW.summary_json, '$.collision_time')
+          END);
+END;
+
+DROP INDEX runs_by_boundary;
+CREATE INDEX runs_by_boundary ON runs (mu_s, pressure, n, stress_ratio, id, status, seed);
+)sql";
+
 }  // namespace
 
 const std::vector<Migration>& migrations() {
@@ -382,6 +468,7 @@ const std::vector<Migration>& migrations() {
       {2, "state points leave failed runs out", kVersion2},
       {3, "run counts per campaign and status kept by triggers; runs indexed by boundary; state points read results from an index", kVersion3},
       {4, "the state points view joins a result only for a done run", kVersion4},
+      {5, "critical values carry their method, confidence intervals and settings; run durations kept for the estimators", kVersion5},
   };
   return all;
 }

@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include "db/internal/nullable.h"
+#include "db/internal/raw_statement.h"
 #include "db/internal/state_point_aggregate.h"
 
 namespace flowarrest::db::internal {
@@ -82,63 +83,61 @@ const std::string& boundary_state_point_rows_sql() {
   return sql;
 }
 
-// The state points' rows, read through SQLite's C interface: at 10^5 rows of 47 columns,
-// SQLiteCpp's object per column read cost as much as SQLite's own reading of the rows.
+// The done runs of a campaign that did not fail, each with its duration, in boundary order.
+// Led by the boundary index, which holds the coordinates, the status and the seed: no run's
+// row is read, and no result's row either (its columns come from their index and its duration
+// from result_durations), only the index entries.
+const std::string& done_run_rows_sql() {
+  static const std::string sql =
+      "SELECT r.mu_s, r.stress_ratio, r.pressure, r.n, r.seed, res.outcome, res.t_arrest_tc, d.duration_tc, " +
+      measured_columns("res.") +
+      " FROM runs r INDEXED BY runs_by_boundary CROSS JOIN campaign_runs cr"
+      " JOIN results res INDEXED BY results_for_state_points ON res.run_id = r.id"
+      " LEFT JOIN result_durations d ON d.run_id = r.id"
+      " WHERE cr.campaign_id = ? AND cr.run_id = r.id AND r.status = 'done' AND res.outcome <> 'failed'"
+      " ORDER BY r.mu_s, r.pressure, r.n, r.stress_ratio, r.seed";
+  return sql;
+}
+
+BoundaryRunRecord read_done_run(const RawStatement& rows) {
+  BoundaryRunRecord run;
+  run.at = {rows.real(0), rows.real(1), rows.real(2), rows.integer(3), rows.integer(4)};
+  run.outcome = rows.text(5);
+  if (!rows.is_null(6)) run.t_arrest_tc = rows.real(6);
+  run.duration_tc = rows.nullable(7);
+  run.measured.reserve(kMeasuredNames.size());
+  for (int column = 8; column < 8 + measured_column_count(); column += 2) {
+    run.measured.push_back({rows.nullable(column), rows.nullable(column + 1)});
+  }
+  return run;
+}
+
+// The state points' rows.
 class PointRows {
  public:
-  PointRows(const SQLite::Database& db, const std::string& sql) : db_(db.getHandle()), statement_(prepare(sql)) {}
+  PointRows(const SQLite::Database& db, const std::string& sql) : rows_(db, sql) {}
 
-  void bind(int index, double value) { check(sqlite3_bind_double(statement_.get(), index, value)); }
-  void bind(int index, std::int64_t value) { check(sqlite3_bind_int64(statement_.get(), index, value)); }
+  void bind(int index, double value) { rows_.bind(index, value); }
+  void bind(int index, std::int64_t value) { rows_.bind(index, value); }
+  bool next() { return rows_.next(); }
 
-  bool next() {
-    const int rc = sqlite3_step(statement_.get());
-    if (rc == SQLITE_ROW) return true;
-    if (rc != SQLITE_DONE) throw SQLite::Exception(db_, rc);
-    return false;
-  }
-
-  RunCoordinates at() const {
-    return {real(0), real(1), real(2), sqlite3_column_int64(statement_.get(), 3), 0};
-  }
+  RunCoordinates at() const { return {rows_.real(0), rows_.real(1), rows_.real(2), rows_.integer(3), 0}; }
 
   PointRun run() const {
     PointRun run;
-    run.done = text(4) == "done";
+    run.done = rows_.text(4) == "done";
     if (!run.done) return run;
-    run.outcome = text(5);
-    if (!is_null(6)) run.t_arrest_tc = real(6);
+    run.outcome = rows_.text(5);
+    if (!rows_.is_null(6)) run.t_arrest_tc = rows_.real(6);
     run.measured.reserve(kMeasuredNames.size());
     for (int column = 7; column < 7 + measured_column_count(); column += 2) {
-      run.measured.push_back({nullable(column), nullable(column + 1)});
+      run.measured.push_back({rows_.nullable(column), rows_.nullable(column + 1)});
     }
     return run;
   }
 
  private:
-  using Statement = std::unique_ptr<sqlite3_stmt, decltype(&sqlite3_finalize)>;
-
-  Statement prepare(const std::string& sql) const {
-    sqlite3_stmt* raw = nullptr;
-    const int rc = sqlite3_prepare_v2(db_, sql.c_str(), -1, &raw, nullptr);
-    Statement statement(raw, sqlite3_finalize);
-    if (rc != SQLITE_OK) throw SQLite::Exception(db_, rc);
-    return statement;
-  }
-  void check(int rc) const {
-    if (rc != SQLITE_OK) throw SQLite::Exception(db_, rc);
-  }
-  bool is_null(int column) const { return sqlite3_column_type(statement_.get(), column) == SQLITE_NULL; }
-  double real(int column) const { return sqlite3_column_double(statement_.get(), column); }
-  double nullable(int column) const { return is_null(column) ? std::numeric_limits<double>::quiet_NaN() : real(column); }
-  std::string_view text(int column) const {
-    const auto* bytes = reinterpret_cast<const char*>(sqlite3_column_text(statement_.get(), column));
-    return bytes ? std::string_view(bytes, static_cast<std::size_t>(sqlite3_column_bytes(statement_.get(), column)))
-                 : std::string_view();
-  }
-
-  sqlite3* db_;
-  Statement statement_;
+  RawStatement rows_;
 };
 
 // One state point's runs after the other.
@@ -234,6 +233,14 @@ std::vector<StatePoint> select_state_points(const SQLite::Database& db, std::int
   rows.bind(3, boundary.n);
   rows.bind(4, campaign_id);
   return aggregate_rows(rows);
+}
+
+std::vector<BoundaryRunRecord> select_done_runs(const SQLite::Database& db, std::int64_t campaign_id) {
+  RawStatement rows(db, done_run_rows_sql());
+  rows.bind(1, campaign_id);
+  std::vector<BoundaryRunRecord> runs;
+  while (rows.next()) runs.push_back(read_done_run(rows));
+  return runs;
 }
 
 }  // namespace flowarrest::db::internal

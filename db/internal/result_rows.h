@@ -1,5 +1,5 @@
 #pragma once
-// Rows of the results and timeseries tables, and the state points built from them. The
+// Rows of the results and timeseries tables, and the state points and done runs built from them. The
 // column lists follow kMeasuredNames: a pair <name>, <name>_err per measured observable.
 #include <SQLiteCpp/Database.h>
 
@@ -21,5 +21,9 @@ std::vector<StatePoint> select_state_points(const SQLite::Database& db, std::int
 // One boundary's, in stress-ratio order.
 std::vector<StatePoint> select_state_points(const SQLite::Database& db, std::int64_t campaign_id,
                                             const Boundary& boundary);
+
+// The campaign's done runs whose outcome is not failed, ordered by (mu_s, pressure, n,
+// stress_ratio, seed).
+std::vector<BoundaryRunRecord> select_done_runs(const SQLite::Database& db, std::int64_t campaign_id);
 
 }  // namespace flowarrest::db::internal

@@ -168,9 +168,9 @@ int inspect_schema(SQLite::Database& db, const std::string& path, bool writable)
   return version;
 }
 
-void migrate_schema(SQLite::Database& db, int from_version) {
+void migrate_schema(SQLite::Database& db, int from_version, int to_version) {
   for (const Migration& step : migrations()) {
-    if (step.version > from_version) apply(db, step);
+    if (step.version > from_version && step.version <= to_version) apply(db, step);
   }
 }
 

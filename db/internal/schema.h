@@ -22,7 +22,7 @@ void inspect_file_header(const std::string& path, bool writable);
 // could make usable. Changes nothing.
 int inspect_schema(SQLite::Database& db, const std::string& path, bool writable);
 
-// Applies the migrations after `from_version`, one transaction each.
-void migrate_schema(SQLite::Database& db, int from_version);
+// Applies the migrations after `from_version` up to `to_version`, one transaction each.
+void migrate_schema(SQLite::Database& db, int from_version, int to_version = current_schema_version());
 
 }  // namespace flowarrest::db::internal

@@ -1,4 +1,4 @@
-#include "campaign/state_point_groups.h"
+#include "analysis/state_point_groups.h"
 
 #include <algorithm>
 #include <map>
@@ -6,7 +6,7 @@
 #include <string>
 #include <tuple>
 
-namespace flowarrest::campaign {
+namespace flowarrest::analysis {
 
 std::vector<std::vector<db::StatePoint>> group_by_boundary(const std::vector<db::StatePoint>& points) {
   std::map<std::tuple<double, double, std::int64_t>, std::vector<db::StatePoint>> by_boundary;
@@ -40,4 +40,4 @@ const db::Measured& measured(const db::StatePoint& point, std::string_view name)
   return point.measured[index];
 }
 
-}  // namespace flowarrest::campaign
+}  // namespace flowarrest::analysis

@@ -1,4 +1,4 @@
-#include "campaign/critical_values.h"
+#include "analysis/bracket.h"
 
 #include <fmt/format.h>
 
@@ -9,14 +9,12 @@
 #include <string_view>
 #include <utility>
 
-#include "campaign/state_point_groups.h"
-#include "reports/line_fit.h"
+#include "analysis/state_point_groups.h"
+#include "analysis/line_fit.h"
 
-namespace flowarrest::campaign {
+namespace flowarrest::analysis {
 namespace {
 
-using reports::fit_line;
-using reports::LineFit;
 
 std::string number(double x) { return fmt::format("{:.6g}", x); }
 
@@ -99,16 +97,25 @@ std::string bracket_note(const Boundary& boundary) {
   return joined({inverted, mixed_note(boundary)});
 }
 
+db::CriticalValueRecord record_at(const db::RunCoordinates& at, std::string name, std::string note) {
+  db::CriticalValueRecord r;
+  r.mu_s = at.mu_s, r.pressure = at.pressure, r.n = at.n;
+  r.name = std::move(name), r.note = std::move(note);
+  return r;
+}
+
 db::CriticalValueRecord with_value(const db::RunCoordinates& at, std::string name, double value, double error,
                                    std::string note = {}) {
-  return {.mu_s = at.mu_s, .pressure = at.pressure, .n = at.n, .name = std::move(name), .value = value,
-          .error = error, .bound = "", .note = std::move(note)};
+  db::CriticalValueRecord r = record_at(at, std::move(name), std::move(note));
+  r.value = value, r.error = error;
+  return r;
 }
 
 db::CriticalValueRecord without_value(const db::RunCoordinates& at, std::string name, std::string bound,
                                       std::string note = {}) {
-  return {.mu_s = at.mu_s, .pressure = at.pressure, .n = at.n, .name = std::move(name), .value = std::nullopt,
-          .error = 0, .bound = std::move(bound), .note = std::move(note)};
+  db::CriticalValueRecord r = record_at(at, std::move(name), std::move(note));
+  r.bound = std::move(bound);
+  return r;
 }
 
 using Records = std::vector<db::CriticalValueRecord>;
@@ -385,4 +392,4 @@ std::vector<db::CriticalValueRecord> estimate_critical_values(const std::vector<
   return out;
 }
 
-}  // namespace flowarrest::campaign
+}  // namespace flowarrest::analysis

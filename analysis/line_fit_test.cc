@@ -1,11 +1,11 @@
-#include "reports/line_fit.h"
+#include "analysis/line_fit.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <stdexcept>
 
-namespace flowarrest::reports {
+namespace flowarrest::analysis {
 namespace {
 
 TEST(LineFit, ExactLineHasNoResidual) {
@@ -61,4 +61,4 @@ TEST(PowerLaw, IgnoresNonPositivePointsAndSaysWhenTooFewRemain) {
 }
 
 }  // namespace
-}  // namespace flowarrest::reports
+}  // namespace flowarrest::analysis

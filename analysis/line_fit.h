@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-namespace flowarrest::reports {
+namespace flowarrest::analysis {
 
 struct LineFit {
   double intercept = 0, slope = 0;
@@ -35,4 +35,4 @@ struct PowerLawFit {
 // refused, with the reason, with fewer than two such points at distinct x.
 PowerLawFit fit_power_law(const std::vector<double>& xs, const std::vector<double>& ys);
 
-}  // namespace flowarrest::reports
+}  // namespace flowarrest::analysis

@@ -1,13 +1,13 @@
-#include "campaign/critical_values.h"
+#include "analysis/bracket.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
 
-#include "campaign/state_point_groups.h"
+#include "analysis/state_point_groups.h"
 
-namespace flowarrest::campaign {
+namespace flowarrest::analysis {
 namespace {
 
 struct Observed {
@@ -288,4 +288,4 @@ TEST(CriticalValues, ArrestTimeDivergenceRefusesShrinkingTimes) {
 }
 
 }  // namespace
-}  // namespace flowarrest::campaign
+}  // namespace flowarrest::analysis

@@ -1,4 +1,4 @@
-#include "reports/line_fit.h"
+#include "analysis/line_fit.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <set>
 #include <stdexcept>
 
-namespace flowarrest::reports {
+namespace flowarrest::analysis {
 
 double LineFit::slope_error() const {
   if (points <= 2) return 0;
@@ -63,4 +63,4 @@ PowerLawFit fit_power_law(const std::vector<double>& xs, const std::vector<doubl
           .why_not = ""};
 }
 
-}  // namespace flowarrest::reports
+}  // namespace flowarrest::analysis

@@ -8,7 +8,7 @@
 
 #include "db/store.h"
 
-namespace flowarrest::campaign {
+namespace flowarrest::analysis {
 
 // Groups ordered by (mu_s, pressure, n); points in a group ordered by applied stress ratio.
 // Coordinates are compared exactly: they come from the same campaign config values.
@@ -22,4 +22,4 @@ std::size_t measured_index(std::string_view name);
 // carries no measurements (a pending point that has no done run).
 const db::Measured& measured(const db::StatePoint& point, std::string_view name);
 
-}  // namespace flowarrest::campaign
+}  // namespace flowarrest::analysis

@@ -34,7 +34,7 @@
 
 #include "db/store.h"
 
-namespace flowarrest::campaign {
+namespace flowarrest::analysis {
 
 std::vector<db::CriticalValueRecord> estimate_critical_values(const std::vector<db::StatePoint>& points);
 
@@ -62,4 +62,4 @@ struct ArrestTimeDivergenceFit {
 ArrestTimeDivergenceFit fit_arrest_time_divergence(const std::vector<double>& stress_ratios,
                                                    const std::vector<double>& mean_arrest_times);
 
-}  // namespace flowarrest::campaign
+}  // namespace flowarrest::analysis
