@@ -5,6 +5,7 @@ add_library(flowarrest_analysis
   boundary_models.cc
   bracket.cc
   critical_point.cc
+  design.cc
   line_fit.cc
   outcome_model.cc
   state_point_groups.cc
@@ -18,6 +19,7 @@ if(FLOWARREST_BUILD_TESTS)
     boundary_models_test.cc
     bracket_test.cc
     critical_point_test.cc
+    design_test.cc
     line_fit_test.cc
     outcome_model_test.cc
   )

@@ -9,6 +9,11 @@ target_link_libraries(flowarrest_campaign_load PRIVATE flowarrest_campaign CLI11
 target_compile_definitions(flowarrest_campaign_load PRIVATE FLOWARREST_BINARY="$<TARGET_FILE:flowarrest>")
 add_dependencies(flowarrest_campaign_load flowarrest)
 
+# The sequential designs for x_c (analysis/design.h) compared on synthetic boundaries, runs to
+# the target and coverage per transition width (design_study.cc).
+add_executable(flowarrest_design_study design_study.cc)
+target_link_libraries(flowarrest_design_study PRIVATE flowarrest_analysis CLI11::CLI11 fmt::fmt)
+
 # Micro-benchmarks (Google Benchmark): where an engine step spends its time. Not run by ctest.
 find_package(benchmark QUIET)
 if(NOT benchmark_FOUND)
