@@ -14,6 +14,11 @@ add_dependencies(flowarrest_campaign_load flowarrest)
 add_executable(flowarrest_design_study design_study.cc)
 target_link_libraries(flowarrest_design_study PRIVATE flowarrest_analysis CLI11::CLI11 fmt::fmt)
 
+# What a finished campaign's design paid for mu_c's precision: its runs replayed in the order
+# the design chose them, particle-steps to a 95% half-width (precision_cost.cc).
+add_executable(flowarrest_precision_cost precision_cost.cc)
+target_link_libraries(flowarrest_precision_cost PRIVATE flowarrest_analysis flowarrest_db CLI11::CLI11 fmt::fmt)
+
 # Micro-benchmarks (Google Benchmark): where an engine step spends its time. Not run by ctest.
 find_package(benchmark QUIET)
 if(NOT benchmark_FOUND)

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <fmt/format.h>
 
+#include "campaign/refinement.h"
 #include "engine/json_object_reader.h"
 #include "engine/run_config.h"
 
@@ -113,10 +114,18 @@ SweepSpec parse_sweep(const json* node, const std::string& file) {
   return s;
 }
 
+// The likelihood design's default target: a 95% half-width on x_c of the 0.01 the paper quotes
+// on mu_c, which a steady state's internal stress ratio carries over from tau_a/p_a.
+constexpr double kLikelihoodTolerance = 0.01;
+
 RefinementSpec parse_refinement(const json* node, const std::string& file) {
   RefinementSpec s;
   if (!node) return s;
   JsonObjectReader r(*node, file, "refinement");
+  s.design = r.text("design", s.design);
+  const auto design = campaign::parse_refinement_design(s.design);
+  r.require(design.has_value(), "design", "must be \"bisection\" or \"likelihood\"");
+  if (design == campaign::RefinementDesign::kLikelihood) s.tolerance = kLikelihoodTolerance;
   s.tolerance = r.number("tolerance", s.tolerance);
   s.seeds = bounded_int(r, "seeds", s.seeds, 1, kMaxSeeds, "more seeds would not sharpen an arrest fraction");
   s.max_points = bounded_int(r, "max_points", s.max_points, 0, 1000,
@@ -196,7 +205,8 @@ json to_json(const CampaignConfig& c) {
                      {"N", c.sweep.n},
                      {"seeds", c.sweep.seeds}}},
           {"duration_tc", c.duration_tc},
-          {"refinement", {{"tolerance", c.refinement.tolerance},
+          {"refinement", {{"design", c.refinement.design},
+                          {"tolerance", c.refinement.tolerance},
                           {"seeds", c.refinement.seeds},
                           {"max_points", c.refinement.max_points}}},
           {"executor", {{"workers", c.executor.workers}, {"max_attempts", c.executor.max_attempts}}}};

@@ -19,7 +19,10 @@ struct SweepSpec {
 };
 
 struct RefinementSpec {
-  double tolerance = 0.02;  // stop once the tau_a/p_a bracket is this narrow
+  std::string design = "bisection";  // bisection | likelihood (campaign/refinement.h)
+  // bisection: stop once the tau_a/p_a bracket is this narrow; likelihood: once the 95%
+  // interval on x_c has this half-width (default 0.01 then).
+  double tolerance = 0.02;
   int seeds = 2;            // seeds at each added state point
   int max_points = 6;       // added state points per (mu_s, p_a, N)
 };

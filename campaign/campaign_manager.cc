@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdio>
 #include <exception>
+#include <iterator>
 #include <fmt/format.h>
 #include <set>
 #include <spdlog/spdlog.h>
@@ -13,12 +14,13 @@
 #include <utility>
 #include <unistd.h>
 
+#include "analysis/boundary_models.h"
 #include "analysis/bracket.h"
+#include "analysis/state_point_groups.h"
 #include "campaign/local_executor.h"
 #include "campaign/refinement.h"
 #include "campaign/run_identity.h"
 #include "campaign/run_results.h"
-#include "analysis/state_point_groups.h"
 
 namespace flowarrest {
 
@@ -73,6 +75,31 @@ std::vector<db::PlannedRun> planned_runs(const CampaignConfig& config, const std
 }
 
 db::Boundary boundary_of(const db::RunCoordinates& at) { return {at.mu_s, at.pressure, at.n}; }
+
+campaign::RefinementSettings refinement_settings(const RefinementSpec& spec) {
+  campaign::RefinementSettings settings;
+  settings.design = campaign::parse_refinement_design(spec.design).value_or(campaign::RefinementDesign::kBisection);
+  settings.tolerance = spec.tolerance;
+  settings.seeds = spec.seeds;
+  settings.max_points = spec.max_points;
+  return settings;
+}
+
+std::vector<db::BoundaryRunRecord> runs_of(const std::vector<db::BoundaryRunRecord>& runs, const db::Boundary& boundary) {
+  std::vector<db::BoundaryRunRecord> of;
+  for (const db::BoundaryRunRecord& run : runs) {
+    if (boundary_of(run.at) == boundary) of.push_back(run);
+  }
+  return of;
+}
+
+// The runs planned at a stress ratio of the boundary (seeds are numbered 1 on).
+int runs_at(const std::vector<db::StatePoint>& group, double stress_ratio) {
+  for (const db::StatePoint& p : group) {
+    if (p.at.stress_ratio == stress_ratio) return p.runs;
+  }
+  return 0;
+}
 
 // A live bar on a terminal; a log line per finished run otherwise.
 class CampaignProgress {
@@ -273,34 +300,56 @@ class Manager {
     return groups;
   }
 
-  // New state points inside each bracket. A boundary that gets one is refined again next
-  // time, even when every run of the new point is already done (shared with another campaign
-  // in the database): refinement must then go on to the next point, not end the campaign.
+  // A new state point on each boundary where the design finds one. A boundary that gets one is
+  // refined again next time, even when every run of the new point is already done (shared with
+  // another campaign in the database): refinement must then go on to the next point, not end
+  // the campaign.
   void refine() {
-    campaign::RefinementSettings settings;
-    settings.tolerance = config_.refinement.tolerance;
-    settings.seeds = config_.refinement.seeds;
-    settings.max_points = config_.refinement.max_points;
+    const campaign::RefinementSettings settings = refinement_settings(config_.refinement);
+    const auto groups = boundaries_to_refine();
+    if (groups.empty()) return;
+    const std::vector<db::RefinementPoint> recorded = store_.refinement_points(id_);
+    // The likelihood design fits the runs themselves; bisection reads the state points only.
+    const std::vector<db::BoundaryRunRecord> done =
+        settings.design == campaign::RefinementDesign::kLikelihood ? store_.done_runs(id_)
+                                                                   : std::vector<db::BoundaryRunRecord>{};
     std::vector<db::PlannedRun> runs;
-    for (const auto& group : boundaries_to_refine()) {
+    std::vector<db::RefinementPoint> chosen;
+    for (const auto& group : groups) {
       if (group.empty()) continue;
-      const int already = static_cast<int>(std::count_if(group.begin(), group.end(), [&](const db::StatePoint& p) {
-        const auto& grid = config_.sweep.stress_ratio;
-        return std::find(grid.begin(), grid.end(), p.at.stress_ratio) == grid.end();
-      }));
-      for (double ratio : campaign::next_stress_ratios(group, settings, already)) {
-        spdlog::info("refining mu_s = {}, p_a = {}, N = {}: new state point tau_a/p_a = {}",
-                     group.front().at.mu_s, group.front().at.pressure, group.front().at.n, ratio);
-        for (int seed = 1; seed <= settings.seeds; ++seed) {
-          db::RunCoordinates at = group.front().at;
-          at.stress_ratio = ratio;
-          at.seed = seed;
-          runs.push_back(planned_run(config_, at));
-        }
-        ended_since_refined_.insert(boundary_of(group.front().at));
+      const db::Boundary boundary = boundary_of(group.front().at);
+      const int added = points_added(group, recorded, boundary);
+      const auto choice = campaign::choose_state_point(group, runs_of(done, boundary), settings, added);
+      if (!choice) continue;
+      db::RunCoordinates at = group.front().at;
+      at.stress_ratio = choice->stress_ratio;
+      // A design may add seeds where runs are already: it numbers them on.
+      const int first_seed = runs_at(group, choice->stress_ratio) + 1;
+      spdlog::info("refining mu_s = {}, p_a = {}, N = {} by {}: tau_a/p_a = {}, seeds {}..{} ({})", at.mu_s,
+                   at.pressure, at.n, campaign::to_string(settings.design), at.stress_ratio, first_seed,
+                   first_seed + settings.seeds - 1, choice->reason);
+      for (int seed = first_seed; seed < first_seed + settings.seeds; ++seed) {
+        at.seed = seed;
+        runs.push_back(planned_run(config_, at));
       }
+      at.seed = first_seed;
+      chosen.push_back({at, settings.seeds, added, campaign::to_string(settings.design), choice->reason});
+      ended_since_refined_.insert(boundary);
     }
-    store_.add_runs(id_, runs);
+    store_.add_refined_runs(id_, runs, chosen);
+  }
+
+  // The groups of seeds refinement added to a boundary: those it recorded, or for a campaign
+  // refined before they were recorded, its state points off the initial grid.
+  int points_added(const std::vector<db::StatePoint>& group, const std::vector<db::RefinementPoint>& recorded,
+                   const db::Boundary& boundary) const {
+    const auto& grid = config_.sweep.stress_ratio;
+    const auto off_grid = std::count_if(group.begin(), group.end(), [&](const db::StatePoint& p) {
+      return std::find(grid.begin(), grid.end(), p.at.stress_ratio) == grid.end();
+    });
+    const auto logged = std::count_if(recorded.begin(), recorded.end(),
+                                      [&](const db::RefinementPoint& p) { return boundary_of(p.at) == boundary; });
+    return static_cast<int>(std::max(off_grid, logged));
   }
 
   db::Store& store_;
@@ -362,8 +411,13 @@ bool sync_campaign(Executor& executor, db::Store& store, std::int64_t campaign_i
   return complete;
 }
 
+// The bracket's records (the paper's definition) and, beside them, the models' over the
+// individual runs (docs/critical-values.md): all of them replaced at once.
 void update_critical_values(db::Store& store, std::int64_t campaign_id) {
-  store.replace_critical_values(campaign_id, analysis::estimate_critical_values(store.state_points(campaign_id)));
+  std::vector<db::CriticalValueRecord> records = analysis::estimate_critical_values(store.state_points(campaign_id));
+  std::vector<db::CriticalValueRecord> models = analysis::estimate_with_models(store.done_runs(campaign_id));
+  records.insert(records.end(), std::make_move_iterator(models.begin()), std::make_move_iterator(models.end()));
+  store.replace_critical_values(campaign_id, records);
 }
 
 }  // namespace flowarrest

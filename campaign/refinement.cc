@@ -2,8 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fmt/format.h>
 #include <limits>
 #include <optional>
+
+#include "analysis/design.h"
+#include "analysis/outcome_model.h"
 
 namespace flowarrest::campaign {
 namespace {
@@ -63,13 +67,65 @@ bool exists_at(const std::vector<db::StatePoint>& points, double ratio) {
   });
 }
 
+bool any_pending(const std::vector<db::StatePoint>& points) {
+  return std::any_of(points.begin(), points.end(), [](const db::StatePoint& point) { return point.outcome == "pending"; });
+}
+
+std::optional<StatePointChoice> bisection_choice(const std::vector<db::StatePoint>& points,
+                                                 const RefinementSettings& settings, int points_already_added) {
+  const std::vector<double> ratios = next_stress_ratios(points, settings, points_already_added);
+  if (ratios.empty()) return std::nullopt;
+  const auto bracket = applied_ratio_bracket(points);
+  return StatePointChoice{ratios.front(), fmt::format("bracket {:g} .. {:g} wider than {:g}", bracket->arrested,
+                                                      bracket->flowing, settings.tolerance)};
+}
+
+std::optional<StatePointChoice> likelihood_choice(const std::vector<db::StatePoint>& points,
+                                                  const std::vector<db::BoundaryRunRecord>& runs,
+                                                  const RefinementSettings& settings, int points_already_added) {
+  if (any_pending(points)) return std::nullopt;
+  std::vector<analysis::BinaryOutcome> outcomes;
+  outcomes.reserve(runs.size());
+  for (const db::BoundaryRunRecord& run : runs) outcomes.push_back({run.at.stress_ratio, run.outcome == "arrest"});
+  analysis::DesignSettings design;
+  design.tolerance = settings.tolerance;
+  design.seeds = settings.seeds;
+  design.max_points = settings.max_points;
+  design.resolution = kRatioResolution;
+  const auto ratio = analysis::next_stress_ratio(analysis::Design::kLikelihood, outcomes, design, points_already_added);
+  if (!ratio) return std::nullopt;
+  const analysis::ThresholdEstimate now = analysis::fit_outcome_model(outcomes);
+  return StatePointChoice{*ratio, fmt::format("95% interval on x_c {:.6g} .. {:.6g} over {} runs, half-width above {:g}",
+                                              now.interval95.low, now.interval95.high, outcomes.size(),
+                                              settings.tolerance)};
+}
+
 }  // namespace
+
+std::string to_string(RefinementDesign design) {
+  return design == RefinementDesign::kLikelihood ? "likelihood" : "bisection";
+}
+
+std::optional<RefinementDesign> parse_refinement_design(std::string_view name) {
+  if (name == "bisection") return RefinementDesign::kBisection;
+  if (name == "likelihood") return RefinementDesign::kLikelihood;
+  return std::nullopt;
+}
+
+std::optional<StatePointChoice> choose_state_point(const std::vector<db::StatePoint>& group_points,
+                                                   const std::vector<db::BoundaryRunRecord>& group_runs,
+                                                   const RefinementSettings& settings, int points_already_added) {
+  switch (settings.design) {
+    case RefinementDesign::kBisection: return bisection_choice(group_points, settings, points_already_added);
+    case RefinementDesign::kLikelihood:
+      return likelihood_choice(group_points, group_runs, settings, points_already_added);
+  }
+  return std::nullopt;
+}
 
 std::vector<double> next_stress_ratios(const std::vector<db::StatePoint>& group_points,
                                        const RefinementSettings& settings, int points_already_added) {
-  const bool any_pending = std::any_of(group_points.begin(), group_points.end(),
-                                       [](const db::StatePoint& point) { return point.outcome == "pending"; });
-  if (any_pending || points_already_added >= settings.max_points) return {};
+  if (any_pending(group_points) || points_already_added >= settings.max_points) return {};
   const auto bracket = applied_ratio_bracket(group_points);
   if (!bracket || bracket->flowing - bracket->arrested <= settings.tolerance) return {};
   const double midpoint = rounded_ratio((bracket->arrested + bracket->flowing) / 2);

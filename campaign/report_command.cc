@@ -15,6 +15,7 @@
 #include "db/store.h"
 #include "reports/bundle.h"
 #include "reports/critical_table.h"
+#include "reports/estimates_table.h"
 #include "reports/figures.h"
 #include "reports/flow_scaling.h"
 #include "reports/reference_comparison.h"
@@ -61,13 +62,20 @@ void write_or_print(const ReportCommandOptions& o, const std::string& text) {
   }
 }
 
-reports::CriticalTable critical_table_of(const db::Store& store, std::int64_t id, const std::string& name) {
-  const auto records = store.critical_values(id);
+std::vector<db::CriticalValueRecord> critical_records_of(const db::Store& store, std::int64_t id,
+                                                        const std::string& name) {
+  auto records = store.critical_values(id);
   if (records.empty()) {
     throw reports::ReportDataError((name.empty() ? "" : "campaign '" + name + "': ") +
                                    "no critical values yet: run or resume the campaign");
   }
-  return reports::build_critical_table(records);
+  return records;
+}
+
+// The table of one estimator (--estimate), the bracket's by default.
+reports::CriticalTable critical_table_of(const db::Store& store, std::int64_t id, const std::string& name,
+                                         const std::string& estimate) {
+  return reports::build_critical_table(critical_records_of(store, id, name), estimate);
 }
 
 // Several campaigns in one table, a campaign column first (md or csv).
@@ -78,7 +86,7 @@ int report_critical_of_campaigns(const ReportCommandOptions& o) {
   return with_store(o, [&](const db::Store& store) {
     std::vector<reports::LabelledTable> tables;
     for (const auto& name : o.campaigns) {
-      tables.push_back({name, critical_table_of(store, resolve_campaign(store, o.db_path, name), name)});
+      tables.push_back({name, critical_table_of(store, resolve_campaign(store, o.db_path, name), name, o.estimate)});
     }
     write_or_print(o, o.format == "csv" ? reports::render_csv(tables) : reports::render_markdown(tables));
     return 0;
@@ -96,7 +104,7 @@ FitCriticalSource fit_critical_source(const db::Store& store, const ReportComman
   FitCriticalSource source;
   if (o.critical_from.empty()) return source;
   const std::int64_t id = resolve_campaign(store, o.db_path, o.critical_from);
-  source.table = critical_table_of(store, id, o.critical_from);
+  source.table = critical_table_of(store, id, o.critical_from, o.estimate);
   source.name = o.critical_from;
   return source;
 }
@@ -116,7 +124,13 @@ int report_critical(const ReportCommandOptions& o) {
     ReportCommandOptions one = o;
     one.campaign = o.campaigns.empty() ? "" : o.campaigns.front();
     return with_campaign(one, [&](const db::Store& store, std::int64_t id) {
-      write_or_print(o, reports::render(critical_table_of(store, id, ""), format));
+      const auto records = critical_records_of(store, id, "");
+      std::string text = reports::render(reports::build_critical_table(records, o.estimate), format);
+      // Markdown is read by people: the three estimators side by side follow the main table.
+      if (format == reports::ReportFormat::kMarkdown) {
+        text += "\n" + reports::render_estimates_markdown(reports::build_estimates_table(records));
+      }
+      write_or_print(o, text);
       return 0;
     });
   });
@@ -128,7 +142,7 @@ int report_compare(const ReportCommandOptions& o) {
     if (o.format != "md" && o.format != "csv") throw std::invalid_argument("--format: must be md or csv (got \"" + o.format + "\")");
     const reports::ReferenceSet reference = reports::read_reference_values(o.reference);
     return with_campaign(o, [&](const db::Store& store, std::int64_t id) {
-      const reports::CriticalTable critical = critical_table_of(store, id, "");
+      const reports::CriticalTable critical = critical_table_of(store, id, "", o.estimate);
       const FitCriticalSource from = fit_critical_source(store, o);
       const auto scalings = reports::flow_scalings(reports::measured_points(store.state_points(id)), critical, from.fit());
       const auto rows = reports::compare_with_reference(reference, critical, scalings);
@@ -173,6 +187,16 @@ void add_critical_from_option(CLI::App& report, ReportCommandOptions& o) {
                     "e.g. a campaign of longer runs that brackets a transition the flowing states' campaign does not");
 }
 
+// --estimate: which estimator's values the table shows (docs/critical-values.md).
+void add_estimate_option(CLI::App& report, ReportCommandOptions& o) {
+  report.add_option("--estimate", o.estimate,
+                    "Estimator of the critical values shown: bracket (the paper's: the midpoint of the nearest arrested "
+                    "and flowing state points, half their gap as the error), outcome_model (probit over every run) or "
+                    "arrest_time (censored fit of the arrest times); the models' errors are 68% half-widths")
+      ->check(CLI::IsMember(reports::kEstimators))
+      ->default_str("bracket");
+}
+
 // --db and --campaign, as every report of one campaign takes them.
 void add_database_options(CLI::App& report, ReportCommandOptions& o) {
   report.add_option("--db", o.db_path, "Results database (SQLite), opened read-only")->required();
@@ -194,6 +218,7 @@ void add_report_commands(CLI::App& app, ReportCommandOptions& o) {
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   critical->add_option("--format", o.format, "md (Markdown), csv or tex (LaTeX tabular)")->default_str("md");
   critical->add_option("--out", o.out, "Write the table to this file (atomically) instead of standard output");
+  add_estimate_option(*critical, o);
   CLI::App* compare = report->add_subcommand(
       "compare", "The critical values and flowing-state exponents against published ones (e.g. "
                  "configs/paper_values.json), with a verdict each: agrees when the error bars overlap");
@@ -201,6 +226,7 @@ void add_report_commands(CLI::App& app, ReportCommandOptions& o) {
   compare->add_option("--reference", o.reference, "Published values (JSON, documented in README.md)")->required();
   compare->add_option("--format", o.format, "md (Markdown) or csv")->default_str("md");
   add_critical_from_option(*compare, o);
+  add_estimate_option(*compare, o);
   compare->add_option("--out", o.out, "Write the table to this file (atomically) instead of standard output");
   CLI::App* figures = report->add_subcommand(
       "figures",

@@ -15,6 +15,7 @@ struct ReportCommandOptions {
   std::string out;       // empty: stdout
   std::string figures_out;  // report figures and report all: the directory
   std::string reference;    // report compare and report all: published values (reference_values.h)
+  std::string estimate = "bracket";  // report critical and compare: bracket | outcome_model | arrest_time
   std::string critical_from;  // report compare and report all: the campaign alpha and beta take mu_c, phi_c from
 };
 

@@ -32,6 +32,15 @@ struct PlannedRun {
   RunCoordinates at;
 };
 
+// Seeds that refinement added at a state point, and the design that chose them.
+struct RefinementPoint {
+  RunCoordinates at;   // seed: the first of them
+  int seeds = 0;       // at.seed .. at.seed + seeds - 1
+  int ordinal = 0;     // the how-manieth group the boundary's refinement added, from 0
+  std::string design;  // bisection | likelihood
+  std::string reason;  // what the design saw when it chose the point
+};
+
 enum class RunStatus { kQueued, kRunning, kDone, kFailed, kLost };
 std::string to_string(RunStatus s);
 

@@ -139,14 +139,62 @@ std::pair<std::int64_t, bool> Store::add_run(std::int64_t campaign_id, const std
 
 std::vector<std::pair<std::int64_t, bool>> Store::add_runs(std::int64_t campaign_id,
                                                            const std::vector<PlannedRun>& runs) {
+  return add_refined_runs(campaign_id, runs, {});
+}
+
+std::vector<std::pair<std::int64_t, bool>> Store::add_refined_runs(std::int64_t campaign_id,
+                                                                   const std::vector<PlannedRun>& runs,
+                                                                   const std::vector<RefinementPoint>& points) {
   return impl_->guarded([&] {
     SQLite::Transaction transaction(impl_->db, SQLite::TransactionBehavior::IMMEDIATE);
     internal::RunInserter inserter(impl_->db, campaign_id);
     std::vector<std::pair<std::int64_t, bool>> added;
     added.reserve(runs.size());
     for (const PlannedRun& run : runs) added.push_back(inserter.add(run));
+    SQLite::Statement insert(impl_->db,
+                             "INSERT INTO refinement_points (campaign_id, mu_s, pressure, n, stress_ratio, first_seed,"
+                             " seeds, ordinal, design, reason) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"
+                             " ON CONFLICT DO NOTHING");
+    for (const RefinementPoint& point : points) {
+      insert.bind(1, campaign_id);
+      insert.bind(2, point.at.mu_s);
+      insert.bind(3, point.at.pressure);
+      insert.bind(4, point.at.n);
+      insert.bind(5, point.at.stress_ratio);
+      insert.bind(6, point.at.seed);
+      insert.bind(7, point.seeds);
+      insert.bind(8, point.ordinal);
+      insert.bind(9, point.design);
+      insert.bind(10, point.reason);
+      insert.exec();
+      insert.reset();
+    }
     transaction.commit();
     return added;
+  });
+}
+
+std::vector<RefinementPoint> Store::refinement_points(std::int64_t campaign_id) const {
+  return impl_->guarded([&] {
+    SQLite::Statement s(impl_->db,
+                        "SELECT mu_s, pressure, n, stress_ratio, first_seed, seeds, ordinal, design, reason FROM refinement_points"
+                        " WHERE campaign_id = ? ORDER BY mu_s, pressure, n, stress_ratio, first_seed");
+    s.bind(1, campaign_id);
+    std::vector<RefinementPoint> points;
+    while (s.executeStep()) {
+      RefinementPoint p;
+      p.at.mu_s = s.getColumn(0).getDouble();
+      p.at.pressure = s.getColumn(1).getDouble();
+      p.at.n = s.getColumn(2).getInt64();
+      p.at.stress_ratio = s.getColumn(3).getDouble();
+      p.at.seed = s.getColumn(4).getInt64();
+      p.seeds = s.getColumn(5).getInt();
+      p.ordinal = s.getColumn(6).getInt();
+      p.design = s.getColumn(7).getString();
+      p.reason = s.getColumn(8).getString();
+      points.push_back(std::move(p));
+    }
+    return points;
   });
 }
 

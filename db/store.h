@@ -51,6 +51,13 @@ class Store {
   // one fails, none. A hash given twice is one run, new the first time only. Returns each run's
   // id and whether it was new.
   std::vector<std::pair<std::int64_t, bool>> add_runs(std::int64_t campaign_id, const std::vector<PlannedRun>& runs);
+  // add_runs for the runs of state points refinement chose, with the design that chose each
+  // point's seeds recorded in the same transaction (seeds recorded before keep their record).
+  std::vector<std::pair<std::int64_t, bool>> add_refined_runs(std::int64_t campaign_id,
+                                                              const std::vector<PlannedRun>& runs,
+                                                              const std::vector<RefinementPoint>& points);
+  // The seeds refinement added to the campaign, by boundary, stress ratio and first seed.
+  std::vector<RefinementPoint> refinement_points(std::int64_t campaign_id) const;
   std::optional<RunRecord> run_by_hash(const std::string& hash) const;
   std::vector<RunRecord> runs(std::int64_t campaign_id, std::optional<RunStatus> status = {}) const;
   // A page of the campaign's runs with this status: at most `limit`, with ids above

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "reports/critical_table.h"
+#include "reports/estimates_table.h"
 #include "reports/flow_scaling.h"
 #include "reports/reference_comparison.h"
 
@@ -141,12 +142,15 @@ BundleSummary write_bundle(const db::Store& store, std::int64_t campaign_id, con
     summary.figures = write_figures(store, campaign_id, staging / "figures", fit_critical);
     const auto records = store.critical_values(campaign_id);
     const CriticalTable critical = build_critical_table(records);
+    const EstimatesTable estimates = build_estimates_table(records);
     const auto points = store.state_points(campaign_id);
     const auto scalings = flow_scalings(measured_points(points), critical, fit_critical);
     std::vector<std::pair<const char*, std::string>> tables = {
         {"critical.md", render_markdown(critical)},
         {"critical.csv", render_csv(critical)},
         {"critical.tex", render_latex(critical)},
+        {"estimates.md", render_estimates_markdown(estimates)},
+        {"estimates.csv", render_estimates_csv(estimates)},
         {"flow_scaling.md", render_flow_scaling_markdown(scalings)},
         {"flow_scaling.csv", render_flow_scaling_csv(scalings)},
     };
@@ -167,6 +171,11 @@ BundleSummary write_bundle(const db::Store& store, std::int64_t campaign_id, con
               "value = midpoint, error = half the gap combined with the standard errors; an unbracketed value shows "
               "its bound. Also as [CSV](critical.csv) and [LaTeX](critical.tex).\n\n";
     readme += records.empty() ? "No critical values yet: run or resume the campaign.\n\n" : render_markdown(critical) + "\n";
+    if (!records.empty()) {
+      readme += "## Three estimators side by side\n\nThe bracket above beside the outcome model (a probit over every "
+                "run) and the censored arrest-time model, each with its 95% interval (docs/critical-values.md of "
+                "flowarrest). Also as [CSV](estimates.csv).\n\n" + render_estimates_markdown(estimates) + "\n";
+    }
     if (reference) {
       readme += "## Against the reference\n\nEach value beside its published counterpart, with a verdict. Also as "
                 "[CSV](comparison.csv).\n\n" + render_comparison_markdown(*reference, comparison) + "\n";

@@ -41,6 +41,7 @@ add_executable(flowarrest_tests
   store_disk_test.cc
   store_critical_values_test.cc
   store_done_runs_test.cc
+  store_refinement_points_test.cc
   store_test.cc
   stress_control_test.cc
   stress_runs_test.cc

@@ -187,6 +187,8 @@ TEST(CampaignConfig, BadConfigsNameTheField) {
       {"zero duration", [](json& c) { c["duration_tc"] = 0; }, "duration_tc"},
       {"bad tolerance", [](json& c) { c["refinement"]["tolerance"] = 0; }, "refinement.tolerance"},
       {"bad workers", [](json& c) { c["executor"]["workers"] = -2; }, "executor.workers"},
+      {"unknown design", [](json& c) { c["refinement"]["design"] = "neyer"; }, "refinement.design"},
+      {"design not a string", [](json& c) { c["refinement"]["design"] = 1; }, "refinement.design"},
       // A kind of the wrong JSON type once escaped as the JSON library's own exception.
       {"numeric start kind", [](json& c) { c["base"]["start"] = {{"kind", 3}}; }, "base.start.kind"},
       {"null start kind", [](json& c) { c["base"]["start"] = {{"kind", nullptr}}; }, "base.start.kind"},
@@ -225,6 +227,21 @@ TEST(CampaignConfig, BadConfigsNameTheField) {
       EXPECT_EQ(std::string(e.what()).rfind("bad.json: ", 0), 0u) << e.what();
     }
   }
+}
+
+TEST(CampaignConfig, TheLikelihoodDesignTakesItsOwnDefaultTargetAndRoundTrips) {
+  json c = tiny_campaign("d");
+  c["refinement"] = {{"design", "likelihood"}};
+  const CampaignConfig likelihood = parse_campaign_config(c.dump(), "d.json");
+  EXPECT_EQ(likelihood.refinement.design, "likelihood");
+  EXPECT_EQ(likelihood.refinement.tolerance, 0.01) << "a 95% half-width on x_c";
+  const CampaignConfig again = parse_campaign_config(to_json(likelihood).dump(), "again.json");
+  EXPECT_EQ(again.refinement.design, "likelihood");
+  EXPECT_EQ(again.refinement.tolerance, 0.01);
+  c["refinement"] = json::object();
+  const CampaignConfig bisection = parse_campaign_config(c.dump(), "d.json");
+  EXPECT_EQ(bisection.refinement.design, "bisection");
+  EXPECT_EQ(bisection.refinement.tolerance, 0.02) << "the bracket's width";
 }
 
 // The real program, killed in the middle.

@@ -112,6 +112,8 @@ void fill(const std::string& path) {
   store.replace_critical_values(quick, {{0.3, 1e-4, 1000, "mu_c", 0.41, 0.02, "", "bracket 0.4..0.42"},
                                         {0.3, 1e-4, 1000, "phi_c", std::nullopt, 0, "> 0.45", "no flow side"},
                                         with_intervals()});
+  store.add_refined_runs(quick, {{"refined", "{}", {0.3, 0.35, 1e-4, 1000, 4}}},
+                         {{{0.3, 0.35, 1e-4, 1000, 4}, 1, 0, "likelihood", "95% interval on x_c 0.3 .. 0.4 'x'"}});
 }
 
 void expect_same_runs(const std::vector<RunRecord>& got, const std::vector<RunRecord>& expected) {
@@ -191,7 +193,7 @@ TEST_F(Dump, ARoundTripKeepsEveryRecordAndDumpsToTheSameBytes) {
   EXPECT_EQ(dump_of(file("b.sqlite")), dump) << "restored, it dumps to the same bytes";
   expect_same_store(file("b.sqlite"), file("a.sqlite"));
   EXPECT_EQ(Store::open(file("b.sqlite"), Store::Mode::kReadOnly).query("SELECT group_concat(version) FROM schema_migrations").rows[0][0],
-            "1,2,3,4,5");
+            "1,2,3,4,5,6");
 }
 
 TEST_F(Dump, IsOneLinePerRowBetweenAHeaderAndACountingLastLine) {
@@ -200,8 +202,8 @@ TEST_F(Dump, IsOneLinePerRowBetweenAHeaderAndACountingLastLine) {
   std::vector<std::string> all;
   for (std::string line; std::getline(lines, line);) all.push_back(line);
   ASSERT_GE(all.size(), 3u);
-  EXPECT_EQ(all.front(), "-- flowarrest campaign dump, schema version 5, tables: campaigns runs campaign_runs results "
-                         "timeseries critical_values");
+  EXPECT_EQ(all.front(), "-- flowarrest campaign dump, schema version 6, tables: campaigns runs campaign_runs results "
+                         "timeseries critical_values refinement_points");
   EXPECT_EQ(all.back(), "-- end of flowarrest campaign dump: " + std::to_string(all.size() - 2) + " rows");
   for (std::size_t k = 1; k + 1 < all.size(); ++k) EXPECT_EQ(all[k].rfind("INSERT INTO ", 0), 0u) << all[k];
   const std::string text = dump_of(file("a.sqlite"));
@@ -223,7 +225,7 @@ TEST_F(Dump, IsSqlThatSqliteReadsAsTheSameRows) {
   const std::string dump = dump_of(file("a.sqlite"));
   {
     SQLite::Database raw(file("b.sqlite"), SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
-    internal::migrate_schema(raw, 0, 5);
+    internal::migrate_schema(raw, 0, 6);
     raw.exec("PRAGMA foreign_keys = ON");
     raw.exec(dump);
   }
@@ -234,8 +236,8 @@ TEST_F(Dump, LeavesTheTimeSeriesOutOnRequest) {
   fill(file("a.sqlite"));
   const std::string dump = dump_of(file("a.sqlite"), DumpOptions{false});
   EXPECT_EQ(dump.find("INSERT INTO timeseries"), std::string::npos);
-  EXPECT_EQ(dump.rfind("-- flowarrest campaign dump, schema version 5, tables: campaigns runs campaign_runs results "
-                       "critical_values\n", 0),
+  EXPECT_EQ(dump.rfind("-- flowarrest campaign dump, schema version 6, tables: campaigns runs campaign_runs results "
+                       "critical_values refinement_points\n", 0),
             0u);
   restore_database(write("a.sql", dump), file("b.sqlite"));
   const Store restored = Store::open(file("b.sqlite"), Store::Mode::kReadOnly);
@@ -304,8 +306,8 @@ std::vector<BadDump> bad_dumps() {
       {"empty", "", 0, "empty: not a flowarrest campaign dump"},
       {"not_a_dump", "PRAGMA foo;\n", 1, "not a flowarrest campaign dump"},
       {"sqlite_shell_dump", "PRAGMA foreign_keys=OFF;\nBEGIN TRANSACTION;\n", 1, "not a flowarrest campaign dump"},
-      {"newer_schema", "-- flowarrest campaign dump, schema version 6, tables: campaigns\n", 1,
-       "schema version 6 is newer than this build's 5"},
+      {"newer_schema", "-- flowarrest campaign dump, schema version 7, tables: campaigns\n", 1,
+       "schema version 7 is newer than this build's 6"},
       {"version_zero", "-- flowarrest campaign dump, schema version 0, tables: campaigns\n", 1, "is not a version"},
       {"version_text", "-- flowarrest campaign dump, schema version five, tables: campaigns\n", 1, "is not a version"},
       {"unknown_table_in_header", "-- flowarrest campaign dump, schema version 5, tables: campaigns notes\n", 1,

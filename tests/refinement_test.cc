@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <string>
 
@@ -128,6 +129,71 @@ TEST(Refinement, MixedPointsFillingTheBracketEndRefinement) {
 TEST(Refinement, NarrowBracketNeedsNothing) {
   const std::vector<db::StatePoint> points{state_point(0.33, "arrest"), state_point(0.35, "flow")};
   EXPECT_TRUE(next_stress_ratios(points, {}, 0).empty());
+}
+
+// The grid 0, 0.1, ..., 0.6 with three seeds each, arresting below a sharp step at 0.37: the
+// runs the likelihood design fits, and the state points beside them.
+struct Boundary {
+  std::vector<db::StatePoint> points;
+  std::vector<db::BoundaryRunRecord> runs;
+};
+
+Boundary stepped_boundary() {
+  Boundary b;
+  for (double x : {0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6}) {
+    const std::string outcome = x < 0.37 ? "arrest" : "flow";
+    db::StatePoint point = state_point(x, outcome);
+    point.runs = point.done = 3;
+    b.points.push_back(point);
+    for (int seed = 1; seed <= 3; ++seed) {
+      db::BoundaryRunRecord run;
+      run.at = point.at;
+      run.at.seed = seed;
+      run.outcome = outcome;
+      b.runs.push_back(run);
+    }
+  }
+  return b;
+}
+
+TEST(Refinement, TheLikelihoodDesignProposesAPointInTheGapAndSaysWhatItSaw) {
+  const Boundary b = stepped_boundary();
+  const RefinementSettings settings{.design = RefinementDesign::kLikelihood, .tolerance = 0.01, .seeds = 3, .max_points = 8};
+  const auto choice = choose_state_point(b.points, b.runs, settings, 0);
+  ASSERT_TRUE(choice);
+  EXPECT_GT(choice->stress_ratio, 0.3 - 0.05);
+  EXPECT_LT(choice->stress_ratio, 0.4 + 0.05);
+  EXPECT_EQ(choice->stress_ratio, std::round(choice->stress_ratio * 1e6) / 1e6) << "rounded to 1e-6";
+  EXPECT_NE(choice->reason.find("95% interval on x_c"), std::string::npos) << choice->reason;
+  EXPECT_NE(choice->reason.find("over 21 runs"), std::string::npos) << choice->reason;
+}
+
+TEST(Refinement, TheLikelihoodDesignWaitsForPendingPointsAndStopsAtItsTargetAndBudget) {
+  Boundary b = stepped_boundary();
+  RefinementSettings settings{.design = RefinementDesign::kLikelihood, .tolerance = 0.01, .seeds = 3, .max_points = 8};
+  EXPECT_FALSE(choose_state_point(b.points, b.runs, settings, 8)) << "budget spent";
+  settings.tolerance = 0.2;  // the gap 0.3 .. 0.4 is within it
+  EXPECT_FALSE(choose_state_point(b.points, b.runs, settings, 0)) << "target reached";
+  settings.tolerance = 0.01;
+  b.points.push_back(state_point(0.35, "pending"));
+  EXPECT_FALSE(choose_state_point(b.points, b.runs, settings, 1)) << "a point is pending";
+}
+
+TEST(Refinement, BisectionChoosesWhatNextStressRatiosDoesAndNamesTheBracket) {
+  const auto points = initial_grid();
+  const RefinementSettings settings;
+  const auto choice = choose_state_point(points, {}, settings, 0);
+  ASSERT_TRUE(choice);
+  EXPECT_EQ(std::vector<double>{choice->stress_ratio}, next_stress_ratios(points, settings, 0));
+  EXPECT_EQ(choice->reason, "bracket 0.2 .. 0.4 wider than 0.02");
+}
+
+TEST(Refinement, DesignNamesRoundTripAndOthersAreRefused) {
+  for (RefinementDesign d : {RefinementDesign::kBisection, RefinementDesign::kLikelihood}) {
+    EXPECT_EQ(parse_refinement_design(to_string(d)), d);
+  }
+  EXPECT_FALSE(parse_refinement_design("Likelihood"));
+  EXPECT_FALSE(parse_refinement_design(""));
 }
 
 }  // namespace

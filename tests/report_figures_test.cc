@@ -15,6 +15,7 @@
 #include "db/store.h"
 #include "reports/bundle.h"
 #include "reports/critical_table.h"
+#include "reports/estimates_table.h"
 #include "reports/figures.h"
 #include "reports/gnuplot.h"
 #include "tests/cli_support.h"
@@ -258,7 +259,7 @@ TEST_F(ReportFigures, BundleHoldsTablesFiguresAndAReadmeShowingThem) {
   const Store store = Store::open(db_, Store::Mode::kReadOnly);
   const fs::path out = dir_ / "reports" / "sweep";
   const auto summary = reports::write_bundle(store, id_of(store, "sweep"), "results.sqlite", out);
-  EXPECT_EQ(summary.files.size(), 6 + 2 * reports::kFigures.size());
+  EXPECT_EQ(summary.files.size(), 8 + 2 * reports::kFigures.size());
   for (const auto& f : summary.files) EXPECT_GT(fs::file_size(out / f), 0u) << f;
   for (const auto& name : figure_names()) expect_valid_figure(out / "figures", name);
 
@@ -266,8 +267,12 @@ TEST_F(ReportFigures, BundleHoldsTablesFiguresAndAReadmeShowingThem) {
   const reports::CriticalTable table = reports::build_critical_table(store.critical_values(id_of(store, "sweep")));
   EXPECT_EQ(read_text(out / "critical.csv"), reports::render_csv(table));
   EXPECT_EQ(read_text(out / "critical.tex"), reports::render_latex(table));
+  const reports::EstimatesTable estimates =
+      reports::build_estimates_table(store.critical_values(id_of(store, "sweep")));
+  EXPECT_EQ(read_text(out / "estimates.csv"), reports::render_estimates_csv(estimates));
   const std::string readme = read_text(out / "README.md");
   EXPECT_NE(readme.find(reports::render_markdown(table)), std::string::npos);
+  EXPECT_NE(readme.find(reports::render_estimates_markdown(estimates)), std::string::npos);
   const auto& mu_c = reports::cell(*reports::find_row(table, 0.1, 1e-4, 1000), "mu_c");
   ASSERT_TRUE(mu_c.value);
   EXPECT_NE(readme.find(reports::display(mu_c)), std::string::npos);

@@ -10,6 +10,7 @@
 
 #include "db/store.h"
 #include "reports/critical_table.h"
+#include "reports/estimates_table.h"
 #include "tests/cli_support.h"
 #include "tests/test_support.h"
 
@@ -218,9 +219,38 @@ TEST_F(Report, ParsesFormatNames) {
 TEST_F(Report, CliPrintsMarkdownToStandardOutput) {
   const auto r = run_shell(flowarrest_command({"report", "critical", "--db", db_, "--campaign", "sweep"}), dir_);
   EXPECT_EQ(r.status, 0) << r.err;
-  EXPECT_EQ(r.out, reports::render_markdown(table()));
+  EXPECT_EQ(r.out, reports::render_markdown(table()) + "\n" +
+                       reports::render_estimates_markdown(reports::build_estimates_table(records_)));
   EXPECT_NE(r.out.find("0.342 ± 0.012"), std::string::npos);
   EXPECT_EQ(r.err, "");
+}
+
+// --estimate picks the method whose values the table shows, the bracket's filling in the rest.
+TEST_F(Report, CliShowsTheChosenEstimatorsValues) {
+  {
+    Store store = Store::open(db_);
+    auto records = hand_made_records();
+    CriticalValueRecord model{0.1, 1e-4, 1000, "mu_c", 0.3471, 0.0043, "", "probit over 10 runs"};
+    model.method = "outcome_model";
+    model.low95 = 0.339;
+    model.high95 = 0.356;
+    records.push_back(model);
+    store.replace_critical_values(*store.find_campaign("sweep"), records);
+  }
+  const auto r = run_shell(
+      flowarrest_command({"report", "critical", "--db", db_, "--campaign", "sweep", "--estimate", "outcome_model",
+                          "--format", "csv"}),
+      dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto lines = lines_of(r.out);
+  ASSERT_EQ(lines.size(), 3u) << r.out;
+  EXPECT_EQ(lines[1].rfind("0.10000000000000001,0.0001,1000,0.34710000000000002,0.0043,,0.58730000000000004,", 0), 0u)
+      << lines[1] << ": the model's mu_c, the bracket's phi_c";
+  const auto md = run_shell(flowarrest_command({"report", "critical", "--db", db_, "--campaign", "sweep"}), dir_);
+  ASSERT_EQ(md.status, 0) << md.err;
+  EXPECT_NE(md.out.find("0.342 ± 0.012"), std::string::npos) << "the bracket's by default";
+  EXPECT_NE(md.out.find("| 0.1 | 0.0001 | 1000 | mu_c | 0.342 ± 0.012 | 0.3471 ± 0.0043 |"), std::string::npos)
+      << md.out;
 }
 
 TEST_F(Report, CliWritesOutFileAndPrintsNothing) {
@@ -282,6 +312,7 @@ TEST_F(Report, CliBadInputsGiveOneLineAndStatusTwo) {
   };
   const std::vector<Case> cases = {
       {{"--db", db_, "--campaign", "sweep", "--format", "pdf"}, "--format"},
+      {{"--db", db_, "--campaign", "sweep", "--estimate", "probit"}, "--estimate"},
       {{"--db", db_, "--campaign", "nope"}, "no campaign named 'nope'"},
       {{"--db", db_}, "several campaigns"},
       {{"--db", (dir_ / "missing.sqlite").string()}, "no such database"},

@@ -94,9 +94,15 @@ void write_file(const std::string& path, const std::string& bytes) {
   std::ofstream(path, std::ios::binary) << bytes;
 }
 
+// What migration 6 added, taken away again: a file as version 5 left it.
+void back_to_version_5(SQLite::Database& raw) {
+  raw.exec("DROP TABLE refinement_points; DELETE FROM schema_migrations WHERE version = 6");
+}
+
 // What migration 5 changed, taken back: a file as version 4 left it, but for the critical view,
 // which becomes one version 4 never had (migration 5 replaces it).
 void back_to_version_4(SQLite::Database& raw) {
+  back_to_version_5(raw);
   raw.exec(R"sql(
     DROP VIEW critical;
     CREATE TABLE critical_values_v4 (
@@ -174,8 +180,8 @@ TEST(Store, CreatesTheSchemaAndReopensWithoutChangingIt) {
     Store store = Store::open(path);
     EXPECT_EQ(store.campaign_names(), std::vector<std::string>{"sweep"});
   }
-  EXPECT_EQ(Store::schema_version(), 5);
-  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4,5");
+  EXPECT_EQ(Store::schema_version(), 6);
+  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4,5,6");
   EXPECT_EQ(query_one(path, "PRAGMA journal_mode"), "wal");
   EXPECT_EQ(query_one(path, "SELECT count(*) FROM sqlite_master WHERE type = 'view'"), "2");
 }
@@ -209,9 +215,9 @@ TEST(Store, MigratesAVersion1DatabaseToStatePointsWithoutFailedRuns) {
     raw.exec("CREATE VIEW state_points AS SELECT 'version 1' AS outcome");
   }
   expect_store_error([&] { Store::open(path, Store::Mode::kReadOnly); }, path,
-                     "schema version 1 is older than this build's 5; open it once for writing to migrate it");
+                     "schema version 1 is older than this build's 6; open it once for writing to migrate it");
   Store::open(path);
-  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4,5");
+  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4,5,6");
   EXPECT_EQ(query_one(path, "SELECT outcome || ' ' || failed || ' ' || ifnull(phi, 'none') FROM state_points"),
             "failed 2 none");
 }
@@ -223,7 +229,7 @@ TEST(Store, RefusesANewerSchemaVersion) {
     SQLite::Database raw(path, SQLite::OPEN_READWRITE);
     raw.exec("INSERT INTO schema_migrations (version, description) VALUES (7, 'from the future')");
   }
-  const std::string expected = "schema version 7 is newer than this build's 5";
+  const std::string expected = "schema version 7 is newer than this build's 6";
   expect_store_error([&] { Store::open(path); }, path, expected);
   expect_store_error([&] { Store::open(path, Store::Mode::kReadOnly); }, path, expected);
 }
@@ -510,7 +516,7 @@ TEST(Store, MigratesAVersion2DatabaseToCountsKeptByTheDatabase) {
     back_to_version_2(raw);
   }
   Store store = Store::open(path);
-  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4,5");
+  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4,5,6");
   const auto mine = *store.find_campaign("mine"), other = *store.find_campaign("other");
   expect_counts(store.counts(mine), {1, 1, 1, 0, 0}, "mine, migrated");
   expect_counts(store.counts(other), {0, 0, 1, 0, 0}, "other, migrated");
@@ -539,7 +545,7 @@ TEST(Store, MigratesAVersion3DatabaseToTheFasterStatePointsView) {
     raw.exec("CREATE VIEW state_points AS SELECT 'version 3' AS outcome");
   }
   Store::open(path);
-  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4,5");
+  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4,5,6");
   EXPECT_EQ(query_one(path, "SELECT group_concat(outcome || ' ' || runs || ' ' || done || ' ' || ifnull(phi, 'none') || ' '"
                             " || ifnull(mean_t_arrest_tc, 'none'), '; ') FROM state_points"),
             "arrest 2 2 2.0 20.0; pending 2 1 none none");

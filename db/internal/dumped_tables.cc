@@ -10,8 +10,8 @@
 namespace flowarrest::db::internal {
 namespace {
 
-constexpr std::array<std::string_view, 6> kInDependencyOrder = {"campaigns", "runs",       "campaign_runs",
-                                                                "results",   "timeseries", "critical_values"};
+constexpr std::array<std::string_view, 7> kInDependencyOrder = {
+    "campaigns", "runs", "campaign_runs", "results", "timeseries", "critical_values", "refinement_points"};
 
 // Written by the migrations that make the schema (the log), kept by triggers as rows go in
 // (the run counts of version 3, the run durations of version 5), or filled by the migration

@@ -460,6 +460,26 @@ DROP INDEX runs_by_boundary;
 CREATE INDEX runs_by_boundary ON runs (mu_s, pressure, n, stress_ratio, id, status, seed);
 )sql";
 
+// Which design chose each group of seeds that refinement added (the initial grid's have no
+// row): seeds first_seed .. first_seed + seeds - 1 at one state point, the ordinal-th group the
+// boundary's refinement added (from 0), so that the order of the choices can be replayed. A
+// design may add seeds to a point that holds runs already, so a point can have several rows.
+constexpr std::string_view kVersion6 = R"sql(
+CREATE TABLE refinement_points (
+  campaign_id  INTEGER NOT NULL REFERENCES campaigns (id) ON DELETE CASCADE,
+  mu_s         REAL NOT NULL,
+  pressure     REAL NOT NULL,
+  n            INTEGER NOT NULL,
+  stress_ratio REAL NOT NULL,
+  first_seed   INTEGER NOT NULL,
+  seeds        INTEGER NOT NULL CHECK (seeds >= 1),
+  ordinal      INTEGER NOT NULL CHECK (ordinal >= 0),
+  design       TEXT NOT NULL,
+  reason       TEXT NOT NULL DEFAULT '',
+  PRIMARY KEY (campaign_id, mu_s, pressure, n, stress_ratio, first_seed)
+) WITHOUT ROWID;
+)sql";
+
 }  // namespace
 
 const std::vector<Migration>& migrations() {
@@ -469,6 +489,7 @@ const std::vector<Migration>& migrations() {
       {3, "run counts per campaign and status kept by triggers; runs indexed by boundary; state points read results from an index", kVersion3},
       {4, "the state points view joins a result only for a done run", kVersion4},
       {5, "critical values carry their method, confidence intervals and settings; run durations kept for the estimators", kVersion5},
+      {6, "the design that chose each state point refinement added", kVersion6},
   };
   return all;
 }
