@@ -1,6 +1,6 @@
 #pragma once
 // Critical values of each flow-arrest boundary from a campaign's state points
-// (DESIGN.md section 4). Pure functions: the caller reads the state points from the store and
+// (docs/critical-values.md, section 2). Pure functions: the caller reads the state points from the store and
 // writes the records back.
 //
 // Per boundary (mu_s, pressure, n), estimate_critical_values emits these records, in this order:

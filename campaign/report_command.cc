@@ -190,8 +190,9 @@ void add_critical_from_option(CLI::App& report, ReportCommandOptions& o) {
 // --estimate: which estimator's values the table shows (docs/critical-values.md).
 void add_estimate_option(CLI::App& report, ReportCommandOptions& o) {
   report.add_option("--estimate", o.estimate,
-                    "Estimator of the critical values shown: bracket (the paper's: the midpoint of the nearest arrested "
-                    "and flowing state points, half their gap as the error), outcome_model (probit over every run) or "
+                    "Estimator of the critical values shown: bracket (the paper's: the midpoint of the arrested and "
+                    "the flowing state point that bracket the transition, half their gap as the error), outcome_model "
+                    "(probit over every run) or "
                     "arrest_time (censored fit of the arrest times); the models' errors are 68% half-widths")
       ->check(CLI::IsMember(reports::kEstimators))
       ->default_str("bracket");

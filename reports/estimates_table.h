@@ -1,6 +1,6 @@
 #pragma once
 // The three estimates of each boundary's critical values side by side: the bracket (the
-// paper's definition: the midpoint between the nearest arrested and flowing state points, half
+// paper's definition: the midpoint between the arrested and the flowing state point that bracket the transition, half
 // their gap as the error), the outcome model and the censored arrest-time model, each with its
 // 95% interval (docs/critical-values.md). One row per boundary and quantity: x_c (the
 // critical tau_a/p_a), mu_c, phi_c, Z_c and ac_c.

@@ -16,20 +16,28 @@
 #                flowarrest under LAMMPS's barostat pressure, under its own default, and
 #                with every diagonal of the cell free
 #   report       the reports, from the database as it stands
+#   dump         the database as SQL text into reports/validation/data/validation.sql (one row a
+#                line, diffable), to commit: what the reports are rebuilt from
+#
+# Not run by default:
+#   restore      the database from reports/validation/data/validation.sql, when it does not
+#                exist yet: `scripts/validation.sh restore report` rebuilds every report from
+#                what the repository holds, without a simulation, and `restore main ...`
+#                continues the campaigns where the dump left them
 #
 # Every campaign goes into one database (default out/validation/validation.sqlite; set
 # VALIDATION_DB to move it), so a run shared by two campaigns is run once, and a step that is
 # stopped (Ctrl-C) continues where it stopped when it is run again.
 set -euo pipefail
 
-usage() { sed -n '2,22p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,30p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 steps=("$@")
-[ ${#steps[@]} -eq 0 ] && steps=(main sensitivity lammps report)
+[ ${#steps[@]} -eq 0 ] && steps=(main sensitivity lammps report dump)
 for step in "${steps[@]}"; do
   case "$step" in
-    main | sensitivity | lammps | report) ;;
+    restore | main | sensitivity | lammps | report | dump) ;;
     -h | --help) usage; exit 0 ;;
-    *) echo "error: unknown step '$step' (main, sensitivity, lammps, report; see --help)" >&2; exit 2 ;;
+    *) echo "error: unknown step '$step' (restore, main, sensitivity, lammps, report, dump; see --help)" >&2; exit 2 ;;
   esac
 done
 
@@ -38,6 +46,7 @@ FLOWARREST="$BUILD_DIR/campaign/flowarrest"
 DB="${VALIDATION_DB:-$ROOT_DIR/out/validation/validation.sqlite}"
 REPORTS="$ROOT_DIR/reports/validation"
 REFERENCE="$ROOT_DIR/configs/paper_values.json"
+DUMP="$REPORTS/data/validation.sql"
 # The reports name their database; relative to the checkout (the script runs from its root),
 # so that a committed report carries no path of the machine that wrote it.
 REPORT_DB="${DB#"$ROOT_DIR"/}"
@@ -126,6 +135,23 @@ step_report() {
   compare "$REPORTS/sensitivity/system_size_vs_paper.md" sensitivity-system-size
   compare "$REPORTS/sensitivity/run_length_vs_paper.md" sensitivity-frictionless-long
   compare "$REPORTS/sensitivity/frictionless_jamming_pressure_vs_paper.md" sensitivity-frictionless-jamming-pressure
+}
+
+step_restore() {
+  if [ -e "$DB" ]; then
+    echo "==> ${DB#"$ROOT_DIR"/} exists: kept as it is, not restored from ${DUMP#"$ROOT_DIR"/}"
+  elif [ -f "$DUMP" ]; then
+    "$FLOWARREST" campaign restore "$DUMP" --db "$DB"
+  else
+    echo "error: ${DUMP#"$ROOT_DIR"/}: no dump to restore (run the campaigns and the dump step)" >&2
+    exit 2
+  fi
+}
+
+step_dump() {
+  mkdir -p "$(dirname "$DUMP")"
+  "$FLOWARREST" campaign dump --db "$DB" --out "$DUMP"
+  echo "${DUMP#"$ROOT_DIR"/}"
 }
 
 mkdir -p "$(dirname "$DB")"
