@@ -16,7 +16,7 @@
 //                  value is empty: mu_c gets bound "> x" (only arrested, x = largest arrested mu)
 //                  or "< x" (only flowing, x = smallest flowing mu); phi_c, Z_c and ac_c get
 //                  "unbracketed (no flowing state point)" and the like, because arrested states
-//                  have nearly mu-independent phi and Z (method notes 9) and so give no
+//                  have nearly mu-independent phi and Z (the paper's Figs. 2b, 4a) and so give no
 //                  inequality for them; the note then gives the one side's value.
 //   phi_J, Z_J     the arrested tau_a = 0 state point's mean and standard error
 //   bracket_low, bracket_high

@@ -1,12 +1,20 @@
 #pragma once
 // The per-pair contact law, kept apart from the neighbour loop (HOOMD-blue's evaluator style):
 // a linear spring-dashpot with tangential history and a Coulomb cap, at parity with LAMMPS
-// `pair gran/hooke/history` with dampflag 1. The arithmetic follows LAMMPS's
-// pair_gran_hooke_history.cpp term by term and in the same order, so the two agree to
-// round-off (method-notes section 2 and 2a). Three rewrites save time without changing the
-// law: 1/r^2 is (1/r)^2, the history's magnitude is only ever tested against zero (so its
-// square is), and the Coulomb test compares squares, taking the square root only for a pair
-// that slides.
+// `pair gran/hooke/history` with dampflag 1 (docs/contact-law.md gives it as equations):
+//   F_n = (k_n delta - m_eff nu_n v_n) n,
+//   s += v_tr dt, then s -= (s.n) n,   F_t = -k_t s - m_eff nu_t v_tr,
+//   |F_t| > mu_s |F_n|: F_t and s rescaled onto the cap,
+//   torque_i = -r_i n x F_t, torque_j = -r_j n x F_t.
+// The arithmetic follows LAMMPS's pair_gran_hooke_history.cpp term by term and in the same
+// order, so the two agree to round-off (docs/contact-law.md, section 8). Three rewrites save
+// time without changing the law: 1/r^2 is (1/r)^2, the history's magnitude is only ever tested
+// against zero (so its square is), and the Coulomb test compares squares, taking the square
+// root only for a pair that slides.
+//
+// Contract: the evaluator is called for every candidate pair, touching or not, and has no
+// branch on it; for a pair apart (r >= r_i + r_j) its results may be inf or NaN, and the
+// caller (contact_forces.cc) discards them, applies no force and resets the history.
 #include <cmath>
 #include <string>
 

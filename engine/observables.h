@@ -1,6 +1,6 @@
 #pragma once
 // Observables of one sample, from the state and the contact tally of the latest force call
-// (DESIGN.md section 3 gives the definitions).
+// (docs/observables.md gives the definitions).
 #include "engine/simulation.h"
 #include "engine/vec3.h"
 

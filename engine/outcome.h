@@ -1,5 +1,5 @@
 #pragma once
-// The online flow/arrest classifier of a stress-controlled run (DESIGN.md section 3).
+// The online flow/arrest classifier of a stress-controlled run (docs/outcome-detector.md).
 //
 // It watches the inertial number of the cell's strain rate, I = gdot d sqrt(rho / p_a),
 // smoothed by a moving average over smoothing_tc. It does not look at kinetic energy:

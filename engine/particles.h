@@ -2,7 +2,7 @@
 // Particles: N spheres in structure-of-arrays storage, so that the force and integration loops
 // stream through contiguous doubles.
 //
-// Units (DESIGN.md section 3): mean diameter d = 1, k_n = 1, and a sphere of diameter d has
+// Units (docs/units.md): mean diameter d = 1, k_n = 1, and a sphere of diameter d has
 // mass 1, so m_i = (d_i/d)^3 (material density 6/pi) and the moment of inertia is the solid
 // sphere's (2/5) m_i r_i^2.
 #include <cstdint>

@@ -41,7 +41,7 @@ enum class DriveStress {
 
 // Constant applied pressure p_a and shear stress tau_a = stress_ratio p_a: the paper's
 // Parrinello-Rahman / MTK cell dynamics with the reference cell reset every step
-// (DESIGN.md section 3, the paper's appendix):
+// (docs/equations-of-motion.md, section 1; the paper's appendix):
 //   dP_g/dt = V (sigma_drive - sigma_a) + (2K/3N) 1,   dH/dt = (P_g/W_g) H,
 //   dr/dt = v + L r,   dv/dt = f/m - (L + tr(L)/(3N)) v,   L = P_g/W_g,
 // with P_g and H upper triangular and W_g = cell_mass N m d^2. Compression is positive;

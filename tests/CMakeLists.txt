@@ -82,3 +82,9 @@ endforeach()
 add_test(NAME slurm.bad-input
          COMMAND ${PROJECT_SOURCE_DIR}/tests/slurm/slurm_campaign_test.sh bad-input $<TARGET_FILE:flowarrest>
                  ${FLOWARREST_SLURM_SCRATCH})
+
+# The repository explains itself: no file tracked by git cites a document outside it, and every
+# docs/ page cited exists (docs/README.md). Skipped with a message (exit 77) outside a git checkout.
+add_test(NAME docs.no_outside_citations
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/docs_citations_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs.no_outside_citations PROPERTIES SKIP_RETURN_CODE 77)

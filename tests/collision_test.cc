@@ -64,7 +64,7 @@ TEST(HeadOnCollision, RestitutionAndDurationMatchTheDampedOscillator) {
     // which velocity-Verlet resolves only to O(nu_n dt) in relative velocity at each end.
     EXPECT_NEAR(r.restitution, e_exact, 2 * contact.nu_n * dt * e_exact) << "dt = " << dt;
   }
-  EXPECT_NEAR(e_exact, 0.5688, 1e-4);  // method-notes: e_n = 0.569 for the defaults
+  EXPECT_NEAR(e_exact, 0.5688, 1e-4);  // docs/units.md, section 2: e_n = 0.569 for the defaults
 }
 
 TEST(HeadOnCollision, ElasticWithoutDamping) {

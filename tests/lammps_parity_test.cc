@@ -110,7 +110,7 @@ TEST_F(LammpsParity, TwoHundredStepsOfNveSphereMatch) {
   // The reference is lively: contacts slide at the cap during the run.
   EXPECT_GT(sim.last_tally().sliding, 100);
   // Rounding from a different summation order grows to ~1e-11 relative over 200 steps
-  // (method-notes 2a); an algorithmic difference shows up at 1e-3 or more.
+  // (docs/contact-law.md, section 8); an algorithmic difference shows up at 1e-3 or more.
   expect_parity(ref, sim, 1e-9);
   // The box is the data file's own: the cell is fixed under nve/sphere.
   EXPECT_EQ(sim.box(), state_.box);

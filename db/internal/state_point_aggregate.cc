@@ -10,7 +10,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // A point whose runs all failed has no physical outcome at all, which is not the paper's
 // "mixed" (some seeds arrested, some flowed). One failed seed among others still keeps a point
-// from being arrest or flow: every seed must agree (DESIGN.md section 4).
+// from being arrest or flow: every seed must agree (docs/critical-values.md, section 1).
 std::string point_outcome(const StatePoint& p) {
   if (p.done < p.runs) return "pending";
   if (p.failed == p.runs) return "failed";
