@@ -270,20 +270,32 @@ std::vector<double> arrest_counts(const Candidate& c, int seeds) {
 // cannot tell a narrowing that crosses the tolerance from one just as large that does not.
 double cost(double half_width, double tolerance) { return half_width <= tolerance ? 0 : 1 + half_width; }
 
-double expected_cost(std::span<const BinaryOutcome> runs, const Candidate& c, const DesignSettings& settings,
-                     double cap) {
+// The expected score after a candidate's runs, over the outcomes that are not negligible, and
+// the probability those outcomes hold (1 less what was left out).
+struct Expectation {
+  double score = 0, mass = 0;
+};
+
+Expectation expected_cost(std::span<const BinaryOutcome> runs, const Candidate& c, const DesignSettings& settings,
+                          double cap) {
   // Outcomes this rare cannot change the choice and would each cost a fit.
   constexpr double kNegligible = 1e-3;
   std::vector<BinaryOutcome> with(runs.begin(), runs.end());
   with.resize(runs.size() + settings.seeds);
   const std::vector<double> prob = arrest_counts(c, settings.seeds);
-  double expected = 0;
+  Expectation expected;
   for (int k = 0; k <= settings.seeds; ++k) {
     if (prob[k] < kNegligible) continue;
     for (int i = 0; i < settings.seeds; ++i) with[runs.size() + i] = {c.x, i < k};
-    expected += prob[k] * cost(half_width(with, cap), settings.tolerance);
+    expected.score += prob[k] * cost(half_width(with, cap), settings.tolerance);
+    expected.mass += prob[k];
   }
   return expected;
+}
+
+// What a candidate's runs are expected to cost, in runs that flow to t_max.
+double expected_run_cost(const Candidate& c, const DesignSettings& settings) {
+  return settings.seeds * (c.p_arrest * settings.arrest_cost + (1 - c.p_arrest));
 }
 
 // With a fit: its estimate, the D-optimal two-point design of the probit (x_c +- 1.138 s) and
@@ -340,21 +352,41 @@ std::optional<double> likelihood(std::span<const BinaryOutcome> runs, const std:
   } else if (estimate.fit == ThresholdFit::kSeparated) {
     candidates = candidates_under_separation(runs, points, range);
   }
-  std::optional<double> best;
-  double best_cost = kInf;
+  // With equal costs, the candidate of least expected score. With cheaper arrests, the one
+  // that buys the most expected reduction of the current score per unit of expected cost: a
+  // point on the arrested side, whose runs stop early, may narrow the interval less and still
+  // be worth more. A greedy rate, not a plan over the points to come: it is the one-step
+  // look-ahead above, divided by the price of the step. Only candidates expected to reduce the
+  // score compete on the rate, so that a cheap point that teaches nothing is never chosen over
+  // one that does; when none is, the least expected score as with equal costs, which keeps the
+  // design proposing what its score prefers until the stopping rule ends it.
+  const bool weigh_costs = settings.arrest_cost < 1;
+  const double score_now = weigh_costs ? cost(half_width(runs, cap), settings.tolerance) : 0.0;
+  // Below this a reduction is the fits' rounding, not information.
+  constexpr double kNoGain = 1e-9;
+  std::optional<double> best, best_rate_x;
+  double best_cost = kInf, best_rate = 0;
   for (Candidate c : candidates) {
     c.x = rounded(range.clamp(c.x), settings.resolution);
     c.p_arrest = std::clamp(c.p_arrest, 0.0, 1.0);
     if (!std::isfinite(c.x) || !std::isfinite(c.p_arrest)) continue;
-    const double expected = expected_cost(runs, c, settings, cap);
-    if (expected < best_cost) best_cost = expected, best = c.x;
+    const Expectation expected = expected_cost(runs, c, settings, cap);
+    if (expected.score < best_cost) best_cost = expected.score, best = c.x;
+    if (!weigh_costs || !(expected.mass > 0)) continue;
+    // The outcomes left out as negligible would otherwise count as a score of 0 (a stop): the
+    // rate reads the expectation over the outcomes kept, so that dropping them gains nothing.
+    const double gain = score_now - expected.score / expected.mass;
+    if (!(gain > kNoGain)) continue;
+    const double rate = gain / expected_run_cost(c, settings);
+    if (rate > best_rate) best_rate = rate, best_rate_x = c.x;
   }
-  return best;
+  return best_rate_x ? best_rate_x : best;
 }
 
 bool valid(const DesignSettings& s) {
   return std::isfinite(s.tolerance) && s.tolerance > 0 && s.seeds >= 1 && std::isfinite(s.resolution) &&
-         s.resolution > 0 && std::isfinite(s.width_guess) && s.width_guess > 0;
+         s.resolution > 0 && std::isfinite(s.width_guess) && s.width_guess > 0 && s.arrest_cost > 0 &&
+         s.arrest_cost <= 1;
 }
 
 }  // namespace

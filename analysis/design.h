@@ -40,6 +40,13 @@
 //   cannot stop. A one-step look-ahead on the rule the campaign stops by, not on an asymptotic
 //   proxy: under separation the penalised profile's interval is not a function of the gap
 //   alone (it widens when a narrow gap has few runs beside it), and bisection cannot see that.
+//   With `arrest_cost` < 1 (a run that arrests stops early and costs less than one that flows
+//   to t_max) the same candidates and outcomes are weighed by what their runs cost: the
+//   candidate of the largest expected reduction of that score per expected cost of its
+//   `seeds` runs wins, seeds (p_arrest arrest_cost + 1 - p_arrest) with p_arrest the
+//   predictive probability that a run arrests (the rate rule of "expected improvement per
+//   second", Snoek, Larochelle & Adams 2012); when no candidate is expected to reduce the
+//   score, the candidate of least expected score, as with equal costs.
 //
 // Proposals are rounded to `resolution` (so that run identities built from them are stable) and
 // lie within the range of the runs' stress ratios. Up-and-down, Neyer and the likelihood design
@@ -65,13 +72,18 @@ struct DesignSettings {
   int max_points = 20;        // state points a design may add to a boundary
   double resolution = 1e-6;   // proposals rounded to it
   double width_guess = 0.01;  // s before the data give one: up-and-down's step, Neyer's sigma_g
+  // What a run that arrests costs, as a fraction of one that flows to t_max (an arrested run
+  // stops at its arrest time); in (0, 1]. 1: every run costs the same, and the likelihood
+  // design chooses by its score alone. Only the likelihood design reads it.
+  double arrest_cost = 1.0;
 };
 
 // The next state point's stress ratio, or nothing when the design stops (target reached, budget
 // spent, or nothing useful to add). runs: every done run of the boundary so far, in the order
 // they were added (up-and-down and Neyer read their history from it); points_added: the state
 // points the design has added so far. Nothing, too, when a setting or a stress ratio is not
-// finite or a setting is out of range (tolerance, resolution, width_guess > 0; seeds >= 1).
+// finite or a setting is out of range (tolerance, resolution, width_guess > 0; seeds >= 1;
+// 0 < arrest_cost <= 1).
 std::optional<double> next_stress_ratio(Design design, std::span<const BinaryOutcome> runs,
                                         const DesignSettings& settings, int points_added);
 

@@ -131,6 +131,45 @@ TEST(Likelihood, UnderSeparationProposesWithinOrBesideTheGap) {
   EXPECT_LT(*x, 0.6);
 }
 
+// The proposals of the likelihood design before it had a cost model (commit bac75ed), on run
+// sets separated and fitted: the default arrest_cost (1) must keep them to the last bit.
+TEST(Likelihood, TheDefaultArrestCostKeepsTheCostBlindProposals) {
+  EXPECT_EQ(DesignSettings{}.arrest_cost, 1.0);
+  std::vector<std::vector<BinaryOutcome>> sets(5, separated_grid());
+  add_point(sets[1], 0.3, 3);
+  add_point(sets[2], 0.3, 2);
+  add_point(sets[2], 0.35, 1);
+  add_point(sets[3], 0.3, 3);
+  add_point(sets[3], 0.35, 0);
+  add_point(sets[3], 0.325, 3);
+  sets[4].clear();
+  for (double x : {0.0, 0.1, 0.2, 0.3, 0.4, 0.6}) add_point(sets[4], x, x < 0.37 ? 3 : 0);
+  add_point(sets[4], 0.35, 2);
+  add_point(sets[4], 0.37, 1);
+  add_point(sets[4], 0.36, 2);
+  const double expected[] = {0.266667, 0.366667, 0.241166, 0.341667, 0.396087};
+  DesignSettings explicit_one = unreachable_target();
+  explicit_one.arrest_cost = 1.0;
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    EXPECT_EQ(next_stress_ratio(Design::kLikelihood, sets[i], DesignSettings{}, 2), expected[i]) << "set " << i;
+    EXPECT_EQ(next_stress_ratio(Design::kLikelihood, sets[i], unreachable_target(), 2), expected[i]) << "set " << i;
+    EXPECT_EQ(next_stress_ratio(Design::kLikelihood, sets[i], explicit_one, 2), expected[i]) << "set " << i;
+  }
+}
+
+// Under separation every candidate in the gap is certain to narrow it, and with cheap arrests
+// the cost-aware rate prefers the point low in the gap, whose runs most likely arrest.
+TEST(Likelihood, CheapArrestsMoveTheProposalTowardTheArrestedSide) {
+  DesignSettings cheap = unreachable_target();
+  cheap.arrest_cost = 0.3;
+  const auto blind = next_stress_ratio(Design::kLikelihood, separated_grid(), unreachable_target(), 0);
+  const auto weighed = next_stress_ratio(Design::kLikelihood, separated_grid(), cheap, 0);
+  ASSERT_TRUE(blind && weighed);
+  EXPECT_LE(*weighed, *blind);
+  EXPECT_GT(*weighed, 0.0);
+  EXPECT_LT(*weighed, 0.6);
+}
+
 TEST(EveryDesign, StopsOnceTheIntervalReachesTheTolerance) {
   std::vector<BinaryOutcome> runs = separated_grid();
   add_point(runs, 0.3, 2);
@@ -178,7 +217,7 @@ TEST(EveryDesign, AddsNothingWithoutAnArrestBelowAFlow) {
 TEST(EveryDesign, RefusesInvalidSettingsAndStressRatios) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  std::vector<DesignSettings> invalid(9, unreachable_target());
+  std::vector<DesignSettings> invalid(13, unreachable_target());
   invalid[0].tolerance = 0;
   invalid[1].tolerance = -0.01;
   invalid[2].tolerance = nan;
@@ -188,6 +227,10 @@ TEST(EveryDesign, RefusesInvalidSettingsAndStressRatios) {
   invalid[6].width_guess = 0;
   invalid[7].width_guess = nan;
   invalid[8].max_points = 0;
+  invalid[9].arrest_cost = 0;
+  invalid[10].arrest_cost = -0.3;
+  invalid[11].arrest_cost = 1.5;
+  invalid[12].arrest_cost = nan;
   std::vector<BinaryOutcome> nan_ratio = separated_grid();
   nan_ratio.push_back({nan, true});
   for (Design d : kDesigns) {
@@ -212,6 +255,8 @@ bool arrests(const Truth& t, double x, std::mt19937_64& rng) {
 
 struct Campaign {
   int runs = 0;
+  double cost = 0;  // set by compare(), which knows the accounting's arrest cost
+  std::vector<BinaryOutcome> all;
   bool covered = false;
   std::vector<double> proposals;
   double low = 0, high = 0;  // the initial grid's range
@@ -233,6 +278,7 @@ Campaign run_campaign(Design design, const Truth& truth, std::uint64_t stream, c
     ++added;
   }
   c.runs = static_cast<int>(runs.size());
+  c.all = runs;
   c.covered = fit_outcome_model(runs).interval95.contains(truth.x_c);
   return c;
 }
@@ -258,18 +304,23 @@ TEST(EveryDesign, ProposalsAreOnTheResolutionAndWithinTheRunsRange) {
 
 struct Comparison {
   double mean_runs = 0;
+  double mean_cost = 0;  // arrests at the accounting's arrest cost, flows 1
   int covered = 0;
 };
 
 // The designs on the same truths and the same stream of outcomes per campaign (the k-th run
 // draws the k-th uniform), as bench/design_study.cc does, so that they differ by their choices.
-Comparison compare(Design design, double s, int campaigns, std::uint64_t seed) {
+// Each arrest is charged `arrest_cost`, each flow 1, whatever the design's settings say.
+Comparison compare(Design design, double s, int campaigns, std::uint64_t seed,
+                   const DesignSettings& settings = DesignSettings{}, double arrest_cost = 1.0) {
   std::mt19937_64 rng(seed);
   Comparison result;
   for (int i = 0; i < campaigns; ++i) {
     const Truth truth{0.3 + 0.15 * uniform(rng), s};
-    const Campaign c = run_campaign(design, truth, rng(), DesignSettings{});
+    Campaign c = run_campaign(design, truth, rng(), settings);
+    for (const BinaryOutcome& r : c.all) c.cost += r.arrested ? arrest_cost : 1.0;
     result.mean_runs += double(c.runs) / campaigns;
+    result.mean_cost += c.cost / campaigns;
     result.covered += c.covered;
   }
   return result;
@@ -306,6 +357,33 @@ TEST(Likelihood, NeedsFewerRunsThanUpAndDownAndCoversAtItsNominalRate) {
   EXPECT_GE(coverage, 0.95 - 3 * std::sqrt(0.95 * 0.05 / kCampaigns));
   std::cout << "at s = " << kWidth << ": mean runs to stop, likelihood " << likelihood.mean_runs << ", up-and-down "
             << up_and_down.mean_runs << "; the likelihood design's 95% intervals cover " << coverage << "\n";
+}
+
+// Arrests at 0.3 of a flow's cost, about what real runs at N = 2000 pay near x_c
+// (bench/RESULTS.md): on the same campaigns the cost-aware design stops at a lower mean cost
+// than the same design blind to costs, and its intervals still cover at the nominal rate.
+TEST(Likelihood, CheapArrestsLowerTheMeanCostToStopAndCoverageHolds) {
+  constexpr int kCampaigns = 40;
+  constexpr double kArrestCost = 0.3;
+  constexpr std::uint64_t kSeed = 20261221;
+  DesignSettings aware;
+  aware.arrest_cost = kArrestCost;
+  const Comparison weighed = compare(Design::kLikelihood, 0, kCampaigns, kSeed, aware, kArrestCost);
+  const Comparison blind = compare(Design::kLikelihood, 0, kCampaigns, kSeed, DesignSettings{}, kArrestCost);
+  EXPECT_LT(weighed.mean_cost, blind.mean_cost);
+  EXPECT_EQ(weighed.covered, kCampaigns) << "a separated interval holds the bracket";
+  std::cout << "arrest cost " << kArrestCost << ", sharp step: mean cost to stop " << weighed.mean_cost
+            << " cost-aware against " << blind.mean_cost << " blind (mean runs " << weighed.mean_runs << ", "
+            << blind.mean_runs << ")\n";
+  // Where the width shows in the data: 95% over 30 campaigns, a binomial standard error of
+  // 4.0%; three of them below is 83%.
+  constexpr int kWideCampaigns = 30;
+  constexpr double kWidth = 0.01;
+  const Comparison wide = compare(Design::kLikelihood, kWidth, kWideCampaigns, kSeed, aware, kArrestCost);
+  const double coverage = double(wide.covered) / kWideCampaigns;
+  EXPECT_GE(coverage, 0.95 - 3 * std::sqrt(0.95 * 0.05 / kWideCampaigns));
+  std::cout << "at s = " << kWidth << " the cost-aware design's 95% intervals cover " << coverage << " (mean cost "
+            << wide.mean_cost << ")\n";
 }
 
 }  // namespace

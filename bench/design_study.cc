@@ -7,6 +7,13 @@
 // the share that reached the target (the 95% interval's half-width on x_c at most the
 // tolerance) within the budget, and the share whose final 95% interval covers the true x_c.
 //
+// The cost of a campaign (--arrest-cost F): a run that flows costs 1 (it runs to t_max), one
+// that arrests F (it stops at its arrest time), the grid's runs included; the tables give the
+// mean and median cost to stop beside the runs. F is also the likelihood design's
+// DesignSettings::arrest_cost: "likelihood" weighs candidates by it, "likelihood-blind" is the
+// same design with arrest_cost 1, scored at F all the same. With F < 1 and no --designs,
+// both are compared; at F = 1 (the default) the costs are the runs.
+//
 // The designs see the same random numbers: the k-th run of a campaign draws the k-th uniform
 // of that campaign's stream, whatever its stress ratio, so that they differ by their choices
 // alone. Deterministic for a seed, with any number of threads.
@@ -15,6 +22,7 @@
 #include <cmath>
 #include <cstdint>
 #include <fmt/format.h>
+#include <optional>
 #include <random>
 #include <string>
 #include <thread>
@@ -40,11 +48,21 @@ constexpr int kGridSeeds = 3;
 
 struct Outcome {
   int runs = 0;
+  double cost = 0;  // flows 1, arrests the arrest cost
   bool reached = false, covered = false;
 };
 
-// One campaign of one design against the truth (x_c, s), its outcomes drawn from `stream`.
-Outcome run_campaign(Design design, double x_c, double s, std::uint64_t stream, const DesignSettings& settings) {
+// A design as the study names it: the likelihood design with and without its cost model.
+struct StudyDesign {
+  std::string name;
+  Design design;
+  bool blind = false;  // arrest_cost 1 in the design, whatever the study charges
+};
+
+// One campaign of one design against the truth (x_c, s), its outcomes drawn from `stream`;
+// each arrest charged `arrest_cost`, each flow 1.
+Outcome run_campaign(Design design, double x_c, double s, std::uint64_t stream, const DesignSettings& settings,
+                     double arrest_cost) {
   std::mt19937_64 rng(stream);
   auto draw = [&](double x) {
     const double u = uniform(rng);
@@ -62,13 +80,15 @@ Outcome run_campaign(Design design, double x_c, double s, std::uint64_t stream, 
   const analysis::ThresholdEstimate e = analysis::fit_outcome_model(runs);
   Outcome o;
   o.runs = static_cast<int>(runs.size());
+  for (const BinaryOutcome& r : runs) o.cost += r.arrested ? arrest_cost : 1.0;
   o.reached = e.has_value() && e.interval95.bounded() && e.interval95.half_width() <= settings.tolerance;
   o.covered = e.has_value() && e.interval95.contains(x_c);
   return o;
 }
 
 // The p-th quantile of sorted values, by the nearest rank.
-double quantile(const std::vector<int>& sorted, double p) {
+template <typename T>
+double quantile(const std::vector<T>& sorted, double p) {
   const std::size_t rank = static_cast<std::size_t>(std::ceil(p * sorted.size()));
   return sorted[std::clamp<std::size_t>(rank, 1, sorted.size()) - 1];
 }
@@ -85,6 +105,7 @@ int main(int argc, char** argv) {
   std::vector<double> widths{0, 0.005, 0.01, 0.02, 0.05};
   std::vector<std::string> design_names{"bisection", "up-and-down", "neyer", "likelihood"};
   int threads = 1;
+  double arrest_cost = 1.0;
   app.add_option("--campaigns", campaigns, "campaigns per width (each design runs every one)")->capture_default_str();
   app.add_option("--seed", seed, "seed of the truths and the outcomes")->capture_default_str();
   app.add_option("--tolerance", settings.tolerance, "target: the 95% interval's half-width on x_c")->capture_default_str();
@@ -92,27 +113,43 @@ int main(int argc, char** argv) {
   app.add_option("--seeds", settings.seeds, "runs per added state point")->capture_default_str();
   app.add_option("--width-guess", settings.width_guess, "up-and-down's step and Neyer's sigma_g")->capture_default_str();
   app.add_option("--widths", widths, "transition widths s (0: a sharp step)")->capture_default_str();
-  app.add_option("--designs", design_names, "designs to compare")->capture_default_str();
+  auto* designs_option = app.add_option("--designs", design_names,
+                                        "designs to compare (and likelihood-blind: the likelihood design with "
+                                        "arrest cost 1; added by default when --arrest-cost < 1)")
+                             ->capture_default_str();
+  app.add_option("--arrest-cost", arrest_cost,
+                 "what an arrested run costs, a flowing one costing 1: the study's accounting and the likelihood "
+                 "design's arrest_cost")
+      ->capture_default_str();
   app.add_option("--threads", threads, "campaigns run at once")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
-  std::vector<Design> designs;
+  if (!(arrest_cost > 0 && arrest_cost <= 1)) {
+    fmt::print(stderr, "--arrest-cost must lie in (0, 1]\n");
+    return 2;
+  }
+  settings.arrest_cost = arrest_cost;
+  if (designs_option->count() == 0 && arrest_cost < 1) design_names.push_back("likelihood-blind");
+  std::vector<StudyDesign> designs;
   for (const std::string& name : design_names) {
-    const auto d = analysis::parse_design(name);
+    const bool blind = name == "likelihood-blind";
+    const auto d = blind ? std::optional<Design>(Design::kLikelihood) : analysis::parse_design(name);
     if (!d) {
       fmt::print(stderr, "--designs: unknown design '{}'\n", name);
       return 2;
     }
-    designs.push_back(*d);
+    designs.push_back({name, *d, blind});
   }
   if (campaigns < 1 || threads < 1) {
     fmt::print(stderr, "--campaigns and --threads must be at least 1\n");
     return 2;
   }
+  DesignSettings blind_settings = settings;
+  blind_settings.arrest_cost = 1.0;
 
   fmt::print("Designs for x_c: {} campaigns per width, seed {}, target 95% half-width <= {:g}, at most {} points "
-             "of {} seeds after a grid of {} runs; up-and-down step / Neyer sigma_g {:g}\n\n",
+             "of {} seeds after a grid of {} runs; up-and-down step / Neyer sigma_g {:g}; an arrest costs {:g} of a flow\n\n",
              campaigns, seed, settings.tolerance, settings.max_points, settings.seeds, std::size(kGrid) * kGridSeeds,
-             settings.width_guess);
+             settings.width_guess, arrest_cost);
   for (std::size_t w = 0; w < widths.size(); ++w) {
     const double s = widths[w];
     // The truths and each campaign's stream of outcomes, drawn in order whatever the threads.
@@ -126,7 +163,8 @@ int main(int argc, char** argv) {
       pool.emplace_back([&, t] {
         for (int c = t; c < campaigns; c += threads) {
           for (std::size_t d = 0; d < designs.size(); ++d) {
-            outcomes[d][c] = run_campaign(designs[d], truth[c], s, stream[c], settings);
+            outcomes[d][c] = run_campaign(designs[d].design, truth[c], s, stream[c],
+                                          designs[d].blind ? blind_settings : settings, arrest_cost);
           }
         }
       });
@@ -134,17 +172,23 @@ int main(int argc, char** argv) {
     for (std::thread& th : pool) th.join();
 
     fmt::print("### s = {:g}{}\n\n", s, s == 0 ? " (a sharp step)" : "");
-    fmt::print("| design | median runs | mean runs | 90th percentile runs | reached target | 95% interval covers x_c |\n");
-    fmt::print("|---|---|---|---|---|---|\n");
+    fmt::print("| design | median runs | mean runs | 90th percentile runs | median cost | mean cost | reached target | "
+               "95% interval covers x_c |\n");
+    fmt::print("|---|---|---|---|---|---|---|---|\n");
     for (std::size_t d = 0; d < designs.size(); ++d) {
       std::vector<int> runs;
+      std::vector<double> costs;
       int reached = 0, covered = 0;
-      double sum = 0;
-      for (const Outcome& o : outcomes[d]) runs.push_back(o.runs), sum += o.runs, reached += o.reached, covered += o.covered;
+      double sum = 0, cost_sum = 0;
+      for (const Outcome& o : outcomes[d]) {
+        runs.push_back(o.runs), sum += o.runs, reached += o.reached, covered += o.covered;
+        costs.push_back(o.cost), cost_sum += o.cost;
+      }
       std::sort(runs.begin(), runs.end());
-      fmt::print("| {} | {:g} | {:.1f} | {:g} | {:.1f}% | {:.1f}% |\n", analysis::to_string(designs[d]),
-                 quantile(runs, 0.5), sum / campaigns, quantile(runs, 0.9), 100.0 * reached / campaigns,
-                 100.0 * covered / campaigns);
+      std::sort(costs.begin(), costs.end());
+      fmt::print("| {} | {:g} | {:.1f} | {:g} | {:.1f} | {:.1f} | {:.1f}% | {:.1f}% |\n", designs[d].name,
+                 quantile(runs, 0.5), sum / campaigns, quantile(runs, 0.9), quantile(costs, 0.5), cost_sum / campaigns,
+                 100.0 * reached / campaigns, 100.0 * covered / campaigns);
     }
     fmt::print("\n");
     std::fflush(stdout);

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <limits>
 #include <optional>
+#include <string>
 
 #include "analysis/design.h"
 #include "analysis/outcome_model.h"
@@ -80,6 +81,24 @@ std::optional<StatePointChoice> bisection_choice(const std::vector<db::StatePoin
                                                       bracket->flowing, settings.tolerance)};
 }
 
+// What an arrested run costs against a flowing one on this boundary: the mean duration of its
+// arrested runs over the mean duration of the others (flows and undecided runs, which both ran
+// to t_max and which the outcome model counts as flows), clamped to [0.05, 1]. Runs without a
+// duration are skipped; 1 (every run costs the same) without a duration on either side.
+double arrest_cost_of(const std::vector<db::BoundaryRunRecord>& runs) {
+  double arrested = 0, flowing = 0;
+  int n_arrested = 0, n_flowing = 0;
+  for (const db::BoundaryRunRecord& run : runs) {
+    if (!std::isfinite(run.duration_tc)) continue;
+    if (run.outcome == "arrest") arrested += run.duration_tc, ++n_arrested;
+    else flowing += run.duration_tc, ++n_flowing;
+  }
+  if (n_arrested == 0 || n_flowing == 0) return 1.0;
+  const double ratio = (arrested / n_arrested) / (flowing / n_flowing);
+  if (!std::isfinite(ratio)) return 1.0;  // flows that lasted no time: no scale to compare with
+  return std::clamp(ratio, 0.05, 1.0);
+}
+
 std::optional<StatePointChoice> likelihood_choice(const std::vector<db::StatePoint>& points,
                                                   const std::vector<db::BoundaryRunRecord>& runs,
                                                   const RefinementSettings& settings, int points_already_added) {
@@ -92,12 +111,14 @@ std::optional<StatePointChoice> likelihood_choice(const std::vector<db::StatePoi
   design.seeds = settings.seeds;
   design.max_points = settings.max_points;
   design.resolution = kRatioResolution;
+  design.arrest_cost = arrest_cost_of(runs);
   const auto ratio = analysis::next_stress_ratio(analysis::Design::kLikelihood, outcomes, design, points_already_added);
   if (!ratio) return std::nullopt;
   const analysis::ThresholdEstimate now = analysis::fit_outcome_model(outcomes);
-  return StatePointChoice{*ratio, fmt::format("95% interval on x_c {:.6g} .. {:.6g} over {} runs, half-width above {:g}",
-                                              now.interval95.low, now.interval95.high, outcomes.size(),
-                                              settings.tolerance)};
+  std::string reason = fmt::format("95% interval on x_c {:.6g} .. {:.6g} over {} runs, half-width above {:g}",
+                                    now.interval95.low, now.interval95.high, outcomes.size(), settings.tolerance);
+  if (design.arrest_cost < 1) reason += fmt::format("; an arrest costs {:.3g} of a flow", design.arrest_cost);
+  return StatePointChoice{*ratio, reason};
 }
 
 }  // namespace

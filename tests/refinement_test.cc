@@ -179,6 +179,27 @@ TEST(Refinement, TheLikelihoodDesignWaitsForPendingPointsAndStopsAtItsTargetAndB
   EXPECT_FALSE(choose_state_point(b.points, b.runs, settings, 1)) << "a point is pending";
 }
 
+// Arrests that last 0.3 of a flow's t_max: the design weighs candidates by that cost and says
+// so; without durations (all 0 here) every run costs the same and the reason is as before.
+TEST(Refinement, TheLikelihoodDesignReadsTheArrestCostFromTheRunsDurations) {
+  Boundary b = stepped_boundary();
+  const RefinementSettings settings{.design = RefinementDesign::kLikelihood, .tolerance = 0.01, .seeds = 3, .max_points = 8};
+  const auto blind = choose_state_point(b.points, b.runs, settings, 0);
+  ASSERT_TRUE(blind);
+  EXPECT_EQ(blind->reason.find("an arrest costs"), std::string::npos) << blind->reason;
+  for (db::BoundaryRunRecord& run : b.runs) run.duration_tc = run.outcome == "arrest" ? 4500.0 : 15000.0;
+  b.runs.front().duration_tc = std::numeric_limits<double>::quiet_NaN();  // skipped
+  const auto weighed = choose_state_point(b.points, b.runs, settings, 0);
+  ASSERT_TRUE(weighed);
+  EXPECT_NE(weighed->reason.find("an arrest costs 0.3 of a flow"), std::string::npos) << weighed->reason;
+  EXPECT_GT(weighed->stress_ratio, 0.3 - 0.05);
+  EXPECT_LT(weighed->stress_ratio, 0.4 + 0.05);
+  for (db::BoundaryRunRecord& run : b.runs) run.duration_tc = run.outcome == "arrest" ? 1.0 : 15000.0;
+  const auto clamped = choose_state_point(b.points, b.runs, settings, 0);
+  ASSERT_TRUE(clamped);
+  EXPECT_NE(clamped->reason.find("an arrest costs 0.05 of a flow"), std::string::npos) << clamped->reason;
+}
+
 TEST(Refinement, BisectionChoosesWhatNextStressRatiosDoesAndNamesTheBracket) {
   const auto points = initial_grid();
   const RefinementSettings settings;
