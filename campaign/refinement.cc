@@ -81,17 +81,24 @@ std::optional<StatePointChoice> bisection_choice(const std::vector<db::StatePoin
                                                       bracket->flowing, settings.tolerance)};
 }
 
-// What an arrested run costs against a flowing one on this boundary: the mean duration of its
-// arrested runs over the mean duration of the others (flows and undecided runs, which both ran
-// to t_max and which the outcome model counts as flows), clamped to [0.05, 1]. Runs without a
-// duration are skipped; 1 (every run costs the same) without a duration on either side.
+// What an arrested run costs against a flowing one near this boundary: the mean duration of
+// the arrested runs at the highest stress ratio that holds an arrest, over the mean duration
+// of the others (flows and undecided runs, which both ran to t_max and which the outcome model
+// counts as flows), clamped to [0.05, 1]. The design's candidates lie near the boundary, where
+// an arrest takes longest: arrests far below it stop much sooner, and their mean would make a
+// point beside the gap, which tells little, look almost free. Runs without a duration are
+// skipped; 1 (every run costs the same) without a duration on either side.
 double arrest_cost_of(const std::vector<db::BoundaryRunRecord>& runs) {
+  double highest_arrest = -std::numeric_limits<double>::infinity();
+  for (const db::BoundaryRunRecord& run : runs) {
+    if (run.outcome == "arrest" && std::isfinite(run.duration_tc)) highest_arrest = std::max(highest_arrest, run.at.stress_ratio);
+  }
   double arrested = 0, flowing = 0;
   int n_arrested = 0, n_flowing = 0;
   for (const db::BoundaryRunRecord& run : runs) {
     if (!std::isfinite(run.duration_tc)) continue;
-    if (run.outcome == "arrest") arrested += run.duration_tc, ++n_arrested;
-    else flowing += run.duration_tc, ++n_flowing;
+    if (run.outcome != "arrest") flowing += run.duration_tc, ++n_flowing;
+    else if (run.at.stress_ratio == highest_arrest) arrested += run.duration_tc, ++n_arrested;
   }
   if (n_arrested == 0 || n_flowing == 0) return 1.0;
   const double ratio = (arrested / n_arrested) / (flowing / n_flowing);

@@ -8,9 +8,9 @@
 // - likelihood: where the next seeds most narrow the outcome model's 95% interval on x_c
 //   (analysis/design.h), until its half-width is at most `tolerance`; it may add seeds to a
 //   point that holds runs already. It weighs each candidate by what its runs are expected to
-//   cost: an arrested run costs the boundary's mean arrested duration over its mean flowing
-//   (or undecided) duration, clamped to [0.05, 1], 1 until both sides have durations
-//   (DesignSettings::arrest_cost).
+//   cost: an arrested run costs the mean duration of the arrests at the boundary's highest
+//   arrested stress ratio (those nearest it) over the mean flowing (or undecided) duration,
+//   clamped to [0.05, 1], 1 until both sides have durations (DesignSettings::arrest_cost).
 #include <optional>
 #include <string>
 #include <string_view>

@@ -198,6 +198,13 @@ TEST(Refinement, TheLikelihoodDesignReadsTheArrestCostFromTheRunsDurations) {
   const auto clamped = choose_state_point(b.points, b.runs, settings, 0);
   ASSERT_TRUE(clamped);
   EXPECT_NE(clamped->reason.find("an arrest costs 0.05 of a flow"), std::string::npos) << clamped->reason;
+  // Only the arrests nearest the boundary (at 0.3 here) set the cost: those far below stop sooner.
+  for (db::BoundaryRunRecord& run : b.runs) {
+    run.duration_tc = run.outcome != "arrest" ? 15000.0 : run.at.stress_ratio == 0.3 ? 4500.0 : 10.0;
+  }
+  const auto near = choose_state_point(b.points, b.runs, settings, 0);
+  ASSERT_TRUE(near);
+  EXPECT_NE(near->reason.find("an arrest costs 0.3 of a flow"), std::string::npos) << near->reason;
 }
 
 TEST(Refinement, BisectionChoosesWhatNextStressRatiosDoesAndNamesTheBracket) {
