@@ -88,16 +88,17 @@ struct Replay {
 
 Replay replay(const std::vector<db::BoundaryRunRecord>& runs, const std::vector<db::RefinementPoint>& points,
               const std::map<Key, double>& cost, double target) {
-  int last_step = 0;
-  for (const auto& r : runs) last_step = std::max(last_step, step_of(r.at, points));
+  std::vector<int> steps(runs.size());
+  for (std::size_t k = 0; k < runs.size(); ++k) steps[k] = step_of(runs[k].at, points);
+  const int last_step = steps.empty() ? 0 : *std::max_element(steps.begin(), steps.end());
   Replay out;
   std::vector<db::BoundaryRunRecord> so_far;
   for (int step = 0; step <= last_step; ++step) {
-    for (const auto& r : runs) {
-      if (step_of(r.at, points) != step) continue;
-      so_far.push_back(r);
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      if (steps[k] != step) continue;
+      so_far.push_back(runs[k]);
       out.runs += 1;
-      const auto c = cost.find(key_of(r.at));
+      const auto c = cost.find(key_of(runs[k].at));
       out.particle_steps += c == cost.end() ? 0 : c->second;
     }
     const auto models = analysis::estimate_with_models(so_far);

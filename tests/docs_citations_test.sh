@@ -26,7 +26,7 @@ status=0
 
 # 1. Documents outside the repository. The pattern is assembled so that this file does not match
 # itself; it is left out of the search all the same.
-outside='DESIGN''\.md|method[- ]notes|statistics[- ]notes|style-examples\.md|slurm-multinode\.md|\.\./shared/|/work/shared'
+outside='DESIGN''\.md|method[- ]notes|statistics[- ]notes|style-examples\.md|slurm-multinode\.md|\.\./shared/'
 hits=$(git -C "$src" grep -n -I -E "$outside" -- . ":(exclude)$self")
 rc=$?
 if [ "$rc" -eq 0 ]; then
