@@ -39,6 +39,7 @@ add_subdirectory(db)
 add_subdirectory(analysis)
 add_subdirectory(reports)
 add_subdirectory(campaign)
+add_subdirectory(cli)
 add_subdirectory(bench)
 
 if(FLOWARREST_BUILD_TESTS)

@@ -176,7 +176,7 @@ class InstantExecutor final : public Executor {
 double time_command(const std::string& program, std::vector<std::string> args) {
   args.insert(args.begin(), program);
   const auto start = Clock::now();
-  const internal::ProgramResult r = internal::run_program(args);
+  const campaign::internal::ProgramResult r = campaign::internal::run_program(args);
   const double seconds = seconds_since(start);
   if (!r.ok()) throw std::runtime_error(fmt::format("{} {} failed ({}): {}", program, args[1], r.exit_status, r.err));
   return seconds;

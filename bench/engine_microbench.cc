@@ -8,7 +8,7 @@
 
 #include "engine/contact_forces.h"
 #include "engine/lammps_data.h"
-#include "engine/reference_contact_forces.h"
+#include "engine/testing/reference_contact_forces.h"
 #include "engine/replicate.h"
 #include "engine/simulation.h"
 
@@ -77,7 +77,7 @@ BENCHMARK(BM_ContactForces)->Arg(1)->Arg(2)->Arg(4)->Arg(8);
 
 // The plain loop kept as the oracle, for the batched loop's gain.
 void BM_ReferenceContactForces(benchmark::State& state) {
-  force_call_benchmark(state, [](auto&&... args) { reference_contact_forces(args..., TallyLevel::kVirial); });
+  force_call_benchmark(state, [](auto&&... args) { testing::reference_contact_forces(args..., TallyLevel::kVirial); });
 }
 BENCHMARK(BM_ReferenceContactForces)->Arg(1)->Arg(2)->Arg(4);
 

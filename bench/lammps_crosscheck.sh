@@ -57,7 +57,7 @@ Options:
   --jobs J              runs at a time (default 1)
   --lmp PATH            LAMMPS executable (default $LMP, else lmp)
   --flowarrest PATH     flowarrest executable (default $FLOWARREST, else
-                        build/campaign/flowarrest next to bench/)
+                        build/flowarrest next to bench/)
   --data-dir DIR        per-run outputs, reused when their inputs are unchanged (default
                         bench/data/crosscheck)
   --out FILE            the Markdown report (default reports/validation/lammps_crosscheck.md)
@@ -82,7 +82,7 @@ JOBS=1
 DRIVE_STRESS=contact+kinetic+rotational
 CELL_DOF=volume+shear
 LMP_BIN="${LMP:-lmp}"
-FA_BIN="${FLOWARREST:-$ROOT/build/campaign/flowarrest}"
+FA_BIN="${FLOWARREST:-$ROOT/build/flowarrest}"
 DATA_DIR="$HERE/data/crosscheck"
 OUT="$ROOT/reports/validation/lammps_crosscheck.md"
 RERUN=0

@@ -40,7 +40,7 @@ Options:
                         differ in speed by 20% and more (default: not pinned)
   --lmp PATH            LAMMPS executable (default $LMP, else lmp)
   --flowarrest PATH     flowarrest executable (default $FLOWARREST, else
-                        build/campaign/flowarrest next to bench/)
+                        build/flowarrest next to bench/)
   --data-dir DIR        cache of generated systems and run outputs (default bench/data)
   --regenerate          regenerate the systems even when cached
   --generate-only       build (or reuse) the systems, print their phi and Z, time nothing
@@ -73,7 +73,7 @@ STRESS_RATIO=0.2
 SEED=1
 CPU=
 LMP_BIN="${LMP:-lmp}"
-FA_BIN="${FLOWARREST:-$ROOT/build/campaign/flowarrest}"
+FA_BIN="${FLOWARREST:-$ROOT/build/flowarrest}"
 SCALING_BIN="${SIZE_SCALING:-$ROOT/build/bench/flowarrest_size_scaling}"
 DATA_DIR="$HERE/data"
 REGENERATE=0

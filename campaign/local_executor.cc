@@ -13,7 +13,7 @@
 #include <thread>
 #include <unistd.h>
 
-#include "campaign/internal/text_file.h"
+#include "campaign/text_file.h"
 
 namespace flowarrest {
 
@@ -113,7 +113,7 @@ pid_t LocalExecutor::start_one(const RunTask& task) {
     return 0;  // a worker of an earlier manager is still finishing this run
   }
   // Checked: a spec cut short by a full disk would fail the run as bad input.
-  internal::write_atomically((dir / "spec.json").string(), task.spec_json + "\n");
+  write_atomically((dir / "spec.json").string(), task.spec_json + "\n");
   std::vector<std::string> args{program_, "run"};
   if (fs::exists(dir / "out.partial" / "checkpoint.bin")) {
     args.insert(args.end(), {"--resume", "out"});

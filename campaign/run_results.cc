@@ -1,6 +1,6 @@
 #include "campaign/run_results.h"
 
-#include "campaign/internal/text_file.h"
+#include "campaign/text_file.h"
 
 #include <fmt/format.h>
 #include <fstream>
@@ -16,7 +16,7 @@ using nlohmann::json;
 namespace {
 
 std::string read_file(const fs::path& path) {
-  auto text = internal::read_text(path);
+  auto text = read_text(path);
   if (!text) throw RunResultError(fmt::format("{}: cannot open", path.string()));
   return std::move(*text);
 }

@@ -11,7 +11,7 @@
 #include <sstream>
 #include <thread>
 
-#include "campaign/internal/text_file.h"
+#include "campaign/text_file.h"
 #include "campaign/internal/subprocess.h"
 #include "campaign/worker_record.h"
 
@@ -84,13 +84,15 @@ void save_slurm_settings(const fs::path& work_dir, const SlurmSettings& s) {
                {"array_max", s.array_max},       {"runs_per_task", s.runs_per_task},
                {"sbatch_args", s.sbatch_args},   {"signal_seconds", s.signal_seconds},
                {"program", s.program},           {"job_name", s.job_name}};
-  internal::write_atomically(settings_path(work_dir).string(), j.dump(2) + "\n");
+  write_atomically(settings_path(work_dir).string(), j.dump(2) + "\n");
 }
+
+bool sbatch_on_path() { return campaign::internal::run_program({"sbatch", "--version"}).exit_status != 127; }
 
 SlurmSettings load_slurm_settings(const fs::path& work_dir) {
   const fs::path path = settings_path(work_dir);
   try {
-    const json j = json::parse(internal::read_text(path).value_or(""));
+    const json j = json::parse(read_text(path).value_or(""));
     SlurmSettings s;
     s.partition = j.at("partition").get<std::string>();
     s.time_limit = j.at("time_limit").get<std::string>();
@@ -115,7 +117,7 @@ SlurmExecutor::SlurmExecutor(fs::path work_dir, SlurmSettings settings)
   for (const auto& entry : fs::directory_iterator(slurm_dir() / "jobs")) {
     if (entry.path().extension() != ".json") continue;
     try {
-      const json j = json::parse(internal::read_text(entry.path()).value_or(""));
+      const json j = json::parse(read_text(entry.path()).value_or(""));
       Job job;
       job.id = j.at("job_id").get<std::int64_t>();
       job.tasks = j.at("tasks").get<std::vector<std::vector<std::string>>>();
@@ -130,7 +132,7 @@ SlurmExecutor::SlurmExecutor(fs::path work_dir, SlurmSettings settings)
 int SlurmExecutor::max_array_size() const {
   if (max_array_size_ > 0) return max_array_size_;
   max_array_size_ = 1001;  // Slurm's default
-  const internal::ProgramResult r = internal::run_program({"scontrol", "show", "config"});
+  const campaign::internal::ProgramResult r = campaign::internal::run_program({"scontrol", "show", "config"});
   std::stringstream s(r.out);
   for (std::string line; std::getline(s, line);) {
     if (line.rfind("MaxArraySize", 0) != 0) continue;
@@ -170,9 +172,9 @@ std::int64_t SlurmExecutor::submit_array(const std::string& name, const std::vec
     for (std::size_t k = 0; k < task.size(); ++k) lines += (k ? " " : "") + task[k]->hash;
     lines += "\n";
   }
-  internal::write_atomically(list.string(), lines);
+  write_atomically(list.string(), lines);
   // What sbatch could misparse in a directive (a path with spaces) goes on its command line.
-  internal::write_atomically(
+  write_atomically(
       script.string(),
       fmt::format("#!/bin/bash\n"
                   "# flowarrest array: task i runs the runs on line i + 1 of {0}\n"
@@ -190,7 +192,7 @@ std::int64_t SlurmExecutor::submit_array(const std::string& name, const std::vec
   if (!settings_.time_limit.empty()) argv.push_back("--time=" + settings_.time_limit);
   argv.insert(argv.end(), settings_.sbatch_args.begin(), settings_.sbatch_args.end());
   argv.push_back(script.string());
-  const internal::ProgramResult r = internal::run_program(argv);
+  const campaign::internal::ProgramResult r = campaign::internal::run_program(argv);
   if (!r.ok()) {
     std::string message = r.err.empty() ? r.out : r.err;
     std::replace(message.begin(), message.end(), '\n', ' ');
@@ -221,7 +223,7 @@ std::int64_t SlurmExecutor::submit_array(const std::string& name, const std::vec
 
 void SlurmExecutor::save_job(const Job& job) const {
   const json j{{"job_id", job.id}, {"tasks", job.tasks}, {"run_ids", job.run_ids}};
-  internal::write_atomically((slurm_dir() / "jobs" / fmt::format("{}.json", job.id)).string(), j.dump() + "\n");
+  write_atomically((slurm_dir() / "jobs" / fmt::format("{}.json", job.id)).string(), j.dump() + "\n");
 }
 
 std::vector<std::int64_t> SlurmExecutor::job_ids() const {
@@ -239,7 +241,7 @@ std::string joined_ids(const std::vector<std::int64_t>& ids) {
 // squeue's lines for the jobs (one per array task), or nothing when squeue cannot tell.
 std::optional<std::vector<std::string>> squeue_lines(const std::vector<std::int64_t>& ids, const char* format) {
   if (ids.empty()) return std::vector<std::string>{};
-  const internal::ProgramResult r = internal::run_program({"squeue", "-h", "-r", "-j", joined_ids(ids), "-o", format});
+  const campaign::internal::ProgramResult r = campaign::internal::run_program({"squeue", "-h", "-r", "-j", joined_ids(ids), "-o", format});
   if (!r.ok()) {
     // Jobs that have all left the queue (and slurmctld's memory) are "invalid" to squeue.
     if (r.err.find("Invalid job id") != std::string::npos) return std::vector<std::string>{};
@@ -343,7 +345,7 @@ RunCompletion SlurmExecutor::settle(const Job& job, std::size_t task, std::int64
     c.reason = record->reason;
     return c;
   }
-  const internal::ProgramResult r = internal::run_program({"scontrol", "-o", "show", "job", id});
+  const campaign::internal::ProgramResult r = campaign::internal::run_program({"scontrol", "-o", "show", "job", id});
   const std::string state = r.ok() ? scontrol_field(r.out, "JobState") : "";
   const std::string exit_code = r.ok() ? scontrol_field(r.out, "ExitCode") : "";
   const bool checkpointed = fs::exists(run_dir(hash) / "out.partial" / "checkpoint.bin");

@@ -43,6 +43,9 @@ SlurmSettings load_slurm_settings(const std::filesystem::path& work_dir);
 void save_slurm_settings(const std::filesystem::path& work_dir, const SlurmSettings& s);
 bool has_slurm_settings(const std::filesystem::path& work_dir);
 
+// Whether sbatch can be started from PATH, checked before a launch writes anything.
+bool sbatch_on_path();
+
 // Queued and running array tasks of the campaign's jobs, as squeue shows them.
 struct SlurmQueueCounts {
   long pending = 0, running = 0, other = 0;

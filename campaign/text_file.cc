@@ -1,4 +1,4 @@
-#include "campaign/internal/text_file.h"
+#include "campaign/text_file.h"
 
 #include <cerrno>
 #include <cstring>
@@ -10,7 +10,7 @@
 #include <system_error>
 #include <unistd.h>
 
-namespace flowarrest::internal {
+namespace flowarrest {
 
 void write_atomically(const std::string& path, const std::string& text) {
   const std::string temp = fmt::format("{}.tmp.{}", path, ::getpid());
@@ -42,4 +42,4 @@ std::optional<std::string> read_text(const std::filesystem::path& path) {
   return s.str();
 }
 
-}  // namespace flowarrest::internal
+}  // namespace flowarrest

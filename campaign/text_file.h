@@ -4,7 +4,7 @@
 #include <optional>
 #include <string>
 
-namespace flowarrest::internal {
+namespace flowarrest {
 
 // Writes through a temporary file next to the target and renames it, so that a reader never
 // sees a partial file. Throws std::invalid_argument naming the path when it cannot.
@@ -13,4 +13,4 @@ void write_atomically(const std::string& path, const std::string& text);
 // The file's contents; nothing when it cannot be opened.
 std::optional<std::string> read_text(const std::filesystem::path& path);
 
-}  // namespace flowarrest::internal
+}  // namespace flowarrest

@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <utility>
 
-#include "campaign/internal/text_file.h"
+#include "campaign/text_file.h"
 
 namespace flowarrest {
 
@@ -27,7 +27,7 @@ void write_worker_record(const std::filesystem::path& run_dir, const WorkerRecor
     if (k == record.kind) kind = name;
   }
   const nlohmann::json j{{"task", record.task}, {"kind", kind}, {"reason", record.reason}};
-  internal::write_atomically((run_dir / "worker.json").string(), j.dump() + "\n");
+  write_atomically((run_dir / "worker.json").string(), j.dump() + "\n");
 }
 
 std::optional<WorkerRecord> read_worker_record(const std::filesystem::path& run_dir) {

@@ -1,18 +1,18 @@
-#include "campaign/analyze_lammps_command.h"
+#include "cli/analyze_lammps_command.h"
 
 #include <cmath>
 #include <fmt/format.h>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "campaign/internal/text_file.h"
-#include "campaign/judgement_text.h"
+#include "campaign/text_file.h"
+#include "cli/judgement_text.h"
 #include "engine/lammps_log.h"
 #include "engine/run_config.h"
 #include "engine/run_judge.h"
 #include "engine/thermo_samples.h"
 
-namespace flowarrest {
+namespace flowarrest::cli {
 
 namespace {
 
@@ -142,7 +142,7 @@ int analyze(const AnalyzeLammpsOptions& o) {
   const double tc = collision_time(config.contact);
   if (!o.out_path.empty()) {
     try {
-      internal::write_atomically(o.out_path, analysis_json(a, o.log_path, tc).dump(2) + "\n");
+      write_atomically(o.out_path, analysis_json(a, o.log_path, tc).dump(2) + "\n");
     } catch (const std::invalid_argument& e) {
       std::cerr << "error: --out: " << e.what() << "\n";
       return 2;
@@ -168,4 +168,4 @@ int analyze_lammps_command(const AnalyzeLammpsOptions& o) {
   return 2;
 }
 
-}  // namespace flowarrest
+}  // namespace flowarrest::cli

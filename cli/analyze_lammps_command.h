@@ -6,7 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
-namespace flowarrest {
+namespace flowarrest::cli {
 
 struct AnalyzeLammpsOptions {
   std::string log_path;
@@ -19,4 +19,4 @@ void add_analyze_lammps_command(CLI::App& app, AnalyzeLammpsOptions& options);
 // with one line naming the file and the line, column or field.
 int analyze_lammps_command(const AnalyzeLammpsOptions& options);
 
-}  // namespace flowarrest
+}  // namespace flowarrest::cli

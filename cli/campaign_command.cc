@@ -1,4 +1,4 @@
-#include "campaign/campaign_command.h"
+#include "cli/campaign_command.h"
 
 #include <algorithm>
 #include <atomic>
@@ -15,18 +15,17 @@
 
 #include "campaign/campaign_config.h"
 #include "campaign/campaign_manager.h"
-#include "campaign/input_errors.h"
-#include "campaign/run_command.h"
+#include "cli/input_errors.h"
+#include "cli/run_command.h"
 #include "analysis/bracket.h"
-#include "campaign/internal/subprocess.h"
 #include "campaign/slurm_executor.h"
-#include "campaign/table_format.h"
+#include "cli/table_format.h"
 #include "db/store.h"
 #include "engine/run.h"
 #include "engine/run_config.h"
 #include "reports/critical_table.h"
 
-namespace flowarrest {
+namespace flowarrest::cli {
 
 // A campaign by name, or the only one in the database.
 std::int64_t resolve_campaign(const db::Store& store, const std::string& db_path, const std::string& name) {
@@ -188,7 +187,7 @@ SlurmSettings slurm_settings(const CampaignCommandOptions& o, const CampaignConf
           *seconds));
     }
   }
-  if (internal::run_program({"sbatch", "--version"}).exit_status == 127) {
+  if (!sbatch_on_path()) {
     throw std::invalid_argument("campaign launch: --executor slurm: sbatch is not on PATH");
   }
   SlurmSettings s;
@@ -396,4 +395,65 @@ int campaign_status(const CampaignCommandOptions& o) {
   });
 }
 
-}  // namespace flowarrest
+void add_campaign_commands(CLI::App& app, CampaignCommandOptions& o) {
+  CLI::App* campaign = app.add_subcommand("campaign", "Phase-diagram campaigns recorded in SQLite");
+  campaign->require_subcommand(1);
+  CLI::App* launch = campaign->add_subcommand(
+      "launch", "Plan and run a campaign (JSON config, documented in README.md); relaunching reuses every run already done");
+  launch->add_option("CONFIG", o.config_path, "Campaign config (JSON)")->required();
+  CLI::App* resume = campaign->add_subcommand(
+      "resume", "Continue a stopped or killed campaign exactly where it stopped; running runs restart from their checkpoints "
+                "(a Slurm campaign with the Slurm settings of its launch, collecting the tasks still in Slurm)");
+  CLI::App* status = campaign->add_subcommand(
+      "status", "Counts per status (and a Slurm campaign's array tasks pending and running), the bracket per mu_s and an ETA");
+  for (CLI::App* sub : {launch, resume, status}) {
+    sub->add_option("--db", o.db_path, "Results database (SQLite); run directories go next to it in DB.runs/")
+        ->required();
+  }
+  for (CLI::App* sub : {resume, status}) {
+    sub->add_option("--campaign", o.campaign, "Campaign name (needed when the database holds several)");
+  }
+  CLI::App* sync = campaign->add_subcommand(
+      "sync", "For a Slurm campaign: record the tasks that have finished, submit what the next round needs, and "
+              "return (safe to repeat, or to run from cron)");
+  sync->add_option("--db", o.db_path, "Results database (SQLite) of a campaign launched with --executor slurm")
+      ->required();
+  sync->add_option("--campaign", o.campaign, "Campaign name (needed when the database holds several)");
+  sync->add_flag("--quiet,-q", o.quiet, "No progress output");
+  for (CLI::App* sub : {launch, resume}) {
+    sub->add_option("--workers", o.workers, "Worker processes (default: the config's, else one per core)")
+        ->check(CLI::Range(1, 4096));
+    sub->add_flag("--quiet,-q", o.quiet, "No progress output");
+    sub->add_option("--poll", o.poll_seconds, "Slurm: seconds between polls of squeue (0.01 to 3600)")
+        ->default_str("10")
+        ->check(CLI::Range(0.01, 3600.0));
+  }
+  launch->add_option("--executor", o.executor, "local (a process pool on this machine) or slurm (job arrays)")
+      ->default_str("local")
+      ->check(CLI::IsMember({"local", "slurm"}));
+  launch->add_option("--partition", o.partition, "Slurm partition (default: the cluster's)");
+  launch->add_option("--time", o.time_limit,
+                     "Slurm time limit of each array task, as sbatch takes it (MM, HH:MM:SS, D-HH:MM:SS, ...); runs "
+                     "cut off by it resume from their checkpoints in the next round");
+  launch->add_option("--array-max", o.array_max, "Slurm: tasks of one array running at once (%K); 0: no limit")
+      ->check(CLI::Range(0, 1000000));
+  launch->add_option("--runs-per-task", o.runs_per_task, "Slurm: runs one array task does in turn")
+      ->default_str("1")
+      ->check(CLI::Range(1, 1000000));
+  launch->add_option("--term-before", o.term_before,
+                     "Slurm: seconds before the time limit at which a task is sent SIGTERM to checkpoint")
+      ->default_str("120")
+      ->check(CLI::Range(0, 86400));
+  launch->add_option("--sbatch-arg", o.sbatch_args,
+                     "Slurm: an extra sbatch argument, as --sbatch-arg=--mem=2G (repeatable; passed as it is)")
+      ->allow_extra_args(false);
+  launch->add_option("--worker-program", o.worker_program,
+                     "Slurm: the flowarrest binary the array tasks run, as the nodes see it (default: this one)");
+  launch->add_flag("--check", o.check,
+                   "Check the config without running it: validate every run it plans, build one start of "
+                   "each N and take its first steps, and print the plan's size; writes nothing, not even --db");
+  launch->add_flag("--detach", o.detach,
+                   "Slurm: submit the first round and return; `campaign sync` collects and submits the rest");
+}
+
+}  // namespace flowarrest::cli

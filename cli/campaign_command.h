@@ -1,5 +1,5 @@
 #pragma once
-// `flowarrest campaign launch|resume|status|sync` and `flowarrest query`.
+// `flowarrest campaign launch|resume|status|sync` (dump and restore: dump_command.h).
 #include <CLI/CLI.hpp>
 #include <cstdint>
 #include <string>
@@ -7,7 +7,7 @@
 
 #include "db/store.h"
 
-namespace flowarrest {
+namespace flowarrest::cli {
 
 struct CampaignCommandOptions {
   std::string config_path;
@@ -26,27 +26,15 @@ struct CampaignCommandOptions {
   bool check = false;  // launch: validate and take each size's first steps; touch nothing
 };
 
-struct QueryCommandOptions {
-  std::string db_path;
-  std::string campaign;
-  std::vector<double> mu_s, stress_ratio;
-  std::string outcome;
-  bool state_points = false;
-  std::string format = "table";
-  std::string sql;
-  std::vector<std::string> parameters;
-};
-
 // A campaign's id by name, or the only campaign when name is empty; throws db::StoreError
 // (naming db_path) for an unknown name, an empty database, or several campaigns and no name.
 std::int64_t resolve_campaign(const db::Store& store, const std::string& db_path, const std::string& name);
 
 // Each returns the process exit status: 0 done, 2 bad input, 3 interrupted (resume later).
-void add_campaign_commands(CLI::App& app, CampaignCommandOptions& options, QueryCommandOptions& query);
+void add_campaign_commands(CLI::App& app, CampaignCommandOptions& options);
 int campaign_launch(const CampaignCommandOptions& o);
 int campaign_resume(const CampaignCommandOptions& o);
 int campaign_status(const CampaignCommandOptions& o);
 int campaign_sync(const CampaignCommandOptions& o);
-int query_command(const QueryCommandOptions& o);
 
-}  // namespace flowarrest
+}  // namespace flowarrest::cli

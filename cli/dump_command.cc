@@ -1,4 +1,4 @@
-#include "campaign/dump_command.h"
+#include "cli/dump_command.h"
 
 #include <unistd.h>
 
@@ -11,11 +11,11 @@
 #include <optional>
 #include <stdexcept>
 
-#include "campaign/input_errors.h"
+#include "cli/input_errors.h"
 #include "db/dump.h"
 #include "db/store.h"
 
-namespace flowarrest {
+namespace flowarrest::cli {
 namespace {
 
 // The dump goes to a temporary file beside --out, which takes its name only once the dump is
@@ -119,4 +119,4 @@ int campaign_restore(const DumpCommandOptions& o) {
   });
 }
 
-}  // namespace flowarrest
+}  // namespace flowarrest::cli

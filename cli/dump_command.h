@@ -5,7 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
-namespace flowarrest {
+namespace flowarrest::cli {
 
 struct DumpCommandOptions {
   std::string db_path;    // dump: the database read; restore: the one created
@@ -24,4 +24,4 @@ int campaign_dump(const DumpCommandOptions& o);
 // at --db.
 int campaign_restore(const DumpCommandOptions& o);
 
-}  // namespace flowarrest
+}  // namespace flowarrest::cli

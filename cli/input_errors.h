@@ -8,7 +8,7 @@
 #include "db/store.h"
 #include "engine/run_config.h"
 
-namespace flowarrest {
+namespace flowarrest::cli {
 
 template <class Body>
 int exit_status_of(Body&& body) {
@@ -26,4 +26,4 @@ int exit_status_of(Body&& body) {
   return 2;
 }
 
-}  // namespace flowarrest
+}  // namespace flowarrest::cli

@@ -1,8 +1,8 @@
-#include "campaign/judgement_text.h"
+#include "cli/judgement_text.h"
 
 #include <fmt/format.h>
 
-namespace flowarrest {
+namespace flowarrest::cli {
 
 std::vector<std::string> printed_observables() { return {"phi", "mu", "p", "tau", "Z", "ac", "gdot", "I"}; }
 
@@ -19,4 +19,4 @@ std::string judgement_text(const Judgement& j, double tc, const std::vector<std:
   return text;
 }
 
-}  // namespace flowarrest
+}  // namespace flowarrest::cli

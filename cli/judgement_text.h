@@ -10,7 +10,7 @@
 
 #include "engine/run_judge.h"
 
-namespace flowarrest {
+namespace flowarrest::cli {
 
 // The steady-state observables printed, in order.
 std::vector<std::string> printed_observables();
@@ -20,4 +20,4 @@ std::vector<std::string> printed_observables();
 std::string judgement_text(const Judgement& j, double tc,
                            const std::vector<std::string>& observables = printed_observables());
 
-}  // namespace flowarrest
+}  // namespace flowarrest::cli

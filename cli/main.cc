@@ -8,16 +8,19 @@
 #include <string>
 #include <vector>
 
-#include "campaign/analyze_lammps_command.h"
-#include "campaign/campaign_command.h"
-#include "campaign/dump_command.h"
-#include "campaign/report_command.h"
-#include "campaign/run_command.h"
-#include "campaign/start_command.h"
-#include "campaign/worker_command.h"
+#include "cli/analyze_lammps_command.h"
+#include "cli/campaign_command.h"
+#include "cli/dump_command.h"
+#include "cli/query_command.h"
+#include "cli/report_command.h"
+#include "cli/run_command.h"
+#include "cli/start_command.h"
+#include "cli/worker_command.h"
 #include "engine/version.h"
 
 namespace {
+
+namespace cli = flowarrest::cli;
 
 // CLI11 checks for a missing subcommand before it reports unexpected arguments, so a
 // mistyped subcommand or option would read "A subcommand is required"; name it instead.
@@ -83,21 +86,22 @@ namespace {
 int dispatch(CLI::App& app, int argc, char** argv) {
   app.set_version_flag("--version", std::string("flowarrest ") + flowarrest::kEngineVersion);
   app.require_subcommand(1);
-  flowarrest::RunCommandOptions run_options;
-  flowarrest::add_run_command(app, run_options);
-  flowarrest::StartCommandOptions start_options;
-  flowarrest::add_start_command(app, start_options);
-  flowarrest::AnalyzeLammpsOptions analyze_options;
-  flowarrest::add_analyze_lammps_command(app, analyze_options);
-  flowarrest::CampaignCommandOptions campaign_options;
-  flowarrest::QueryCommandOptions query_options;
-  flowarrest::add_campaign_commands(app, campaign_options, query_options);
-  flowarrest::DumpCommandOptions dump_options;
-  flowarrest::add_dump_commands(*app.get_subcommand("campaign"), dump_options);
-  flowarrest::ReportCommandOptions report_options;
-  flowarrest::add_report_commands(app, report_options);
-  flowarrest::WorkerCommandOptions worker_options;
-  flowarrest::add_worker_command(app, worker_options);
+  cli::RunCommandOptions run_options;
+  cli::add_run_command(app, run_options);
+  cli::StartCommandOptions start_options;
+  cli::add_start_command(app, start_options);
+  cli::AnalyzeLammpsOptions analyze_options;
+  cli::add_analyze_lammps_command(app, analyze_options);
+  cli::CampaignCommandOptions campaign_options;
+  cli::add_campaign_commands(app, campaign_options);
+  cli::QueryCommandOptions query_options;
+  cli::add_query_command(app, query_options);
+  cli::DumpCommandOptions dump_options;
+  cli::add_dump_commands(*app.get_subcommand("campaign"), dump_options);
+  cli::ReportCommandOptions report_options;
+  cli::add_report_commands(app, report_options);
+  cli::WorkerCommandOptions worker_options;
+  cli::add_worker_command(app, worker_options);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -111,24 +115,24 @@ int dispatch(CLI::App& app, int argc, char** argv) {
     std::cerr << "error: " << parse_error_message(app, e) << " (see flowarrest --help)\n";
     return 2;
   }
-  if (app.got_subcommand("run")) return flowarrest::run_command(run_options);
-  if (app.got_subcommand("start")) return flowarrest::start_command(start_options);
-  if (app.got_subcommand("analyze-lammps")) return flowarrest::analyze_lammps_command(analyze_options);
-  if (app.got_subcommand("query")) return flowarrest::query_command(query_options);
-  if (app.got_subcommand("worker")) return flowarrest::worker_command(worker_options);
+  if (app.got_subcommand("run")) return cli::run_command(run_options);
+  if (app.got_subcommand("start")) return cli::start_command(start_options);
+  if (app.got_subcommand("analyze-lammps")) return cli::analyze_lammps_command(analyze_options);
+  if (app.got_subcommand("query")) return cli::query_command(query_options);
+  if (app.got_subcommand("worker")) return cli::worker_command(worker_options);
   if (CLI::App* report = app.get_subcommand("report"); report->parsed()) {
-    if (report->got_subcommand("critical")) return flowarrest::report_critical(report_options);
-    if (report->got_subcommand("figures")) return flowarrest::report_figures(report_options);
-    if (report->got_subcommand("all")) return flowarrest::report_all(report_options);
-    if (report->got_subcommand("compare")) return flowarrest::report_compare(report_options);
+    if (report->got_subcommand("critical")) return cli::report_critical(report_options);
+    if (report->got_subcommand("figures")) return cli::report_figures(report_options);
+    if (report->got_subcommand("all")) return cli::report_all(report_options);
+    if (report->got_subcommand("compare")) return cli::report_compare(report_options);
   }
   if (CLI::App* campaign = app.get_subcommand("campaign"); campaign->parsed()) {
-    if (campaign->got_subcommand("launch")) return flowarrest::campaign_launch(campaign_options);
-    if (campaign->got_subcommand("resume")) return flowarrest::campaign_resume(campaign_options);
-    if (campaign->got_subcommand("status")) return flowarrest::campaign_status(campaign_options);
-    if (campaign->got_subcommand("sync")) return flowarrest::campaign_sync(campaign_options);
-    if (campaign->got_subcommand("dump")) return flowarrest::campaign_dump(dump_options);
-    if (campaign->got_subcommand("restore")) return flowarrest::campaign_restore(dump_options);
+    if (campaign->got_subcommand("launch")) return cli::campaign_launch(campaign_options);
+    if (campaign->got_subcommand("resume")) return cli::campaign_resume(campaign_options);
+    if (campaign->got_subcommand("status")) return cli::campaign_status(campaign_options);
+    if (campaign->got_subcommand("sync")) return cli::campaign_sync(campaign_options);
+    if (campaign->got_subcommand("dump")) return cli::campaign_dump(dump_options);
+    if (campaign->got_subcommand("restore")) return cli::campaign_restore(dump_options);
   }
   return 2;
 }

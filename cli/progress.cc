@@ -1,11 +1,11 @@
-#include "campaign/progress.h"
+#include "cli/progress.h"
 
 #include <cstdio>
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
-namespace flowarrest {
+namespace flowarrest::cli {
 
 ProgressReporter::ProgressReporter(bool enabled, double collision_time)
     : enabled_(enabled),
@@ -50,4 +50,4 @@ void ProgressReporter::finish() {
   line_open_ = false;
 }
 
-}  // namespace flowarrest
+}  // namespace flowarrest::cli

@@ -5,7 +5,7 @@
 
 #include "engine/observables.h"
 
-namespace flowarrest {
+namespace flowarrest::cli {
 
 class ProgressReporter {
  public:
@@ -28,4 +28,4 @@ class ProgressReporter {
   std::chrono::steady_clock::time_point start_, last_draw_;
 };
 
-}  // namespace flowarrest
+}  // namespace flowarrest::cli

@@ -1,4 +1,4 @@
-#include "campaign/report_command.h"
+#include "cli/report_command.h"
 
 #include <filesystem>
 #include <fmt/format.h>
@@ -9,9 +9,9 @@
 #include <system_error>
 #include <unistd.h>
 
-#include "campaign/campaign_command.h"
-#include "campaign/input_errors.h"
-#include "campaign/internal/text_file.h"
+#include "cli/campaign_command.h"
+#include "cli/input_errors.h"
+#include "campaign/text_file.h"
 #include "db/store.h"
 #include "reports/bundle.h"
 #include "reports/critical_table.h"
@@ -21,7 +21,7 @@
 #include "reports/reference_comparison.h"
 #include "reports/gnuplot.h"
 
-namespace flowarrest {
+namespace flowarrest::cli {
 
 namespace {
 
@@ -58,7 +58,7 @@ void write_or_print(const ReportCommandOptions& o, const std::string& text) {
   if (o.out.empty()) {
     std::cout << text;
   } else {
-    internal::write_atomically(o.out, text);
+    write_atomically(o.out, text);
   }
 }
 
@@ -245,4 +245,4 @@ void add_report_commands(CLI::App& app, ReportCommandOptions& o) {
   add_critical_from_option(*all, o);
 }
 
-}  // namespace flowarrest
+}  // namespace flowarrest::cli

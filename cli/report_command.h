@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-namespace flowarrest {
+namespace flowarrest::cli {
 
 struct ReportCommandOptions {
   std::string db_path;
@@ -34,4 +34,4 @@ int report_compare(const ReportCommandOptions& o);
 // Exit status as report_figures.
 int report_all(const ReportCommandOptions& o);
 
-}  // namespace flowarrest
+}  // namespace flowarrest::cli

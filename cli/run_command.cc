@@ -1,4 +1,4 @@
-#include "campaign/run_command.h"
+#include "cli/run_command.h"
 
 #include <atomic>
 #include <csignal>
@@ -8,15 +8,15 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
-#include "campaign/demo_config.h"
-#include "campaign/judgement_text.h"
-#include "campaign/progress.h"
+#include "cli/demo_config.h"
+#include "cli/judgement_text.h"
+#include "cli/progress.h"
 #include "engine/checkpoint.h"
 #include "engine/lammps_data.h"
 #include "engine/run.h"
 #include "engine/run_config.h"
 
-namespace flowarrest {
+namespace flowarrest::cli {
 
 std::string config_or_demo_name(const std::string& path) {
   return path.empty() ? "configs/demo.json (embedded)" : path;
@@ -207,4 +207,4 @@ int run_command(const RunCommandOptions& o) {
   return 2;
 }
 
-}  // namespace flowarrest
+}  // namespace flowarrest::cli

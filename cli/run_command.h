@@ -5,7 +5,7 @@
 
 #include "engine/run_config.h"
 
-namespace flowarrest {
+namespace flowarrest::cli {
 
 struct RunCommandOptions {
   std::string config_path;  // empty: the embedded default (configs/demo.json)
@@ -30,4 +30,4 @@ void add_run_command(CLI::App& app, RunCommandOptions& options);
 // SIGTERM or SIGINT with a checkpoint written (continue with --resume).
 int run_command(const RunCommandOptions& options);
 
-}  // namespace flowarrest
+}  // namespace flowarrest::cli

@@ -1,18 +1,18 @@
-#include "campaign/start_command.h"
+#include "cli/start_command.h"
 
 #include <fmt/format.h>
 #include <iostream>
 #include <sstream>
 
-#include "campaign/internal/text_file.h"
-#include "campaign/run_command.h"
+#include "campaign/text_file.h"
+#include "cli/run_command.h"
 #include "engine/lammps_data.h"
 #include "engine/neighbor_list.h"
 #include "engine/random_start.h"
 #include "engine/run.h"
 #include "engine/run_config.h"
 
-namespace flowarrest {
+namespace flowarrest::cli {
 
 void add_start_command(CLI::App& app, StartCommandOptions& o) {
   CLI::App* start = app.add_subcommand(
@@ -52,7 +52,7 @@ int write_start(const StartCommandOptions& o) {
   // range): a start that cannot run is no start.
   make_simulation(config, state);
   try {
-    internal::write_atomically(o.out_path, data_file_text(state));
+    write_atomically(o.out_path, data_file_text(state));
   } catch (const std::invalid_argument& e) {
     std::cerr << "error: --out: " << e.what() << "\n";
     return 2;
@@ -78,4 +78,4 @@ int start_command(const StartCommandOptions& o) {
   return 2;
 }
 
-}  // namespace flowarrest
+}  // namespace flowarrest::cli

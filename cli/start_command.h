@@ -6,7 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
-namespace flowarrest {
+namespace flowarrest::cli {
 
 struct StartCommandOptions {
   std::string config_path;  // empty: the embedded default (configs/demo.json)
@@ -18,4 +18,4 @@ void add_start_command(CLI::App& app, StartCommandOptions& options);
 // output), with one line naming the file and the field.
 int start_command(const StartCommandOptions& options);
 
-}  // namespace flowarrest
+}  // namespace flowarrest::cli

@@ -1,4 +1,4 @@
-#include "campaign/table_format.h"
+#include "cli/table_format.h"
 
 #include "reports/table_text.h"
 
@@ -11,7 +11,7 @@
 #include <string>
 #include <utility>
 
-namespace flowarrest {
+namespace flowarrest::cli {
 
 TableFormat parse_table_format(const std::string& name) {
   if (name == "table") return TableFormat::kTable;
@@ -102,4 +102,4 @@ void print_table(std::ostream& out, const TextTable& t, TableFormat format) {
   }
 }
 
-}  // namespace flowarrest
+}  // namespace flowarrest::cli

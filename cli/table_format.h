@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-namespace flowarrest {
+namespace flowarrest::cli {
 
 struct TextTable {
   std::vector<std::string> columns;
@@ -16,4 +16,4 @@ enum class TableFormat { kTable, kCsv, kJson };
 TableFormat parse_table_format(const std::string& name);
 void print_table(std::ostream& out, const TextTable& t, TableFormat format);
 
-}  // namespace flowarrest
+}  // namespace flowarrest::cli

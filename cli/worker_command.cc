@@ -1,4 +1,4 @@
-#include "campaign/worker_command.h"
+#include "cli/worker_command.h"
 
 #include <algorithm>
 #include <atomic>
@@ -13,12 +13,12 @@
 #include <unistd.h>
 #include <vector>
 
-#include "campaign/input_errors.h"
-#include "campaign/internal/text_file.h"
+#include "cli/input_errors.h"
+#include "campaign/text_file.h"
 #include "campaign/local_executor.h"
 #include "campaign/worker_record.h"
 
-namespace flowarrest {
+namespace flowarrest::cli {
 
 namespace fs = std::filesystem;
 
@@ -64,7 +64,7 @@ std::string this_task() {
 }
 
 std::string read_spec(const fs::path& dir) {
-  std::string text = internal::read_text(dir / "spec.json").value_or("");
+  std::string text = read_text(dir / "spec.json").value_or("");
   while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.pop_back();
   return text;
 }
@@ -122,4 +122,4 @@ int worker_command(const WorkerCommandOptions& o) {
   });
 }
 
-}  // namespace flowarrest
+}  // namespace flowarrest::cli

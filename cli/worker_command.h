@@ -7,7 +7,7 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
-namespace flowarrest {
+namespace flowarrest::cli {
 
 struct WorkerCommandOptions {
   std::string work_dir;
@@ -20,4 +20,4 @@ void add_worker_command(CLI::App& app, WorkerCommandOptions& o);
 // left; 1: a run crashed; 2: bad input.
 int worker_command(const WorkerCommandOptions& o);
 
-}  // namespace flowarrest
+}  // namespace flowarrest::cli

@@ -14,7 +14,6 @@ add_library(flowarrest_engine
   observables.cc
   particles.cc
   random_start.cc
-  reference_contact_forces.cc
   replicate.cc
   run.cc
   run_config.cc
@@ -31,3 +30,10 @@ add_library(flowarrest_engine
 target_compile_options(flowarrest_engine PRIVATE -fno-math-errno -fno-trapping-math -ffp-contract=off)
 target_include_directories(flowarrest_engine PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(flowarrest_engine PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json spdlog::spdlog)
+
+# The plain pair loop, the oracle the batched one is tested against: test support, linked by the
+# tests and the micro-benchmarks, never by the program. Compiled with the engine's options, so
+# that the two round alike.
+add_library(flowarrest_engine_testing testing/reference_contact_forces.cc)
+target_compile_options(flowarrest_engine_testing PRIVATE -fno-math-errno -fno-trapping-math -ffp-contract=off)
+target_link_libraries(flowarrest_engine_testing PUBLIC flowarrest_engine)

@@ -53,12 +53,12 @@ void sync_directory(const std::filesystem::path& dir) {
 }  // namespace
 
 void write_checkpoint_file(const std::filesystem::path& path, const std::string& payload) {
-  internal::BinaryWriter header;
+  engine::internal::BinaryWriter header;
   for (char c : kMagic) header.put(c);
   header.put(kCheckpointFormatVersion);
   header.put(kByteOrderMark);
   header.put<std::uint64_t>(payload.size());
-  header.put(internal::fnv1a64(payload));
+  header.put(engine::internal::fnv1a64(payload));
   std::filesystem::path tmp = path;
   tmp += ".tmp";
   write_all_and_sync(tmp, header.bytes() + payload);
@@ -81,7 +81,7 @@ std::string read_checkpoint_file(const std::filesystem::path& path) {
   auto refuse = [&](const std::string& why) {
     return CheckpointError(fmt::format("{}: refusing the checkpoint: {}", path.string(), why));
   };
-  internal::BinaryReader r(bytes);
+  engine::internal::BinaryReader r(bytes);
   try {
     for (char c : kMagic) {
       if (r.get<char>() != c) throw refuse("not a flowarrest checkpoint");
@@ -97,9 +97,9 @@ std::string read_checkpoint_file(const std::filesystem::path& path) {
     constexpr std::size_t kHeaderBytes = 32;
     if (bytes.size() - kHeaderBytes != size) throw refuse("truncated or padded (size mismatch)");
     std::string payload = bytes.substr(kHeaderBytes);
-    if (internal::fnv1a64(payload) != checksum) throw refuse("checksum mismatch (the file is corrupt)");
+    if (engine::internal::fnv1a64(payload) != checksum) throw refuse("checksum mismatch (the file is corrupt)");
     return payload;
-  } catch (const internal::TruncatedData&) {
+  } catch (const engine::internal::TruncatedData&) {
     throw refuse("truncated header");
   }
 }

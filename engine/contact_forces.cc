@@ -4,12 +4,13 @@
 #include <array>
 #include <cmath>
 
+#include "engine/internal/contact_batch.h"
 #include "engine/internal/contact_tally.h"
 #include "engine/internal/cpu_clones.h"
 
 namespace flowarrest {
 
-namespace internal {
+namespace engine::internal {
 
 void ContactBatch::reserve(std::size_t pairs) {
   const std::size_t n = (pairs + kLanes - 1) / kLanes;
@@ -18,15 +19,15 @@ void ContactBatch::reserve(std::size_t pairs) {
 
 std::size_t ContactBatch::memory_bytes() const { return blocks.capacity() * sizeof(PairBlock); }
 
-}  // namespace internal
+}  // namespace engine::internal
 
 namespace {
 
-using internal::ContactBatch;
-using internal::GatherRecord;
-using internal::ForceRecord;
-using internal::kLanes;
-using internal::PairBlock;
+using engine::internal::ContactBatch;
+using engine::internal::GatherRecord;
+using engine::internal::ForceRecord;
+using engine::internal::kLanes;
+using engine::internal::PairBlock;
 
 // A chunk's batch holds about this many candidate pairs, so that it stays in cache between
 // the passes (24 numbers a pair).
@@ -274,7 +275,7 @@ FLOWARREST_CPU_CLONES void apply(ForceRecord* forces, NeighborList& list, const 
         in.radi = radi;
         in.radj = radj;
         const ContactOutput out{pfx, pfy, pfz, tor1, tor2, tor3, q.ccel[l]};
-        internal::tally_observables(in, out, shear, *call.params, *tally);
+        engine::internal::tally_observables(in, out, shear, *call.params, *tally);
       }
     }
   }
@@ -314,6 +315,14 @@ void compute_at_level(std::size_t n, const GatherRecord* records, ForceRecord* f
 
 }  // namespace
 
+ContactForces::ContactForces(Prefetch prefetch)
+    : state_(std::make_unique<engine::internal::ContactForcesState>()), prefetch_(prefetch) {}
+ContactForces::~ContactForces() = default;
+ContactForces::ContactForces(ContactForces&&) noexcept = default;
+ContactForces& ContactForces::operator=(ContactForces&&) noexcept = default;
+
+const engine::internal::ForceRecord* ContactForces::force_records() const { return state_->force_records.data(); }
+
 void ContactForces::compute(Particles& p, const TriclinicBox& box, NeighborList& list, const ForceCall& call,
                             ContactTally* tally, TallyLevel level) {
   compute_records(p, box, list, call, tally, level);
@@ -326,24 +335,25 @@ void ContactForces::compute_records(const Particles& p, const TriclinicBox& box,
   if (tally) *tally = ContactTally{};
   const bool prefetch =
       prefetch_ == Prefetch::kAlways || (prefetch_ == Prefetch::kAuto && p.size() >= kPrefetchFromParticles);
-  fill_records(p, records_);
-  force_records_.assign(p.size(), ForceRecord{});
-  prefetch ? compute_at_level<true>(p.size(), records_.data(), force_records_.data(), box, list, call, batch_, tally, level)
-           : compute_at_level<false>(p.size(), records_.data(), force_records_.data(), box, list, call, batch_, tally, level);
+  engine::internal::ContactForcesState& s = *state_;
+  fill_records(p, s.records);
+  s.force_records.assign(p.size(), ForceRecord{});
+  prefetch ? compute_at_level<true>(p.size(), s.records.data(), s.force_records.data(), box, list, call, s.batch, tally, level)
+           : compute_at_level<false>(p.size(), s.records.data(), s.force_records.data(), box, list, call, s.batch, tally, level);
 }
 
-void ContactForces::store_forces(Particles& p) const { copy_forces(force_records_, p); }
+void ContactForces::store_forces(Particles& p) const { copy_forces(state_->force_records, p); }
 
 void ContactForces::load_forces(const Particles& p) {
-  force_records_.resize(p.size());
+  state_->force_records.resize(p.size());
   for (std::size_t i = 0; i < p.size(); ++i) {
-    force_records_[i] = {p.fx[i], p.fy[i], p.fz[i], p.tx[i], p.ty[i], p.tz[i]};
+    state_->force_records[i] = {p.fx[i], p.fy[i], p.fz[i], p.tx[i], p.ty[i], p.tz[i]};
   }
 }
 
 std::size_t ContactForces::memory_bytes() const {
-  return batch_.memory_bytes() + records_.capacity() * sizeof(internal::GatherRecord) +
-         force_records_.capacity() * sizeof(internal::ForceRecord);
+  return state_->batch.memory_bytes() + state_->records.capacity() * sizeof(GatherRecord) +
+         state_->force_records.capacity() * sizeof(ForceRecord);
 }
 
 void compute_contact_forces(Particles& p, const TriclinicBox& box, NeighborList& list, const ForceCall& call,

@@ -5,7 +5,7 @@
 // law on all of them in a loop with no branches, gathers or stores into the particles, so
 // that it vectorises (a pair found apart gets no force and loses its history), then add the
 // forces to the particles and write the history back, in list order.
-#include <vector>
+#include <memory>
 
 #include "engine/box.h"
 #include "engine/contact_law.h"
@@ -38,44 +38,10 @@ struct ForceCall {
   Mat3 velocity_gradient = Mat3::Zero();
 };
 
-namespace internal {
-// Pairs go in blocks of kLanes, each field of a block contiguous: one vector register per
-// field for the contact law, and one base address per block for the passes that fill and read
-// it.
-inline constexpr std::size_t kLanes = 8;
-
-struct alignas(64) PairBlock {
-  double delx[kLanes], dely[kLanes], delz[kLanes], rsq[kLanes];
-  // The pair's particles, copied so that the contact law reads only this block.
-  double radi[kLanes], radj[kLanes], meff[kLanes];
-  double vr1[kLanes], vr2[kLanes], vr3[kLanes];
-  double sw1[kLanes], sw2[kLanes], sw3[kLanes];  // r_i w_i + r_j w_j
-  double s1[kLanes], s2[kLanes], s3[kLanes];  // contact history: in, then updated
-  double fx[kLanes], fy[kLanes], fz[kLanes], tor1[kLanes], tor2[kLanes], tor3[kLanes], ccel[kLanes];
-  int j[kLanes];  // the pair's second particle
-};
-
-// What the collect pass reads of a particle, in one record: a pair's second particle costs two
-// cache lines instead of one line in each of eleven arrays. 96 bytes, 32-aligned, so every
-// record lies across exactly two lines.
-struct alignas(32) GatherRecord {
-  double x, y, z, radius, mass, vx, vy, vz, wx, wy, wz, unused;
-};
-
-// A particle's summed force and torque, one cache line: the apply pass's scatter to a pair's
-// second particle touches one line instead of one in each of six arrays.
-struct alignas(64) ForceRecord {
-  double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
-};
-
-// A chunk of the candidate pairs of one force call; kept between calls so that the step loop
-// does not allocate, and small, so that it stays in cache.
-struct ContactBatch {
-  std::vector<PairBlock> blocks;
-  void reserve(std::size_t pairs);  // grows only
-  std::size_t memory_bytes() const;
-};
-}  // namespace internal
+namespace engine::internal {
+struct ContactForcesState;  // engine/internal/contact_batch.h
+struct ForceRecord;
+}  // namespace engine::internal
 
 // Whether the collect and apply passes ask the cache, some pairs ahead, for the lines of each
 // pair's second particle. It changes no result, only speed: in a system larger than the
@@ -85,7 +51,10 @@ enum class Prefetch { kAuto, kAlways, kNever };
 
 class ContactForces {
  public:
-  explicit ContactForces(Prefetch prefetch = Prefetch::kAuto) : prefetch_(prefetch) {}
+  explicit ContactForces(Prefetch prefetch = Prefetch::kAuto);
+  ~ContactForces();
+  ContactForces(ContactForces&&) noexcept;
+  ContactForces& operator=(ContactForces&&) noexcept;
   // Zeroes and recomputes forces and torques, and resets and fills *tally to the given level.
   void compute(Particles& p, const TriclinicBox& box, NeighborList& list, const ForceCall& call,
                ContactTally* tally, TallyLevel level = TallyLevel::kFull);
@@ -94,15 +63,16 @@ class ContactForces {
   // and the columns are filled only when someone looks (store_forces).
   void compute_records(const Particles& p, const TriclinicBox& box, NeighborList& list, const ForceCall& call,
                        ContactTally* tally, TallyLevel level);
-  const std::vector<internal::ForceRecord>& force_records() const { return force_records_; }
+  // One record a particle, in particle order (engine/internal/contact_batch.h).
+  const engine::internal::ForceRecord* force_records() const;
   void store_forces(Particles& p) const;  // force_records() into the columns
   void load_forces(const Particles& p);   // the columns into force_records() (a restored state)
   std::size_t memory_bytes() const;
 
  private:
-  internal::ContactBatch batch_;
-  std::vector<internal::GatherRecord> records_;  // the particles' records, refilled every call
-  std::vector<internal::ForceRecord> force_records_;  // the last call's forces and torques
+  // The batch, the particles' records and the last call's forces: implementation, kept out of
+  // this header.
+  std::unique_ptr<engine::internal::ContactForcesState> state_;
   Prefetch prefetch_;
 };
 

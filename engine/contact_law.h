@@ -62,65 +62,81 @@ class HookeHistoryEvaluator {
       : kn_(p.k_n), kt_(p.k_t), gamman_(p.nu_n), gammat_(p.nu_t), xmu_(p.mu_s),
         history_dt_(update_history ? dt : 0.0), projection_(update_history ? 1.0 : 0.0) {}
 
+  // The steps carry the labels LAMMPS's PairGranHookeHistory::compute gives them, so that the
+  // two read side by side; the caller has formed the "relative translational velocity" (vr) and
+  // the spin sum, and found the pair touching.
   void operator()(const ContactInput& c, double* shear, ContactOutput& out) const {
     const double r = std::sqrt(c.rsq);
     const double rinv = 1.0 / r;
     const double rsqinv = rinv * rinv;
     const double radsum = c.radi + c.radj;
 
+    // normal component
     const double vnnr = c.vr1 * c.delx + c.vr2 * c.dely + c.vr3 * c.delz;
     const double vn1 = c.delx * vnnr * rsqinv;
     const double vn2 = c.dely * vnnr * rsqinv;
     const double vn3 = c.delz * vnnr * rsqinv;
+    // tangential component
     const double vt1 = c.vr1 - vn1;
     const double vt2 = c.vr2 - vn2;
     const double vt3 = c.vr3 - vn3;
 
+    // relative rotational velocity
     const double wr1 = c.sw1 * rinv;
     const double wr2 = c.sw2 * rinv;
     const double wr3 = c.sw3 * rinv;
 
+    // normal forces = Hookian contact + normal velocity damping (meff, the effective mass of
+    // the pair, is the caller's: m_i m_j / (m_i + m_j); no rigid bodies or frozen particles)
     const double damp = c.meff * gamman_ * vnnr * rsqinv;
     const double ccel = kn_ * (radsum - r) * rinv - damp;
 
+    // relative velocities
     const double vtr1 = vt1 - (c.delz * wr2 - c.dely * wr3);
     const double vtr2 = vt2 - (c.delx * wr3 - c.delz * wr1);
     const double vtr3 = vt3 - (c.dely * wr1 - c.delx * wr2);
 
-    // In the set-up call (no update) the increment and the projection are multiplied by zero,
+    // shear history effects. In the set-up call (no update) the increment and the projection are multiplied by zero,
     // which leaves the history's value unchanged (at most the sign of a zero component
     // differs); otherwise by one, which is exact.
     double s1 = shear[0] + vtr1 * history_dt_;
     double s2 = shear[1] + vtr2 * history_dt_;
     double s3 = shear[2] + vtr3 * history_dt_;
-    // LAMMPS measures the history before projecting it: a zero history means "no spring yet".
+    // LAMMPS measures the history before projecting it: a zero history means "no spring yet"
+    // (its shrmag != 0.0).
     const bool has_spring = s1 * s1 + s2 * s2 + s3 * s3 != 0.0;
+    // rotate shear displacements (LAMMPS's `if (shearupdate)` is the factor projection_)
     const double rsht = projection_ * ((s1 * c.delx + s2 * c.dely + s3 * c.delz) * rsqinv);
     s1 -= rsht * c.delx;
     s2 -= rsht * c.dely;
     s3 -= rsht * c.delz;
 
+    // tangential forces = shear + tangential velocity damping
     const double mg = c.meff * gammat_;
     double fs1 = -(kt_ * s1 + mg * vtr1);
     double fs2 = -(kt_ * s2 + mg * vtr2);
     double fs3 = -(kt_ * s3 + mg * vtr3);
 
-    // The cap uses the total normal force, damping included. Written as selects rather than
-    // branches, so that a batch of contacts vectorises.
+    // rescale frictional displacements and forces if needed. The cap uses the total normal
+    // force, damping included. LAMMPS's branches
+    //   if (fs > fn) { if (shrmag != 0.0) { rescale shear and fs by fn/fs } else fs = 0; }
+    // are written as selects, so that a batch of contacts vectorises.
     const double fs_squared = fs1 * fs1 + fs2 * fs2 + fs3 * fs3;
     const double fn = xmu_ * std::fabs(ccel * r);
-    const bool slides = fs_squared > fn * fn;
+    const bool slides = fs_squared > fn * fn;  // fs > fn, compared squared
     // Computed for every pair (inf or NaN where unused) so that no division sits in a branch.
     const double cap_ratio = fn / std::sqrt(fs_squared);
-    const double ratio = has_spring ? cap_ratio : 0.0;
-    const bool rescale = slides & has_spring;
+    const double ratio = has_spring ? cap_ratio : 0.0;  // fn/fs, or the `else fs = 0` branch
+    const bool rescale = slides & has_spring;           // the inner branch, which moves the history
     shear[0] = rescale ? ratio * (s1 + mg * vtr1 / kt_) - mg * vtr1 / kt_ : s1;
     shear[1] = rescale ? ratio * (s2 + mg * vtr2 / kt_) - mg * vtr2 / kt_ : s2;
     shear[2] = rescale ? ratio * (s3 + mg * vtr3 / kt_) - mg * vtr3 / kt_ : s3;
+    // The outer branch: scaled by fn/fs when there is a spring, zeroed when there is none.
     fs1 = slides ? fs1 * ratio : fs1;
     fs2 = slides ? fs2 * ratio : fs2;
     fs3 = slides ? fs3 * ratio : fs3;
 
+    // forces & torques (the caller adds them to i and subtracts them from j)
     out.fx = c.delx * ccel + fs1;
     out.fy = c.dely * ccel + fs2;
     out.fz = c.delz * ccel + fs3;

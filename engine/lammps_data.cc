@@ -23,9 +23,9 @@ namespace flowarrest {
 
 namespace {
 
-using internal::parse_whole;
-using internal::split_fields;
-using internal::trim;
+using engine::internal::parse_whole;
+using engine::internal::split_fields;
+using engine::internal::trim;
 
 constexpr std::string_view kAtomsColumns = "atom-ID atom-type diameter density x y z [ix iy iz]";
 constexpr std::string_view kVelocitiesColumns = "atom-ID vx vy vz omegax omegay omegaz";
@@ -513,7 +513,7 @@ SystemState parse_lammps_data(std::istream& in, const std::string& name_for_erro
 }
 
 SystemState read_lammps_data(const std::string& path) {
-  std::ifstream in = internal::open_for_reading(path, "data file");
+  std::ifstream in = engine::internal::open_for_reading(path, "data file");
   return parse_lammps_data(in, path);
 }
 

@@ -20,9 +20,9 @@ namespace flowarrest {
 
 namespace {
 
-using internal::parse_whole;
-using internal::split_fields;
-using internal::trim;
+using engine::internal::parse_whole;
+using engine::internal::split_fields;
+using engine::internal::trim;
 
 constexpr std::string_view kAtomColumns =
     "id type radius x y z vx vy vz omegax omegay omegaz fx fy fz tqx tqy tqz";
@@ -294,7 +294,7 @@ std::vector<DumpSnapshot> parse_lammps_dump(std::istream& in, const std::string&
 }
 
 std::vector<DumpSnapshot> read_lammps_dump(const std::string& path) {
-  std::ifstream in = internal::open_for_reading(path, "dump file");
+  std::ifstream in = engine::internal::open_for_reading(path, "dump file");
   return parse_lammps_dump(in, path);
 }
 

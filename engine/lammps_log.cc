@@ -6,13 +6,13 @@
 #include <optional>
 
 #include "engine/internal/lammps_text.h"
-#include "engine/lammps_data.h"  // DataFileError, from internal::open_for_reading
+#include "engine/lammps_data.h"  // DataFileError, from engine::internal::open_for_reading
 
 namespace flowarrest {
 
 namespace {
 
-using internal::split_fields;
+using engine::internal::split_fields;
 
 bool starts_with_word(const std::vector<std::string_view>& fields, std::string_view word) {
   return !fields.empty() && fields[0].starts_with(word);
@@ -54,7 +54,7 @@ class ThermoParser {
 
   void handle(const std::vector<std::string_view>& fields, std::string_view text) {
     if (starts_with_word(fields, "ERROR")) {
-      fail_here(fmt::format("LAMMPS stopped with: {}", internal::trim(text)));
+      fail_here(fmt::format("LAMMPS stopped with: {}", engine::internal::trim(text)));
     }
     if (!in_run_) {
       if (!fields.empty() && fields[0] == "Step") begin_run(fields);
@@ -91,7 +91,7 @@ class ThermoParser {
     }
     std::vector<double> values(fields.size());
     for (std::size_t k = 0; k < fields.size(); ++k) {
-      const std::optional<double> value = internal::parse_whole<double>(fields[k]);
+      const std::optional<double> value = engine::internal::parse_whole<double>(fields[k]);
       if (!value) {
         fail_here(fmt::format("column '{}': '{}' is not a number", table_.columns[k], fields[k]));
       }
@@ -134,7 +134,7 @@ ThermoTable parse_lammps_thermo(std::istream& in, const std::string& name_for_er
 ThermoTable read_lammps_thermo(const std::string& path) {
   std::ifstream in;
   try {
-    in = internal::open_for_reading(path, "LAMMPS log");
+    in = engine::internal::open_for_reading(path, "LAMMPS log");
   } catch (const DataFileError& e) {
     throw LammpsLogError(e.what());
   }

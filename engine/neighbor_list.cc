@@ -257,7 +257,7 @@ std::size_t NeighborList::memory_bytes() const {
                         candidate_images_, candidate_shear_, candidate_of_entry_, xc_, yc_, zc_);
 }
 
-void NeighborList::save(internal::BinaryWriter& w) const {
+void NeighborList::save(engine::internal::BinaryWriter& w) const {
   w.put(skin_);
   w.put(range_);
   w.put(builds_);
@@ -270,12 +270,12 @@ void NeighborList::save(internal::BinaryWriter& w) const {
   w.put_vector(x0_);
   w.put_vector(y0_);
   w.put_vector(z0_);
-  internal::put_box(w, box0_);
+  engine::internal::put_box(w, box0_);
   w.put(margin_);
   w.put(mean_selection_interval_);
 }
 
-void NeighborList::restore(internal::BinaryReader& r) {
+void NeighborList::restore(engine::internal::BinaryReader& r) {
   skin_ = r.get<double>();
   range_ = r.get<double>();
   builds_ = r.get<long>();
@@ -289,7 +289,7 @@ void NeighborList::restore(internal::BinaryReader& r) {
   x0_ = r.get_vector<double>();
   y0_ = r.get_vector<double>();
   z0_ = r.get_vector<double>();
-  box0_ = internal::get_box(r);
+  box0_ = engine::internal::get_box(r);
   // The steps since the selection are not kept: the reselection that follows a restore
   // restarts them.
   margin_ = r.get<double>();

@@ -129,8 +129,8 @@ class NeighborList {
   long builds() const { return builds_; }
 
   // Everything the next steps depend on, for bit-identical checkpoints.
-  void save(internal::BinaryWriter& w) const;
-  void restore(internal::BinaryReader& r);
+  void save(engine::internal::BinaryWriter& w) const;
+  void restore(engine::internal::BinaryReader& r);
 
  private:
   void bin_particles(const Particles& p, const TriclinicBox& box);

@@ -55,7 +55,7 @@ void OutcomeDetector::add(double time, double inertial_number) {
   }
 }
 
-void OutcomeDetector::save(internal::BinaryWriter& w) const {
+void OutcomeDetector::save(engine::internal::BinaryWriter& w) const {
   w.put_vector(std::vector<TimedValue>(window_.begin(), window_.end()));
   w.put(window_sum_);
   w.put(smoothed_);
@@ -68,7 +68,7 @@ void OutcomeDetector::save(internal::BinaryWriter& w) const {
   w.put(last_time_);
 }
 
-void OutcomeDetector::restore(internal::BinaryReader& r) {
+void OutcomeDetector::restore(engine::internal::BinaryReader& r) {
   const auto window = r.get_vector<TimedValue>();
   window_.assign(window.begin(), window.end());
   window_sum_ = r.get<double>();

@@ -50,8 +50,8 @@ class OutcomeDetector {
   // The verdict once the run has ended (at t_max or at a confirmed arrest).
   Outcome classify() const;
 
-  void save(internal::BinaryWriter& w) const;
-  void restore(internal::BinaryReader& r);
+  void save(engine::internal::BinaryWriter& w) const;
+  void restore(engine::internal::BinaryReader& r);
 
  private:
   OutcomeCriteria c_;
@@ -65,7 +65,7 @@ class OutcomeDetector {
   double arrest_start_ = -1;  // when the smoothed I last went below the threshold
   bool confirmed_ = false;
   bool failed_ = false;
-  internal::DecimatingSeries<1> history_;  // I, for the steadiness test
+  engine::internal::DecimatingSeries<1> history_;  // I, for the steadiness test
   long samples_ = 0;                       // samples added to the history
   double first_time_ = 0, last_time_ = 0;
 };

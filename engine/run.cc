@@ -211,7 +211,7 @@ class RunRecorder {
   // cannot (the previous checkpoint then stays valid).
   void write_checkpoint(const Simulation& sim) {
     flush_outputs();
-    internal::BinaryWriter w;
+    engine::internal::BinaryWriter w;
     w.put_string(kEngineVersion);
     w.put_string(config_identity(config_));
     w.put<std::uint64_t>(file_size(dir_ / "timeseries.csv"));
@@ -219,7 +219,7 @@ class RunRecorder {
     sim.save(w);
     if (judge_) judge_->save(w);
     else save_unjudged(w);
-    internal::put_sample(w, last_);
+    engine::internal::put_sample(w, last_);
     write_checkpoint_file(dir_ / "checkpoint.bin", w.bytes());
     has_checkpoint_ = true;
   }
@@ -228,7 +228,7 @@ class RunRecorder {
   void resume(Simulation& sim) {
     const fs::path path = dir_ / "checkpoint.bin";
     const std::string payload = read_checkpoint_file(path);
-    internal::BinaryReader r(payload);
+    engine::internal::BinaryReader r(payload);
     try {
       const std::string version = r.get_string();
       if (version != kEngineVersion) {
@@ -245,11 +245,11 @@ class RunRecorder {
       sim.restore(r);
       if (judge_) judge_->restore(r);
       else restore_unjudged(r);
-      last_ = internal::get_sample(r);
-      if (!r.at_end()) throw internal::TruncatedData("trailing data");
+      last_ = engine::internal::get_sample(r);
+      if (!r.at_end()) throw engine::internal::TruncatedData("trailing data");
       reopen_truncated(dir_ / "timeseries.csv", series_size, series_);
       if (config_.dump_every > 0) reopen_truncated(dir_ / "dump.lammpstrj", dump_size, dump_);
-    } catch (const internal::TruncatedData& e) {
+    } catch (const engine::internal::TruncatedData& e) {
       throw CheckpointError(fmt::format("{}: refusing the checkpoint: {}", path.string(), e.what()));
     }
     has_checkpoint_ = true;
@@ -276,11 +276,11 @@ class RunRecorder {
  private:
   // A run without an outcome keeps an empty judge's state in its checkpoint: one layout for
   // every protocol, the one checkpoints have always had.
-  void save_unjudged(internal::BinaryWriter& w) const {
+  void save_unjudged(engine::internal::BinaryWriter& w) const {
     OutcomeDetector(config_.outcome, tc_).save(w);
     SteadyStateRecorder().save(w);
   }
-  void restore_unjudged(internal::BinaryReader& r) const {
+  void restore_unjudged(engine::internal::BinaryReader& r) const {
     OutcomeDetector(config_.outcome, tc_).restore(r);
     SteadyStateRecorder().restore(r);
   }

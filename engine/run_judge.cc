@@ -60,12 +60,12 @@ Judgement RunJudge::judge(double t_end, bool failed) const {
 }
 
 // The detector, then the steady recorder: the layout checkpoints have always had.
-void RunJudge::save(internal::BinaryWriter& w) const {
+void RunJudge::save(engine::internal::BinaryWriter& w) const {
   detector_.save(w);
   steady_.save(w);
 }
 
-void RunJudge::restore(internal::BinaryReader& r) {
+void RunJudge::restore(engine::internal::BinaryReader& r) {
   detector_.restore(r);
   steady_.restore(r);
 }

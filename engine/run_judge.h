@@ -45,8 +45,8 @@ class RunJudge {
   Judgement judge(double t_end, bool failed) const;
   double collision_time() const { return tc_; }
 
-  void save(internal::BinaryWriter& w) const;
-  void restore(internal::BinaryReader& r);
+  void save(engine::internal::BinaryWriter& w) const;
+  void restore(engine::internal::BinaryReader& r);
 
  private:
   double tc_;

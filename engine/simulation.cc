@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "engine/cell_dynamics.h"
+#include "engine/internal/contact_batch.h"
 #include "engine/internal/cpu_clones.h"
 #include "engine/internal/state_io.h"
 
@@ -36,7 +37,7 @@ inline void follow_upper(const Mat3& f, const Vec3& lo, double& x, double& y, do
 }
 
 // v <- last (v + dtf f / m) after v <- first v, and w <- w + dtfrotate t / (r^2 m).
-FLOWARREST_CPU_CLONES void kick(Particles& p, const std::vector<internal::ForceRecord>& forces, double dtf,
+FLOWARREST_CPU_CLONES void kick(Particles& p, const engine::internal::ForceRecord* forces, double dtf,
                                 double dtfrotate, const Mat3& first, const Mat3& last) {
   const std::size_t n = p.size();
   double* __restrict vx = p.vx.data();
@@ -45,7 +46,7 @@ FLOWARREST_CPU_CLONES void kick(Particles& p, const std::vector<internal::ForceR
   double* __restrict wx = p.wx.data();
   double* __restrict wy = p.wy.data();
   double* __restrict wz = p.wz.data();
-  const internal::ForceRecord* __restrict f = forces.data();
+  const engine::internal::ForceRecord* __restrict f = forces;
   const double* __restrict mass = p.mass.data();
   const double* __restrict radius = p.radius.data();
 #pragma GCC ivdep
@@ -312,38 +313,38 @@ std::vector<std::vector<double>*> particle_columns(Particles& p) {
 
 }  // namespace
 
-void Simulation::save(internal::BinaryWriter& w) const {
+void Simulation::save(engine::internal::BinaryWriter& w) const {
   store_forces();
   w.put_vector(p_.id);
   w.put_vector(p_.type);
   for (const auto* column : particle_columns(p_)) w.put_vector(*column);
-  internal::put_box(w, box_);
-  internal::put_matrix(w, cell_rate_);
+  engine::internal::put_box(w, box_);
+  engine::internal::put_matrix(w, cell_rate_);
   w.put(applied_work_);
   w.put(strain_);
   w.put(step_);
   w.put(flips_);
-  internal::put_tally(w, tally_);
+  engine::internal::put_tally(w, tally_);
   list_.save(w);
 }
 
-void Simulation::restore(internal::BinaryReader& r) {
+void Simulation::restore(engine::internal::BinaryReader& r) {
   kinetic_.reset();
   forces_stored_ = true;  // the columns read below hold the forces, which load_forces takes
   const std::size_t n = p_.size();
   p_.id = r.get_vector<std::int64_t>();
   p_.type = r.get_vector<int>();
   for (auto* column : particle_columns(p_)) *column = r.get_vector<double>();
-  box_ = internal::get_box(r);
-  cell_rate_ = internal::get_matrix(r);
+  box_ = engine::internal::get_box(r);
+  cell_rate_ = engine::internal::get_matrix(r);
   applied_work_ = r.get<double>();
   strain_ = r.get<double>();
   step_ = r.get<long>();
   flips_ = r.get<long>();
-  tally_ = internal::get_tally(r);
+  tally_ = engine::internal::get_tally(r);
   list_.restore(r);
   for (auto* column : particle_columns(p_)) {
-    if (column->size() != n) throw internal::TruncatedData("particle count differs from the config's");
+    if (column->size() != n) throw engine::internal::TruncatedData("particle count differs from the config's");
   }
   forces_.load_forces(p_);
   list_.select_candidates(p_, box_);

@@ -89,8 +89,8 @@ class Simulation {
 
   // The dynamical state (particles, cell, contact history, counters), for checkpoints: a
   // simulation built from the same config and restored continues bit for bit as the saved one.
-  void save(internal::BinaryWriter& w) const;
-  void restore(internal::BinaryReader& r);
+  void save(engine::internal::BinaryWriter& w) const;
+  void restore(engine::internal::BinaryReader& r);
 
  private:
   void kick_cell();

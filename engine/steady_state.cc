@@ -43,9 +43,9 @@ void SteadyStateRecorder::add(const Sample& s) {
                        a(0, 2), a(1, 2)});
 }
 
-void SteadyStateRecorder::save(internal::BinaryWriter& w) const { series_.save(w); }
+void SteadyStateRecorder::save(engine::internal::BinaryWriter& w) const { series_.save(w); }
 
-void SteadyStateRecorder::restore(internal::BinaryReader& r) { series_.restore(r); }
+void SteadyStateRecorder::restore(engine::internal::BinaryReader& r) { series_.restore(r); }
 
 // Over the complete records whose last sample falls in [t_from, t_to]; each record's mean is
 // one entry of the block-averaged series.

@@ -44,11 +44,11 @@ class SteadyStateRecorder {
   SteadyState average(double t_from, double t_to, int blocks = 10) const;
   std::size_t size() const { return series_.size(); }
 
-  void save(internal::BinaryWriter& w) const;
-  void restore(internal::BinaryReader& r);
+  void save(engine::internal::BinaryWriter& w) const;
+  void restore(engine::internal::BinaryReader& r);
 
  private:
-  internal::DecimatingSeries<kSteadyObservables.size()> series_;
+  engine::internal::DecimatingSeries<kSteadyObservables.size()> series_;
 };
 
 }  // namespace flowarrest

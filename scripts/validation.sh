@@ -20,6 +20,9 @@
 #                line, diffable), to commit: what the reports are rebuilt from
 #
 # Not run by default:
+#   paper-size   configs/paper-size/*.json: the paper's N = 10^4 at p_a = 1e-4, mu_s = 0.3 with
+#                both contact velocities and mu_s = 0, refined by the likelihood design; tens
+#                of core-hours, so it is run on its own and resumed across sessions
 #   restore      the database from reports/validation/data/validation.sql, when it does not
 #                exist yet: `scripts/validation.sh restore report` rebuilds every report from
 #                what the repository holds, without a simulation, and `restore main ...`
@@ -30,19 +33,19 @@
 # stopped (Ctrl-C) continues where it stopped when it is run again.
 set -euo pipefail
 
-usage() { sed -n '2,30p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,33p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 steps=("$@")
 [ ${#steps[@]} -eq 0 ] && steps=(main sensitivity lammps report dump)
 for step in "${steps[@]}"; do
   case "$step" in
-    restore | main | sensitivity | lammps | report | dump) ;;
+    restore | main | sensitivity | paper-size | lammps | report | dump) ;;
     -h | --help) usage; exit 0 ;;
-    *) echo "error: unknown step '$step' (restore, main, sensitivity, lammps, report, dump; see --help)" >&2; exit 2 ;;
+    *) echo "error: unknown step '$step' (restore, main, sensitivity, paper-size, lammps, report, dump; see --help)" >&2; exit 2 ;;
   esac
 done
 
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
-FLOWARREST="$BUILD_DIR/campaign/flowarrest"
+FLOWARREST="$BUILD_DIR/flowarrest"
 DB="${VALIDATION_DB:-$ROOT_DIR/out/validation/validation.sqlite}"
 REPORTS="$ROOT_DIR/reports/validation"
 REFERENCE="$ROOT_DIR/configs/paper_values.json"
@@ -77,6 +80,12 @@ crosscheck() {  # crosscheck REPORT OPTION...: one bench/lammps_crosscheck.sh re
   local out=$1
   shift
   "$ROOT_DIR/bench/lammps_crosscheck.sh" --flowarrest "$FLOWARREST" "$@" --out "$REPORTS/$out"
+}
+
+PAPER_SIZE=(mu-s-0.3-full mu-s-0.3-peculiar mu-s-0)
+step_paper_size() {
+  local study
+  for study in "${PAPER_SIZE[@]}"; do launch "$ROOT_DIR/configs/paper-size/$study.json"; done
 }
 
 step_lammps() {
@@ -155,7 +164,7 @@ step_dump() {
 }
 
 mkdir -p "$(dirname "$DB")"
-for step in "${steps[@]}"; do "step_$step"; done
+for step in "${steps[@]}"; do "step_${step//-/_}"; done
 if [ ${#SKIPPED[@]} -gt 0 ]; then
   echo "error: not written, their campaigns not run yet (run the sensitivity step): ${SKIPPED[*]}" >&2
   exit 1

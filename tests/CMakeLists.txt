@@ -47,7 +47,7 @@ add_executable(flowarrest_tests
   stress_runs_test.cc
   thermo_samples_test.cc
 )
-target_link_libraries(flowarrest_tests PRIVATE flowarrest_campaign flowarrest_engine flowarrest_db flowarrest_reports SQLiteCpp GTest::gtest_main)
+target_link_libraries(flowarrest_tests PRIVATE flowarrest_campaign flowarrest_engine flowarrest_engine_testing flowarrest_db flowarrest_reports SQLiteCpp GTest::gtest_main)
 target_compile_definitions(flowarrest_tests PRIVATE
   FLOWARREST_BINARY="$<TARGET_FILE:flowarrest>"
   FLOWARREST_SIZE_SCALING_BINARY="$<TARGET_FILE:flowarrest_size_scaling>"

@@ -10,7 +10,7 @@
 
 #include "engine/contact_forces.h"
 #include "engine/lammps_data.h"
-#include "engine/reference_contact_forces.h"
+#include "engine/testing/reference_contact_forces.h"
 #include "engine/simulation.h"
 #include "tests/test_support.h"
 
@@ -58,7 +58,7 @@ void compare_loops(bool update_history, ContactVelocity mode, Prefetch prefetch 
   ContactTally our_tally, reference_tally;
   ContactForces forces(prefetch);
   forces.compute(ours, sim.box(), our_list, call, &our_tally, TallyLevel::kFull);
-  reference_contact_forces(reference, sim.box(), reference_list, call, &reference_tally, TallyLevel::kFull);
+  testing::reference_contact_forces(reference, sim.box(), reference_list, call, &reference_tally, TallyLevel::kFull);
 
   ASSERT_GT(reference_tally.contacts, 500);
   ASSERT_GT(reference_tally.sliding, 10);

@@ -242,10 +242,10 @@ TEST(NeighborList, ReselectionAndCheckpointKeepEveryHistory) {
     ASSERT_EQ(list.candidate_shear(c), list.shear(list.candidate(c)));
   }
 
-  internal::BinaryWriter w;
+  engine::internal::BinaryWriter w;
   list.save(w);  // the force calls since the last selection left the newest history with the candidates
   NeighborList restored;
-  internal::BinaryReader r(w.bytes());
+  engine::internal::BinaryReader r(w.bytes());
   restored.restore(r);
   EXPECT_EQ(history_of(restored, p), loaded) << "before the selection";
   restored.select_candidates(p, box);

@@ -114,10 +114,10 @@ TEST(RunJudge, ARestoredJudgeGoesOnAsTheOriginal) {
   RunJudge first(stress_config());
   feed(whole, flow_then_stop, 5000);
   feed(first, flow_then_stop, 200);
-  internal::BinaryWriter w;
+  engine::internal::BinaryWriter w;
   first.save(w);
   RunJudge second(stress_config());
-  internal::BinaryReader r(w.bytes());
+  engine::internal::BinaryReader r(w.bytes());
   second.restore(r);
   EXPECT_TRUE(r.at_end());
   const double t_end = feed(second, flow_then_stop, 5000, 201);

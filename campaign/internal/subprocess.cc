@@ -8,7 +8,7 @@
 #include <cerrno>
 #include <stdexcept>
 
-namespace flowarrest::internal {
+namespace flowarrest::campaign::internal {
 
 namespace {
 
@@ -67,4 +67,4 @@ ProgramResult run_program(const std::vector<std::string>& argv) {
   return result;
 }
 
-}  // namespace flowarrest::internal
+}  // namespace flowarrest::campaign::internal

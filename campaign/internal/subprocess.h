@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-namespace flowarrest::internal {
+namespace flowarrest::campaign::internal {
 
 struct ProgramResult {
   int exit_status = -1;  // the exit status, or 128 + the signal; 127 when it could not start
@@ -15,4 +15,4 @@ struct ProgramResult {
 // Runs argv[0] (looked up on PATH) with stdin from /dev/null and collects both outputs.
 ProgramResult run_program(const std::vector<std::string>& argv);
 
-}  // namespace flowarrest::internal
+}  // namespace flowarrest::campaign::internal

@@ -10,7 +10,7 @@
 
 #include "engine/checksum.h"
 
-namespace flowarrest::internal {
+namespace flowarrest::engine::internal {
 
 class TruncatedData : public std::runtime_error {
  public:
@@ -77,4 +77,4 @@ class BinaryReader {
 
 using flowarrest::fnv1a64;
 
-}  // namespace flowarrest::internal
+}  // namespace flowarrest::engine::internal

@@ -1,6 +1,6 @@
 #pragma once
 // Forward declarations for headers whose classes save and restore checkpoint state.
-namespace flowarrest::internal {
+namespace flowarrest::engine::internal {
 class BinaryWriter;
 class BinaryReader;
-}  // namespace flowarrest::internal
+}  // namespace flowarrest::engine::internal

@@ -5,7 +5,7 @@
 
 #include "engine/contact_forces.h"
 
-namespace flowarrest::internal {
+namespace flowarrest::engine::internal {
 
 inline void tally_observables(const ContactInput& c, const ContactOutput& out, const double* shear,
                               const ContactParams& params, ContactTally& tally) {
@@ -25,4 +25,4 @@ inline void tally_observables(const ContactInput& c, const ContactOutput& out, c
   if (params.mu_s > 0 && ft.norm() >= params.mu_s * fn * (1 - 1e-12)) ++tally.sliding;
 }
 
-}  // namespace flowarrest::internal
+}  // namespace flowarrest::engine::internal

@@ -11,7 +11,7 @@
 
 #include "engine/internal/binary_io.h"
 
-namespace flowarrest::internal {
+namespace flowarrest::engine::internal {
 
 template <std::size_t N>
 class DecimatingSeries {
@@ -85,4 +85,4 @@ class DecimatingSeries {
   long pending_count_ = 0;
 };
 
-}  // namespace flowarrest::internal
+}  // namespace flowarrest::engine::internal

@@ -8,7 +8,7 @@
 
 #include "engine/lammps_data.h"  // DataFileError
 
-namespace flowarrest::internal {
+namespace flowarrest::engine::internal {
 
 std::string_view trim(std::string_view text) {
   const std::size_t first = text.find_first_not_of(kBlank);
@@ -42,4 +42,4 @@ std::ifstream open_for_reading(const std::string& path, std::string_view kind) {
   return in;
 }
 
-}  // namespace flowarrest::internal
+}  // namespace flowarrest::engine::internal

@@ -9,7 +9,7 @@
 #include <system_error>
 #include <vector>
 
-namespace flowarrest::internal {
+namespace flowarrest::engine::internal {
 
 // The characters LAMMPS treats as blanks between fields.
 inline constexpr std::string_view kBlank = " \t\r\v\f";
@@ -40,4 +40,4 @@ std::optional<Number> parse_whole(std::string_view text, std::errc* error = null
 // "<path>: cannot open for reading: <reason>".
 std::ifstream open_for_reading(const std::string& path, std::string_view kind);
 
-}  // namespace flowarrest::internal
+}  // namespace flowarrest::engine::internal

@@ -7,7 +7,7 @@
 #include "engine/internal/binary_io.h"
 #include "engine/observables.h"
 
-namespace flowarrest::internal {
+namespace flowarrest::engine::internal {
 
 inline void put_matrix(BinaryWriter& w, const Mat3& m) {
   for (int k = 0; k < 9; ++k) w.put(m.data()[k]);
@@ -93,4 +93,4 @@ inline Sample get_sample(BinaryReader& r) {
   return s;
 }
 
-}  // namespace flowarrest::internal
+}  // namespace flowarrest::engine::internal

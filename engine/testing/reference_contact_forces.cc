@@ -1,10 +1,10 @@
-#include "engine/reference_contact_forces.h"
+#include "engine/testing/reference_contact_forces.h"
 
 #include <cmath>
 
 #include "engine/internal/contact_tally.h"
 
-namespace flowarrest {
+namespace flowarrest::testing {
 
 namespace {
 
@@ -80,7 +80,7 @@ void pair_loop(Particles& p, const TriclinicBox& box, NeighborList& list, const 
         const Vec3 f(out.fx, out.fy, out.fz);
         tally->virial += f * d.transpose();
       }
-      if constexpr (kLevel == TallyLevel::kFull) internal::tally_observables(c, out, shear, *call.params, *tally);
+      if constexpr (kLevel == TallyLevel::kFull) engine::internal::tally_observables(c, out, shear, *call.params, *tally);
     }
   }
 }
@@ -111,4 +111,4 @@ void reference_contact_forces(Particles& p, const TriclinicBox& box, NeighborLis
   }
 }
 
-}  // namespace flowarrest
+}  // namespace flowarrest::testing

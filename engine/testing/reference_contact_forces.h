@@ -5,9 +5,9 @@
 // the engine itself runs the batched one.
 #include "engine/contact_forces.h"
 
-namespace flowarrest {
+namespace flowarrest::testing {
 
 void reference_contact_forces(Particles& p, const TriclinicBox& box, NeighborList& list, const ForceCall& call,
                               ContactTally* tally, TallyLevel level = TallyLevel::kFull);
 
-}  // namespace flowarrest
+}  // namespace flowarrest::testing

@@ -1,0 +1,25 @@
+#pragma once
+// `flowarrest query`: the runs or state points of a results database, filtered, or a read-only
+// SQL query, as a table, CSV or JSON.
+#include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
+
+namespace flowarrest::cli {
+
+struct QueryCommandOptions {
+  std::string db_path;
+  std::string campaign;
+  std::vector<double> mu_s, stress_ratio;
+  std::string outcome;
+  bool state_points = false;
+  std::string format = "table";
+  std::string sql;
+  std::vector<std::string> parameters;
+};
+
+void add_query_command(CLI::App& app, QueryCommandOptions& options);
+// Exit status: 0 done, 2 bad input (missing database, unknown campaign or outcome, bad SQL).
+int query_command(const QueryCommandOptions& o);
+
+}  // namespace flowarrest::cli
