@@ -6,6 +6,7 @@ add_library(flowarrest_analysis
   bracket.cc
   critical_point.cc
   design.cc
+  finite_size.cc
   line_fit.cc
   outcome_model.cc
   state_point_groups.cc
@@ -20,6 +21,7 @@ if(FLOWARREST_BUILD_TESTS)
     bracket_test.cc
     critical_point_test.cc
     design_test.cc
+    finite_size_test.cc
     line_fit_test.cc
     outcome_model_test.cc
   )
