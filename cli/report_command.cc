@@ -17,6 +17,7 @@
 #include "reports/critical_table.h"
 #include "reports/estimates_table.h"
 #include "reports/figures.h"
+#include "reports/finite_size_table.h"
 #include "reports/flow_scaling.h"
 #include "reports/reference_comparison.h"
 #include "reports/gnuplot.h"
@@ -178,6 +179,33 @@ int report_all(const ReportCommandOptions& o) {
   });
 }
 
+int report_finite_size(const ReportCommandOptions& o) {
+  return exit_status_of([&] {
+    if (o.format != "md" && o.format != "csv") throw std::invalid_argument("--format: must be md or csv (got \"" + o.format + "\")");
+    reports::FiniteSizeRequest request;
+    request.mu_s = o.mu_s;
+    if (o.pressure > 0) request.pressure = o.pressure;
+    request.estimate = o.size_estimate;
+    request.quantities = o.quantities;
+    if (o.exponent > 0) request.settings.exponent = o.exponent;
+    request.settings.min_exponent = o.min_exponent, request.settings.max_exponent = o.max_exponent;
+    if (!request.settings.exponent && !(o.max_exponent > o.min_exponent)) {
+      throw std::invalid_argument(fmt::format("--max-exponent {:g} is not above --min-exponent {:g}", o.max_exponent, o.min_exponent));
+    }
+    return with_store(o, [&](const db::Store& store) {
+      std::vector<reports::SizeSource> sources;
+      for (const auto& name : o.campaigns) {
+        sources.push_back({name, critical_records_of(store, resolve_campaign(store, o.db_path, name), name)});
+      }
+      if (sources.empty()) sources.push_back({"", critical_records_of(store, resolve_campaign(store, o.db_path, ""), "")});
+      const reports::FiniteSizeTable table = reports::build_finite_size_table(sources, request);
+      write_or_print(o, o.format == "csv" ? reports::render_finite_size_csv(table)
+                                          : reports::render_finite_size_markdown(table));
+      return 0;
+    });
+  });
+}
+
 namespace {
 
 // --critical-from, for the reports that fit the flowing states' scaling laws.
@@ -243,6 +271,35 @@ void add_report_commands(CLI::App& app, ReportCommandOptions& o) {
   all->add_option("--reference", o.reference,
                   "Published values to compare with (JSON, e.g. configs/paper_values.json): adds comparison.md|csv");
   add_critical_from_option(*all, o);
+  CLI::App* sizes = report->add_subcommand(
+      "finite-size", "One friction coefficient's critical values at every N the campaigns measured, and their limit "
+                     "y(N) = y_inf + a N^-g with a profile-likelihood interval (docs/critical-values.md, section 8)");
+  sizes->add_option("--db", o.db_path, "Results database (SQLite), opened read-only")->required();
+  sizes->add_option("--campaign", o.campaigns,
+                    "A campaign whose boundaries at --mu-s enter (repeat it: e.g. a system-size study and a campaign "
+                    "at the paper's N); default: the database's only campaign")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  sizes->add_option("--mu-s", o.mu_s, "The friction coefficient of the boundaries")->required()->check(CLI::Range(0.0, 1e4));
+  sizes->add_option("--pressure", o.pressure, "Only the boundaries at this p_a (needed when they lie at several)")
+      ->check(CLI::PositiveNumber);
+  sizes->add_option("--quantity", o.quantities, "A critical value to extrapolate (repeatable): mu_c, phi_c, Z_c, ac_c, x_c")
+      ->default_str("mu_c phi_c")
+      ->check(CLI::IsMember({"mu_c", "phi_c", "Z_c", "ac_c", "x_c"}));
+  sizes->add_option("--estimate", o.size_estimate,
+                    "Estimator of each size's value: outcome_model (default), arrest_time or bracket (half the gap "
+                    "taken as the error)")
+      ->check(CLI::IsMember(reports::kEstimators))
+      ->default_str("outcome_model");
+  sizes->add_option("--exponent", o.exponent, "Fix the exponent g (default: fitted)")->check(CLI::PositiveNumber);
+  sizes->add_option("--min-exponent", o.min_exponent, "Lower end of the fitted exponent's range")
+      ->default_str("0.1")
+      ->check(CLI::PositiveNumber);
+  sizes->add_option("--max-exponent", o.max_exponent, "Upper end of the fitted exponent's range")
+      ->default_str("3")
+      ->check(CLI::PositiveNumber);
+  sizes->add_option("--format", o.format, "md (Markdown) or csv")->default_str("md");
+  sizes->add_option("--out", o.out, "Write the table to this file (atomically) instead of standard output");
 }
 
 }  // namespace flowarrest::cli

@@ -17,6 +17,13 @@ struct ReportCommandOptions {
   std::string reference;    // report compare and report all: published values (reference_values.h)
   std::string estimate = "bracket";  // report critical and compare: bracket | outcome_model | arrest_time
   std::string critical_from;  // report compare and report all: the campaign alpha and beta take mu_c, phi_c from
+  // report finite-size:
+  double mu_s = 0;
+  double pressure = 0;  // 0: the boundaries' only p_a
+  std::vector<std::string> quantities = {"mu_c", "phi_c"};
+  std::string size_estimate = "outcome_model";
+  double exponent = 0;  // 0: fitted
+  double min_exponent = 0.1, max_exponent = 3.0;
 };
 
 void add_report_commands(CLI::App& app, ReportCommandOptions& options);
@@ -33,5 +40,8 @@ int report_compare(const ReportCommandOptions& o);
 // Writes the bundle (reports/bundle.h) into --out and prints where it is and what was skipped.
 // Exit status as report_figures.
 int report_all(const ReportCommandOptions& o);
+// One critical value at every N the campaigns measured at --mu-s, and its limit as N grows
+// (reports/finite_size_table.h). Exit status as report_critical.
+int report_finite_size(const ReportCommandOptions& o);
 
 }  // namespace flowarrest::cli

@@ -4,6 +4,7 @@ add_library(flowarrest_reports
   critical_table.cc
   estimates_table.cc
   figures.cc
+  finite_size_table.cc
   flow_scaling.cc
   gnuplot.cc
   reference_comparison.cc

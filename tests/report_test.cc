@@ -2,6 +2,8 @@
 // against the records stored in the database, in every format, and the command's errors.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <filesystem>
 #include <map>
 #include <sstream>
@@ -331,6 +333,48 @@ TEST_F(Report, CliBadInputsGiveOneLineAndStatusTwo) {
     EXPECT_EQ(r.out, "") << command;
   }
   EXPECT_FALSE(fs::exists(dir_ / "missing.sqlite"));
+}
+
+// report finite-size: the boundaries of two campaigns at one mu_s, by N, and the limit; its
+// bad inputs are one line and status 2.
+TEST_F(Report, CliFiniteSizeTablesEverySizeAndTheLimit) {
+  {
+    Store store = Store::open(db_);
+    auto at = [](std::int64_t n, double value) {
+      CriticalValueRecord r{0.3, 1e-4, n, "mu_c", value, 0.004, "", ""};
+      r.method = "outcome_model";
+      return r;
+    };
+    auto mu = [](double n) { return 0.36 + 0.9 / std::sqrt(n); };
+    store.replace_critical_values(store.create_or_get_campaign("sizes", "{}"), {at(500, mu(500)), at(2000, mu(2000))});
+    store.replace_critical_values(store.create_or_get_campaign("paper", "{}"), {at(8000, mu(8000)), at(10000, mu(10000))});
+  }
+  const auto r = run_shell(flowarrest_command({"report", "finite-size", "--db", db_, "--campaign", "sizes", "--campaign",
+                                               "paper", "--mu-s", "0.3", "--quantity", "mu_c", "--format", "csv"}),
+                           dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto lines = lines_of(r.out);
+  ASSERT_EQ(lines.size(), 6u) << r.out;  // heading, four sizes, the limit
+  EXPECT_EQ(lines[1].rfind("mu_c,sizes,500,", 0), 0u) << lines[1];
+  EXPECT_EQ(lines[4].rfind("mu_c,paper,10000,", 0), 0u) << lines[4];
+  EXPECT_EQ(lines[5].rfind("mu_c,limit,inf,,0.35999", 0), 0u) << lines[5];
+  const std::vector<std::pair<std::vector<std::string>, std::string>> bad = {
+      {{"--campaign", "sizes", "--mu-s", "0.7"}, "no outcome_model estimates at mu_s = 0.7"},
+      {{"--campaign", "sizes", "--mu-s", "0.3", "--quantity", "mu"}, "--quantity"},
+      {{"--campaign", "sizes", "--mu-s", "0.3", "--format", "tex"}, "--format"},
+      {{"--campaign", "sizes", "--mu-s", "0.3", "--min-exponent", "2", "--max-exponent", "1"}, "--max-exponent"},
+      {{"--campaign", "sizes"}, "--mu-s"},
+      {{"--campaign", "nope", "--mu-s", "0.3"}, "no campaign named 'nope'"},
+  };
+  for (const auto& [args, fragment] : bad) {
+    std::string command = flowarrest_command({"report", "finite-size", "--db", db_});
+    for (const auto& a : args) command += " " + testing::shell_quote(a);
+    const auto e = run_shell(command, dir_);
+    EXPECT_EQ(e.status, 2) << command;
+    EXPECT_EQ(lines_of(e.err).size(), 1u) << e.err;
+    EXPECT_NE(e.err.find(fragment), std::string::npos) << e.err;
+    EXPECT_EQ(e.out, "") << command;
+  }
 }
 
 }  // namespace
