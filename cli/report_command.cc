@@ -43,7 +43,7 @@ int with_store(const ReportCommandOptions& o, const Report& report) {
       std::cerr << "error: " << e.what() << "\n";
       return 1;
     } catch (const std::filesystem::filesystem_error& e) {
-      std::cerr << fmt::format("error: {}: cannot write the report ({})\n", o.figures_out, e.code().message());
+      std::cerr << fmt::format("error: {}: cannot write the report ({})\n", e.path1().empty() ? o.figures_out : e.path1().string(), e.code().message());
       return 2;
     }
   });
@@ -179,6 +179,24 @@ int report_all(const ReportCommandOptions& o) {
   });
 }
 
+namespace {
+
+// finite_size_<quantity>.png|svg into dir for each row with a fit; the paths written, or why
+// not, on standard error (standard output may hold the table).
+void write_finite_size_figures(const reports::FiniteSizeTable& table, const std::string& dir) {
+  std::filesystem::create_directories(dir);
+  for (const auto& row : table.rows) {
+    const auto plot = reports::finite_size_plot(table, row);
+    if (!plot) {
+      std::cerr << "skipped finite_size_" << row.quantity << ": no fit\n";
+      continue;
+    }
+    for (const auto& path : reports::render(*plot, dir, "finite_size_" + row.quantity)) std::cerr << path.string() << "\n";
+  }
+}
+
+}  // namespace
+
 int report_finite_size(const ReportCommandOptions& o) {
   return exit_status_of([&] {
     if (o.format != "md" && o.format != "csv") throw std::invalid_argument("--format: must be md or csv (got \"" + o.format + "\")");
@@ -197,10 +215,14 @@ int report_finite_size(const ReportCommandOptions& o) {
       for (const auto& name : o.campaigns) {
         sources.push_back({name, critical_records_of(store, resolve_campaign(store, o.db_path, name), name)});
       }
-      if (sources.empty()) sources.push_back({"", critical_records_of(store, resolve_campaign(store, o.db_path, ""), "")});
+      if (sources.empty()) {
+        const std::int64_t id = resolve_campaign(store, o.db_path, "");  // throws unless there is one
+        sources.push_back({store.campaign_names().front(), critical_records_of(store, id, "")});
+      }
       const reports::FiniteSizeTable table = reports::build_finite_size_table(sources, request);
       write_or_print(o, o.format == "csv" ? reports::render_finite_size_csv(table)
                                           : reports::render_finite_size_markdown(table));
+      if (!o.size_figures.empty()) write_finite_size_figures(table, o.size_figures);
       return 0;
     });
   });
@@ -298,6 +320,9 @@ void add_report_commands(CLI::App& app, ReportCommandOptions& o) {
   sizes->add_option("--max-exponent", o.max_exponent, "Upper end of the fitted exponent's range")
       ->default_str("3")
       ->check(CLI::PositiveNumber);
+  sizes->add_option("--figures", o.size_figures,
+                    "Also draw each quantity against N^-g with the fit and its limit (gnuplot) into this directory, "
+                    "as finite_size_QUANTITY.png|svg");
   sizes->add_option("--format", o.format, "md (Markdown) or csv")->default_str("md");
   sizes->add_option("--out", o.out, "Write the table to this file (atomically) instead of standard output");
 }

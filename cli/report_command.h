@@ -24,6 +24,7 @@ struct ReportCommandOptions {
   std::string size_estimate = "outcome_model";
   double exponent = 0;  // 0: fitted
   double min_exponent = 0.1, max_exponent = 3.0;
+  std::string size_figures;  // a directory for finite_size_<quantity>.png|svg; empty: none
 };
 
 void add_report_commands(CLI::App& app, ReportCommandOptions& options);

@@ -131,4 +131,37 @@ std::string render_finite_size_csv(const FiniteSizeTable& t) {
   return csv;
 }
 
+std::optional<Plot> finite_size_plot(const FiniteSizeTable& t, const FiniteSizeRow& row) {
+  if (!row.fit.has_value()) return std::nullopt;
+  const auto& e = row.fit;
+  auto x_of = [&](double n) { return std::pow(n, -e.exponent); };
+  Plot plot;
+  std::string points;
+  double x_max = 0;
+  for (const auto& p : row.points) {
+    const double low = p.low95 ? *p.low95 : p.value - 1.96 * p.error, high = p.high95 ? *p.high95 : p.value + 1.96 * p.error;
+    points += fmt::format("{:.17g} {:.17g} {:.17g} {:.17g}\n", x_of(double(p.n)), p.value, low, high);
+    x_max = std::max(x_max, x_of(double(p.n)));
+  }
+  plot.data.push_back(points);
+  const double low = std::isfinite(e.interval95.low) ? e.interval95.low : e.limit;
+  const double high = std::isfinite(e.interval95.high) ? e.interval95.high : e.limit;
+  plot.data.push_back(fmt::format("0 {:.17g} {:.17g} {:.17g}\n", e.limit, low, high));
+  plot.data.push_back(fmt::format("0 {:.17g}\n{:.17g} {:.17g}\n", e.limit, 1.1 * x_max, e.limit + e.amplitude * 1.1 * x_max));
+  const std::string title = fmt::format("{} at mu_s = {:g} ({}): y_inf = {} [{}, {}] (95%), g = {:.3g}{}", row.quantity,
+                                        t.request.mu_s, t.request.estimate, number(e.limit), number(e.interval95.low),
+                                        number(e.interval95.high), e.exponent, e.exponent_fixed ? " (fixed)" : "");
+  plot.script = "set grid\nset key top left box opaque\n";
+  plot.script += "set title " + gnuplot_quote(title) + "\n";
+  plot.script += fmt::format("set xlabel {}\nset ylabel {}\n", gnuplot_quote(fmt::format("N^-{:.3g}", e.exponent)),
+                             gnuplot_quote(row.quantity));
+  plot.script += fmt::format("set xrange [{:.17g}:{:.17g}]\nset offsets 0, 0, graph 0.1, graph 0.1\n", -0.05 * x_max,
+                             1.15 * x_max);
+  plot.script +=
+      "plot 'd2.dat' using 1:2 with lines lw 2 lc rgb '#2471a3' title 'fit y_inf + a N^-g', "
+      "'d0.dat' using 1:2:3:4 with yerrorbars pt 7 ps 1.2 lc rgb '#c0392b' title 'measured (95%)', "
+      "'d1.dat' using 1:2:3:4 with yerrorbars pt 5 ps 1.4 lc rgb '#1e8449' title 'N -> inf (95%)'\n";
+  return plot;
+}
+
 }  // namespace flowarrest::reports

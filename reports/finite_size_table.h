@@ -8,6 +8,7 @@
 
 #include "analysis/finite_size.h"
 #include "db/records.h"
+#include "reports/gnuplot.h"
 
 namespace flowarrest::reports {
 
@@ -53,5 +54,10 @@ std::string render_finite_size_markdown(const FiniteSizeTable& table);
 // Columns quantity,campaign,N,p_a,value,error,low95,high95, then one row per quantity with
 // campaign "limit" and N "inf": y_inf, its 68% half-width (mean of the two sides), and its 95% ends.
 std::string render_finite_size_csv(const FiniteSizeTable& table);
+
+// The figure of one row: the values against N^-g (g the fit's exponent, so that the model is a
+// line), with their 95% intervals, the fitted line and y_inf at N^-g = 0 with its 95% interval.
+// Empty when the row has no fit.
+std::optional<Plot> finite_size_plot(const FiniteSizeTable& table, const FiniteSizeRow& row);
 
 }  // namespace flowarrest::reports

@@ -12,6 +12,7 @@
 
 #include "db/store.h"
 #include "reports/critical_table.h"
+#include "reports/gnuplot.h"
 #include "reports/estimates_table.h"
 #include "tests/cli_support.h"
 #include "tests/test_support.h"
@@ -358,6 +359,17 @@ TEST_F(Report, CliFiniteSizeTablesEverySizeAndTheLimit) {
   EXPECT_EQ(lines[1].rfind("mu_c,sizes,500,", 0), 0u) << lines[1];
   EXPECT_EQ(lines[4].rfind("mu_c,paper,10000,", 0), 0u) << lines[4];
   EXPECT_EQ(lines[5].rfind("mu_c,limit,inf,,0.35999", 0), 0u) << lines[5];
+  if (reports::find_gnuplot()) {
+    const fs::path figures = dir_ / "sizes";
+    const auto drawn = run_shell(flowarrest_command({"report", "finite-size", "--db", db_, "--campaign", "sizes",
+                                                     "--campaign", "paper", "--mu-s", "0.3", "--figures",
+                                                     figures.string(), "--out", (dir_ / "sizes.md").string()}),
+                                 dir_);
+    ASSERT_EQ(drawn.status, 0) << drawn.err;
+    EXPECT_GT(fs::file_size(figures / "finite_size_mu_c.svg"), 0u);
+    EXPECT_TRUE(fs::exists(figures / "finite_size_mu_c.png"));
+    EXPECT_NE(drawn.err.find("skipped finite_size_phi_c: no fit"), std::string::npos) << drawn.err;
+  }
   const std::vector<std::pair<std::vector<std::string>, std::string>> bad = {
       {{"--campaign", "sizes", "--mu-s", "0.7"}, "no outcome_model estimates at mu_s = 0.7"},
       {{"--campaign", "sizes", "--mu-s", "0.3", "--quantity", "mu"}, "--quantity"},
