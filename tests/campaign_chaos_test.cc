@@ -122,10 +122,12 @@ class FrozenWorkers {
 };
 
 // The moments of the kills: fractions of the campaign's runs done, sorted, so that they fall
-// across the campaign whatever the machine's speed; below 3/4, so that each comes before the
-// end.
+// across the campaign whatever the machine's speed; below 0.6, so that each comes before the
+// end: after the last moment the test still pauses within a run, may wait for a worker and
+// watches a frozen one, and on a loaded machine the last two rounds (four of the ten runs)
+// must outlast that.
 std::vector<double> kill_moments(std::mt19937_64& random, int kills) {
-  std::uniform_real_distribution<double> fraction(0.0, 0.75);
+  std::uniform_real_distribution<double> fraction(0.0, 0.6);
   std::vector<double> moments(static_cast<std::size_t>(kills));
   for (double& f : moments) f = fraction(random);
   std::sort(moments.begin(), moments.end());
