@@ -144,6 +144,36 @@ step_report() {
   compare "$REPORTS/sensitivity/system_size_vs_paper.md" sensitivity-system-size
   compare "$REPORTS/sensitivity/run_length_vs_paper.md" sensitivity-frictionless-long
   compare "$REPORTS/sensitivity/frictionless_jamming_pressure_vs_paper.md" sensitivity-frictionless-jamming-pressure
+  report_paper_size
+}
+
+has_values() { "$FLOWARREST" report critical --db "$REPORT_DB" --campaign "$1" >/dev/null 2>&1; }
+
+# The paper-size campaigns' reports, once they have critical values (the paper-size step):
+# each campaign's whole report, the table at N = 10^4 against the paper, and mu_c and phi_c
+# against N with the smaller systems' studies, per contact velocity.
+report_paper_size() {
+  local out="$REPORTS/paper-size" name velocity campaigns=()
+  for name in paper-size-mu-s-0.3-full paper-size-mu-s-0.3-peculiar paper-size-mu-s-0; do
+    has_values "$name" || continue
+    campaigns+=("$name")
+    mkdir -p "$out"
+    "$FLOWARREST" report all --db "$REPORT_DB" --campaign "$name" --reference "$REFERENCE" --out "$out/${name#paper-size-}"
+    compare "$out/${name#paper-size-}_vs_paper.md" "$name"
+  done
+  [ ${#campaigns[@]} -gt 0 ] || return 0
+  critical "$out/critical.md" "${campaigns[@]}"
+  for velocity in full peculiar; do
+    name=paper-size-mu-s-0.3-$velocity
+    has_values "$name" || continue
+    local sizes=(--campaign "$name")
+    # The smaller N: the system-size study (full contact velocity: 500, 2000, 8000), and the
+    # contact-velocity study for peculiar (2000).
+    if [ "$velocity" = full ]; then sizes+=(--campaign sensitivity-system-size); else
+      sizes+=(--campaign sensitivity-contact-velocity-peculiar); fi
+    "$FLOWARREST" report finite-size --db "$REPORT_DB" "${sizes[@]}" --mu-s 0.3 --pressure 1e-4 \
+      --out "$out/finite_size_$velocity.md" --figures "$out/figures_$velocity"
+  done
 }
 
 step_restore() {
