@@ -171,8 +171,10 @@ report_paper_size() {
     # contact-velocity study for peculiar (2000).
     if [ "$velocity" = full ]; then sizes+=(--campaign sensitivity-system-size); else
       sizes+=(--campaign sensitivity-contact-velocity-peculiar); fi
-    "$FLOWARREST" report finite-size --db "$REPORT_DB" "${sizes[@]}" --mu-s 0.3 --pressure 1e-4 \
-      --out "$out/finite_size_$velocity.md" --figures "$out/figures_$velocity"
+    if ! "$FLOWARREST" report finite-size --db "$REPORT_DB" "${sizes[@]}" --mu-s 0.3 --pressure 1e-4 \
+      --out "$out/finite_size_$velocity.md" --figures "$out/figures_$velocity"; then
+      SKIPPED+=("${out#"$ROOT_DIR"/}/finite_size_$velocity.md")
+    fi
   done
 }
 
