@@ -8,7 +8,6 @@
 #include <cstdint>
 #include <set>
 #include <stdexcept>
-#include <string>
 
 namespace flowarrest::analysis {
 
@@ -90,13 +89,19 @@ void check(std::span<const SizePoint> points, const FiniteSizeSettings& settings
   if (!range_ok) throw std::invalid_argument("finite-size fit: the exponent must be positive (its range not empty)");
 }
 
-// Where the profile rises above `target` walking from the estimate; +-inf when it never does
-// within a million of the points' largest error (the data do not bound that side).
+// The profile at a fixed y_inf, on points already checked.
+double profile_at(std::span<const SizePoint> points, double limit, const FiniteSizeSettings& settings) {
+  return best_exponent(settings, [&](double g) { return limit_held(points, g, limit); }).second.chi_squared;
+}
+
+// Where the profile rises above `target` walking from the estimate in steps that grow by 1.5
+// up to a million of the points' largest error; +-inf when it never does (the data do not
+// bound that side).
 double crossing(std::span<const SizePoint> points, const FiniteSizeSettings& settings, double estimate,
                 double target, int direction) {
   double scale = 0;
   for (const SizePoint& p : points) scale = std::max(scale, p.error);
-  auto excess = [&](double y) { return finite_size_profile(points, y, settings) - target; };
+  auto excess = [&](double y) { return profile_at(points, y, settings) - target; };
   double inside = estimate;
   for (double step = scale / 8; step < 1e6 * scale; step *= 1.5) {
     const double y = inside + direction * step;
@@ -121,7 +126,7 @@ Interval interval_at(std::span<const SizePoint> points, const FiniteSizeSettings
 
 double finite_size_profile(std::span<const SizePoint> points, double limit, const FiniteSizeSettings& settings) {
   check(points, settings);
-  return best_exponent(settings, [&](double g) { return limit_held(points, g, limit); }).second.chi_squared;
+  return profile_at(points, limit, settings);
 }
 
 FiniteSizeEstimate fit_finite_size(std::span<const SizePoint> points, const FiniteSizeSettings& settings) {

@@ -7,7 +7,9 @@
 #include <set>
 #include <stdexcept>
 
+#include "reports/critical_table.h"
 #include "reports/estimates_table.h"
+#include "reports/table_text.h"
 
 namespace flowarrest::reports {
 
@@ -95,8 +97,8 @@ std::string render_finite_size_markdown(const FiniteSizeTable& t) {
     for (const auto& p : row.points) {
       const std::string interval =
           p.low95 && p.high95 ? fmt::format("[{}, {}]", number(*p.low95), number(*p.high95)) : "-";
-      md += fmt::format("| {} | {} | {:g} | {} ± {:.4f} | {} |\n", p.n, p.campaign, p.pressure, number(p.value), p.error,
-                        interval);
+      md += fmt::format("| {} | {} | {:g} | {} | {} |\n", p.n, markdown_escape(p.campaign), p.pressure,
+                        with_error(p.value, p.error), interval);
     }
     if (row.fit.has_value()) {
       const auto& e = row.fit;
@@ -115,17 +117,18 @@ std::string render_finite_size_markdown(const FiniteSizeTable& t) {
 }
 
 std::string render_finite_size_csv(const FiniteSizeTable& t) {
-  auto optional = [](const std::optional<double>& v) { return v ? fmt::format("{:.17g}", *v) : std::string(); };
+  auto optional = [](const std::optional<double>& v) { return v ? full_precision(*v) : std::string(); };
   std::string csv = "quantity,campaign,N,p_a,value,error,low95,high95\n";
   for (const auto& row : t.rows) {
     for (const auto& p : row.points) {
-      csv += fmt::format("{},{},{},{:.17g},{:.17g},{:.17g},{},{}\n", row.quantity, p.campaign, p.n, p.pressure, p.value,
-                         p.error, optional(p.low95), optional(p.high95));
+      csv += fmt::format("{},{},{},{},{},{},{},{}\n", row.quantity, csv_field(p.campaign), p.n, full_precision(p.pressure),
+                         full_precision(p.value), full_precision(p.error), optional(p.low95), optional(p.high95));
     }
     if (row.fit.has_value()) {
       const auto& e = row.fit;
-      csv += fmt::format("{},limit,inf,,{:.17g},{:.17g},{:.17g},{:.17g}\n", row.quantity, e.limit,
-                         e.interval68.half_width(), e.interval95.low, e.interval95.high);
+      csv += fmt::format("{},limit,inf,,{},{},{},{}\n", row.quantity, full_precision(e.limit),
+                         full_precision(e.interval68.half_width()), full_precision(e.interval95.low),
+                         full_precision(e.interval95.high));
     }
   }
   return csv;
