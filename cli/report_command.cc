@@ -86,10 +86,14 @@ int report_critical_of_campaigns(const ReportCommandOptions& o) {
   }
   return with_store(o, [&](const db::Store& store) {
     std::vector<reports::LabelledTable> tables;
+    std::string estimates;  // Markdown only, as for one campaign: each campaign's three estimators
     for (const auto& name : o.campaigns) {
-      tables.push_back({name, critical_table_of(store, resolve_campaign(store, o.db_path, name), name, o.estimate)});
+      const auto records = critical_records_of(store, resolve_campaign(store, o.db_path, name), name);
+      tables.push_back({name, reports::build_critical_table(records, o.estimate)});
+      estimates += "\nCampaign " + name + ", the three estimators:\n\n" +
+                   reports::render_estimates_markdown(reports::build_estimates_table(records));
     }
-    write_or_print(o, o.format == "csv" ? reports::render_csv(tables) : reports::render_markdown(tables));
+    write_or_print(o, o.format == "csv" ? reports::render_csv(tables) : reports::render_markdown(tables) + estimates);
     return 0;
   });
 }

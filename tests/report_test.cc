@@ -281,11 +281,18 @@ TEST_F(Report, SeveralCampaignsShareOneTableWithACampaignColumn) {
       flowarrest_command({"report", "critical", "--db", db_, "--campaign", "sweep", "--campaign", "light cell"}), dir_);
   ASSERT_EQ(r.status, 0) << r.err;
   const auto lines = lines_of(r.out);
-  ASSERT_EQ(lines.size(), 2u + 2u + 1u) << r.out;  // heading, rule, two rows of sweep, one of the other
+  ASSERT_GE(lines.size(), 2u + 2u + 1u) << r.out;  // heading, rule, two rows of sweep, one of the other
+  EXPECT_EQ(lines[5], "") << r.out;                // then each campaign's three estimators
   EXPECT_EQ(lines[0].rfind("| campaign | mu_s | p_a | N | mu_c |", 0), 0u) << lines[0];
   EXPECT_EQ(lines[1].rfind("|---|---:|---:|---:|---|", 0), 0u) << lines[1];
   EXPECT_EQ(lines[2].rfind("| sweep | 0.1 | 0.0001 | 1000 | 0.342 ± 0.012 |", 0), 0u) << lines[2];
   EXPECT_EQ(lines[4].rfind("| light cell | 0.1 | 0.0001 | 1000 | 0.371 ± 0.020 |", 0), 0u) << lines[4];
+  const auto sweep_estimates = r.out.find("Campaign sweep, the three estimators:");
+  const auto light_estimates = r.out.find("Campaign light cell, the three estimators:");
+  ASSERT_NE(sweep_estimates, std::string::npos) << r.out;
+  ASSERT_NE(light_estimates, std::string::npos) << r.out;
+  EXPECT_LT(sweep_estimates, r.out.find("| 0.1 | 0.0001 | 1000 | mu_c | 0.342 ± 0.012 | 0.3471 ± 0.0043 |")) << r.out;
+  EXPECT_NE(r.out.find("| 0.1 | 0.0001 | 1000 | mu_c | 0.371 ± 0.020 |", light_estimates), std::string::npos) << r.out;
   const auto csv = run_shell(flowarrest_command({"report", "critical", "--db", db_, "--campaign", "sweep", "--campaign",
                                                  "light cell", "--format", "csv"}),
                              dir_);
