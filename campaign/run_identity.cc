@@ -12,6 +12,9 @@ std::string canonical_run_config(const nlohmann::json& spec, const std::string& 
   nlohmann::json resolved = to_json(parse_run_config(spec.dump(), file));
   resolved.erase("checkpoint_every");
   resolved.erase("checkpoint_every_seconds");
+  // A child run is its parent's final state, not where that state lies: a campaign moved to
+  // another disk keeps its runs.
+  if (resolved["start"]["kind"] == "run") resolved["start"].erase("path");
   return resolved.dump();  // nlohmann::json keeps object keys sorted
 }
 

@@ -31,7 +31,8 @@ void add_run_command(CLI::App& app, RunCommandOptions& o) {
   CLI::App* run = app.add_subcommand(
       "run",
       "Run one simulation from a JSON config and write config.json, summary.json, "
-      "timeseries.csv and (with dump_every > 0) dump.lammpstrj into the output directory. "
+      "timeseries.csv, final_state.bin (what a run with start {\"kind\": \"run\"} continues) "
+      "and (with dump_every > 0) dump.lammpstrj into the output directory. "
       "Without CONFIG it runs the embedded default, configs/demo.json.");
   run->add_option("CONFIG", o.config_path,
                   "Run config (JSON; fields documented in README.md). Default: the embedded "

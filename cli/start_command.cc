@@ -42,6 +42,9 @@ std::string start_description(const RunConfig& config) {
   if (const auto* random = std::get_if<RandomStartSpec>(&config.start)) {
     return fmt::format("random start, seed {}, phi {}", random->seed, random->phi);
   }
+  if (const auto* run = std::get_if<RunStart>(&config.start)) {
+    return fmt::format("the final state of the run in {} (parent {})", run->path, run->parent);
+  }
   return fmt::format("from {}", std::get<DataFileStart>(config.start).path);
 }
 

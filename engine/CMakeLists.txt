@@ -5,6 +5,7 @@ add_library(flowarrest_engine
   cell_dynamics.cc
   checkpoint.cc
   contact_forces.cc
+  final_state.cc
   internal/lammps_text.cc
   lammps_data.cc
   lammps_dump.cc

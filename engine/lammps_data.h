@@ -25,17 +25,13 @@
 
 #include "engine/box.h"
 #include "engine/particles.h"
+#include "engine/system_state.h"
 
 namespace flowarrest {
 
 class DataFileError : public std::runtime_error {
  public:
   using runtime_error::runtime_error;
-};
-
-struct SystemState {
-  Particles particles;
-  TriclinicBox box;
 };
 
 SystemState read_lammps_data(const std::string& path);

@@ -127,6 +127,8 @@ class NeighborList {
   std::size_t memory_bytes() const;  // allocated capacity of the list, its history and the cell list
   double list_range() const { return range_; }
   long builds() const { return builds_; }
+  // A run continued as a new one counts its own builds (Simulation::restore_as_new_run).
+  void restart_build_count() { builds_ = 0; }
 
   // Everything the next steps depend on, for bit-identical checkpoints.
   void save(engine::internal::BinaryWriter& w) const;

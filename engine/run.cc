@@ -14,6 +14,7 @@
 #include <spdlog/spdlog.h>
 
 #include "engine/checkpoint.h"
+#include "engine/final_state.h"
 #include "engine/internal/binary_io.h"
 #include "engine/internal/state_io.h"
 #include "engine/lammps_data.h"
@@ -391,6 +392,28 @@ void check_initial_forces(const Simulation& sim, const std::string& path) {
 
 }  // namespace
 
+namespace {
+
+// The parent's final state, still the one the config was resolved against.
+FinalState parent_final_state(const RunStart& start) {
+  FinalState state = read_final_state(start.path);
+  if (state.checksum != start.parent) {
+    throw RunStartError(fmt::format("{}: its final state is now {}, not the parent {} this run was configured with",
+                                    start.path, state.checksum, start.parent));
+  }
+  return state;
+}
+
+SystemState parent_system(const RunStart& start) {
+  try {
+    return Simulation::saved_system(parent_final_state(start).simulation);
+  } catch (const engine::internal::TruncatedData& e) {
+    throw RunStartError(fmt::format("{}: {}: not a saved state ({})", start.path, kFinalStateFileName, e.what()));
+  }
+}
+
+}  // namespace
+
 SystemState initial_state(const RunConfig& config) {
   return std::visit(
       [&](const auto& start) {
@@ -398,6 +421,8 @@ SystemState initial_state(const RunConfig& config) {
         if constexpr (std::is_same_v<T, RandomStartSpec>) {
           RandomStart s = make_random_start(start);
           return SystemState{std::move(s.particles), s.box};
+        } else if constexpr (std::is_same_v<T, RunStart>) {
+          return parent_system(start);
         } else {
           SystemState s = read_lammps_data(start.path);
           if (s.particles.size() < 2) {
@@ -411,6 +436,15 @@ SystemState initial_state(const RunConfig& config) {
 }
 
 Simulation make_simulation(const RunConfig& config, SystemState state) {
+  if (const auto* run = std::get_if<RunStart>(&config.start)) {
+    Simulation sim(std::move(state.particles), state.box, simulation_params(config));
+    try {
+      sim.restore_as_new_run(parent_final_state(*run).simulation);
+    } catch (const engine::internal::TruncatedData& e) {
+      throw RunStartError(fmt::format("{}: {}: not a saved state ({})", run->path, kFinalStateFileName, e.what()));
+    }
+    return sim;
+  }
   const auto* file = std::get_if<DataFileStart>(&config.start);
   if (file == nullptr) return Simulation(std::move(state.particles), state.box, simulation_params(config));
   try {
@@ -426,8 +460,8 @@ Simulation make_simulation(const RunConfig& config, SystemState state) {
 Simulation make_simulation(const RunConfig& config) { return make_simulation(config, initial_state(config)); }
 
 std::optional<std::string> start_error_field(const std::exception& e) {
-  // Only the start's data file is read: name the config field that points to it.
-  if (dynamic_cast<const DataFileError*>(&e)) return "start.path";
+  // Only the start's data file or parent run is read: name the config field that points to it.
+  if (dynamic_cast<const DataFileError*>(&e) || dynamic_cast<const RunStartError*>(&e)) return "start.path";
   if (dynamic_cast<const PlacementError*>(&e)) return "start.phi";
   if (dynamic_cast<const CellTooSmallError*>(&e)) return "";
   return std::nullopt;
@@ -466,6 +500,16 @@ void write_checkpoint_to_stop(RunRecorder& recorder, const Simulation& sim) {
     const int error = write_error_number(recorder.directory());
     if (error == ENOSPC || error == EDQUOT) throw OutputError(e.what(), error);
     throw;
+  }
+}
+
+// A final state that cannot be written is an output error (a full disk keeps the run's
+// checkpoint for a later resume), like any other file of the result.
+void write_final_state_or_throw(const fs::path& dir, const RunConfig& config, const Simulation& sim) {
+  try {
+    write_final_state(dir, to_json(config).dump(), sim);
+  } catch (const CheckpointError& e) {
+    throw OutputError(e.what(), write_error_number(dir));
   }
 }
 
@@ -549,6 +593,8 @@ RunResult run_to_directory(const RunConfig& config, const fs::path& out_dir,
       return result;
     }
     recorder.finish(result);
+    // What a child run starts from; a failed run's state is no start.
+    if (result.failure.empty()) write_final_state_or_throw(partial, config, sim);
     write_output(partial / "summary.json", summary_json(config, sim, result, recorder.tc()).dump(2) + "\n");
     recorder.close();
     publish(partial, out_dir);

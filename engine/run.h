@@ -5,6 +5,8 @@
 //   DIR/summary.json     status, final observables, counts and speed; under stress control
 //                        also the outcome, t_arrest and steady-state means with errors
 //   DIR/dump.lammpstrj   LAMMPS text dump snapshots, when dump_every > 0
+//   DIR/final_state.bin  the dynamical state at the end, unless the dynamics failed: what a
+//                        child run continues (engine/final_state.h)
 // The files are written into DIR.partial and renamed to DIR when the run ends. A run whose
 // dynamics failed (non-finite values, a diverged, collapsed or too thin cell) is still a
 // result, with status "failed" and the reason; a run stopped by bad input or an exception

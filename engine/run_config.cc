@@ -7,9 +7,11 @@
 #include <fmt/format.h>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <sstream>
 
+#include "engine/final_state.h"
 #include "engine/version.h"
 
 namespace flowarrest {
@@ -126,16 +128,67 @@ StartSpec parse_start(JsonObjectReader& top, const std::string& file) {
   }
   JsonObjectReader r(*node, file, "start");
   r.ignore("kind");
-  if (kind != "data_file") r.fail("kind", "must be \"random\" or \"data_file\" (got \"" + kind + "\")");
-  top.require(!has_n, "N", "must be omitted with start.kind \"data_file\" (the file sets N)");
-  top.require(!has_seed, "seed", "must be omitted with start.kind \"data_file\" (nothing is random)");
+  if (kind != "data_file" && kind != "run") {
+    r.fail("kind", "must be \"random\", \"data_file\" or \"run\" (got \"" + kind + "\")");
+  }
+  const std::string what = kind == "run" ? "the parent run sets N" : "the file sets N";
+  top.require(!has_n, "N", "must be omitted with start.kind \"" + kind + "\" (" + what + ")");
+  top.require(!has_seed, "seed", "must be omitted with start.kind \"" + kind + "\" (nothing is random)");
   const std::string path = r.text("path", "");
-  r.require(!path.empty(), "path", "is required with start.kind \"data_file\"");
+  r.require(!path.empty(), "path", "is required with start.kind \"" + kind + "\"");
+  // Written into resolved configs; given on input, it must still be the parent's (checked once
+  // the rest of the config is read).
+  const std::string parent = kind == "run" ? r.text("parent", "") : "";
   r.reject_unknown();
   const std::filesystem::path p(path);
   const auto base = std::filesystem::path(file).parent_path();
   // Absolute, so that the resolved config written next to the results still finds the file.
-  return DataFileStart{std::filesystem::absolute(base / p).lexically_normal().string()};
+  const std::string absolute = std::filesystem::absolute(base / p).lexically_normal().string();
+  if (kind == "run") return RunStart{absolute, parent};
+  return DataFileStart{absolute};
+}
+
+// The first of a child's material settings (contact, dt_tc, skin) that differs from its
+// parent's, as "field: parent's value, this config's", or nothing.
+std::optional<std::string> material_mismatch(const json& parent, const json& child) {
+  for (const auto& [key, value] : child["contact"].items()) {
+    const json& theirs = parent["contact"][key];
+    if (theirs != value) return fmt::format("contact.{}: {} in the parent run, {} here", key, theirs.dump(), value.dump());
+  }
+  for (const char* key : {"dt_tc", "skin"}) {
+    if (parent[key] != child[key]) {
+      return fmt::format("{}: {} in the parent run, {} here", key, parent[key].dump(), child[key].dump());
+    }
+  }
+  return std::nullopt;
+}
+
+// A run start names a finished run of the same material; its final state's checksum becomes
+// the start's parent.
+void resolve_run_start(RunConfig& c, const std::string& file) {
+  auto* start = std::get_if<RunStart>(&c.start);
+  if (start == nullptr) return;
+  FinalState parent;
+  try {
+    parent = read_final_state(start->path);
+  } catch (const RunStartError& e) {
+    throw ConfigError(file, "start.path", e.what());
+  }
+  if (!start->parent.empty() && start->parent != parent.checksum) {
+    throw ConfigError(file, "start.parent",
+                      fmt::format("is {}, but the run in {} now has final state {}: the parent has changed",
+                                  start->parent, start->path, parent.checksum));
+  }
+  const json parent_config = json::parse(parent.parent_config, nullptr, /*allow_exceptions=*/false);
+  if (!parent_config.is_object() || !parent_config.contains("contact")) {
+    throw ConfigError(file, "start.path", start->path + ": its final state holds no readable config");
+  }
+  start->parent = parent.checksum;
+  if (auto mismatch = material_mismatch(parent_config, to_json(c))) {
+    throw ConfigError(file, "start.path",
+                      fmt::format("{}: {}: a child run continues its parent's material (contact, dt_tc, skin)",
+                                  start->path, *mismatch));
+  }
 }
 
 StressControlled parse_stress_control(JsonObjectReader& r) {
@@ -293,6 +346,7 @@ RunConfig parse_run_config(const std::string& text, const std::string& file) {
                             c.outcome.smoothing_tc / 4));
   }
   top.require(c.dump_every >= 0, "dump_every", "must be >= 0 (0 disables dumps)");
+  resolve_run_start(c, file);
   return c;
 }
 
@@ -313,8 +367,10 @@ json to_json(const RunConfig& c) {
                         {"phi", s.phi},
                         {"diameter_min", s.diameter_min},
                         {"diameter_max", s.diameter_max}};
-        } else {
+        } else if constexpr (std::is_same_v<T, DataFileStart>) {
           j["start"] = {{"kind", "data_file"}, {"path", s.path}};
+        } else {
+          j["start"] = {{"kind", "run"}, {"path", s.path}, {"parent", s.parent}};
         }
       },
       c.start);

@@ -30,7 +30,14 @@ class ConfigError : public std::runtime_error {
 struct DataFileStart {
   std::string path;
 };
-using StartSpec = std::variant<RandomStartSpec, DataFileStart>;
+// Start from the final state of the finished run in path (relative to the config file):
+// particles, spins, cell, cell momentum and contact history, continued bit for bit. The run's
+// own clock, outcome detector and time series start afresh (docs/protocol-paths.md).
+struct RunStart {
+  std::string path;    // absolute once parsed
+  std::string parent;  // the final state's checksum (16 hex digits): the parent's identity
+};
+using StartSpec = std::variant<RandomStartSpec, DataFileStart, RunStart>;
 
 struct RunConfig {
   StartSpec start = RandomStartSpec{};

@@ -350,6 +350,32 @@ void Simulation::restore(engine::internal::BinaryReader& r) {
   list_.select_candidates(p_, box_);
 }
 
+SystemState Simulation::saved_system(const std::string& saved) {
+  engine::internal::BinaryReader r(saved);
+  SystemState s;
+  s.particles.id = r.get_vector<std::int64_t>();
+  s.particles.type = r.get_vector<int>();
+  for (auto* column : particle_columns(s.particles)) {
+    *column = r.get_vector<double>();
+    if (column->size() != s.particles.id.size()) throw engine::internal::TruncatedData("particle columns differ in length");
+  }
+  if (s.particles.type.size() != s.particles.id.size()) throw engine::internal::TruncatedData("particle columns differ in length");
+  s.box = engine::internal::get_box(r);
+  return s;
+}
+
+void Simulation::restore_as_new_run(const std::string& saved) {
+  engine::internal::BinaryReader r(saved);
+  restore(r);
+  if (!r.at_end()) throw engine::internal::TruncatedData("trailing data");
+  step_ = 0;
+  flips_ = 0;
+  strain_ = 0;
+  applied_work_ = 0;
+  list_.restart_build_count();
+  if (!std::holds_alternative<StressControlled>(params_.protocol)) cell_rate_ = Mat3::Zero();
+}
+
 ExtendedEnergy Simulation::extended_energy() const {
   ExtendedEnergy e;
   e.kinetic = p_.translational_kinetic_energy();

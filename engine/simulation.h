@@ -7,9 +7,11 @@
 #include "engine/neighbor_list.h"
 #include "engine/particles.h"
 #include "engine/protocol.h"
+#include "engine/system_state.h"
 #include "engine/internal/binary_io_fwd.h"
 
 #include <optional>
+#include <string>
 #include <stdexcept>
 
 namespace flowarrest {
@@ -91,6 +93,14 @@ class Simulation {
   // simulation built from the same config and restored continues bit for bit as the saved one.
   void save(engine::internal::BinaryWriter& w) const;
   void restore(engine::internal::BinaryReader& r);
+  // The particles and cell of save()'s bytes: what a run that continues them is built from,
+  // before restore_as_new_run(). Throws TruncatedData on bytes that are not a saved state.
+  static SystemState saved_system(const std::string& saved);
+  // Continues save()'s bytes as the start of a new run: the dynamical state goes on bit for bit
+  // (under this simulation's own protocol), while the run's counters (step, time, strain,
+  // flips, applied work, neighbour-list builds) start again from zero. A cell's momentum is kept
+  // under stress control and dropped otherwise, where the protocol sets the cell's motion.
+  void restore_as_new_run(const std::string& saved);
 
  private:
   void kick_cell();

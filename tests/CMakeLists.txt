@@ -35,6 +35,7 @@ add_executable(flowarrest_tests
   report_test.cc
   run_config_test.cc
   run_judge_test.cc
+  run_start_test.cc
   shear_test.cc
   size_scaling_cli_test.cc
   start_cli_test.cc
