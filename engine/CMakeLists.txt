@@ -7,6 +7,7 @@ add_library(flowarrest_engine
   contact_forces.cc
   final_state.cc
   internal/lammps_text.cc
+  internal/staged_judge.cc
   lammps_data.cc
   lammps_dump.cc
   lammps_log.cc
@@ -21,6 +22,7 @@ add_library(flowarrest_engine
   run_judge.cc
   simulation.cc
   steady_state.cc
+  stress_schedule.cc
   thermo_samples.cc
 )
 # The batched contact loop vectorises only when sqrt need not set errno and a division may be

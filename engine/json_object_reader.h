@@ -120,6 +120,11 @@ class JsonObjectReader {
     if (v && !v->is_object()) fail(key, "must be a JSON object");
     return v;
   }
+  const nlohmann::json* array(const std::string& key) {
+    const nlohmann::json* v = find(key);
+    if (v && (!v->is_array() || v->empty())) fail(key, "must be a non-empty array");
+    return v;
+  }
   bool has(const std::string& key) const { return object_.contains(key); }
   std::string path(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
   const std::string& file() const { return file_; }

@@ -16,6 +16,7 @@
 #include "engine/checkpoint.h"
 #include "engine/final_state.h"
 #include "engine/internal/binary_io.h"
+#include "engine/internal/staged_judge.h"
 #include "engine/internal/state_io.h"
 #include "engine/lammps_data.h"
 #include "engine/lammps_dump.h"
@@ -50,17 +51,18 @@ std::string tensor_columns(const Mat3& t) {
                      t(0, 1), t(0, 2), t(1, 2));
 }
 
-void write_sample_row(std::ofstream& out, const Sample& s) {
+// `extra`: the columns a staged run adds, each with its leading comma.
+void write_sample_row(std::ofstream& out, const Sample& s, const std::string& extra = "") {
   const Mat3 d = (s.velocity_gradient + s.velocity_gradient.transpose()) / 2;
   out << fmt::format(
       "{},{:.17g},{:.17g},{:.17g},{:.17g},{},{},{:.17g},{:.17g},{:.17g},{},{:.17g},{:.17g},"
       "{:.17g},{},{:.17g},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},"
-      "{}\n",
+      "{}{}\n",
       s.step, s.time, s.kinetic_translational, s.kinetic_rotational, s.potential, s.contacts,
       s.sliding, s.coordination, s.phi, s.volume, tensor_columns(s.stress), s.pressure,
       s.shear_stress, s.stress_ratio, tensor_columns(s.fabric), s.fabric_anisotropy,
       tensor_columns(d), s.strain_rate, s.inertial_number, s.lx, s.ly, s.lz, s.xy, s.xz, s.yz,
-      s.flips, s.neighbor_builds);
+      s.flips, s.neighbor_builds, extra);
 }
 
 json tensor_json(const Mat3& t) {
@@ -180,30 +182,44 @@ class RunRecorder {
         options_(options),
         dir_(dir),
         tc_(collision_time(config.contact)) {
-    if (std::holds_alternative<StressControlled>(config.protocol)) judge_.emplace(config);
+    if (!config.stages.empty()) {
+      stages_.emplace(config);
+    } else if (std::holds_alternative<StressControlled>(config.protocol)) {
+      judge_.emplace(config);
+    }
   }
 
   void open_fresh() {
     series_ = open_output(dir_ / "timeseries.csv", std::ios::trunc);
-    series_ << kTimeseriesHeader;
+    series_ << std::string(kTimeseriesHeader, std::strlen(kTimeseriesHeader) - 1)
+            << (stages_ ? ",stage,p_a,stress_ratio_a" : "") << "\n";
     if (config_.dump_every > 0) dump_ = open_output(dir_ / "dump.lammpstrj", std::ios::trunc);
   }
 
   // Returns a failure reason when the dynamics cannot go on.
   std::optional<std::string> record(const Sample& s) {
     last_ = s;
-    write_sample_row(series_, s);
+    write_sample_row(series_, s, stage_columns(s.step));
     if (options_.on_sample) options_.on_sample(s, config_.steps);
     if (auto failure = dynamics_failure(s)) return failure;
     if (judge_) judge_->add(s);
+    if (stages_) stages_->add(s);
     return std::nullopt;
   }
+  // A staged run's applied stress during `step`, which it sets before the step.
+  std::optional<AppliedStress> applied_stress(long step) const {
+    if (!stages_ || stages_->finished()) return std::nullopt;
+    return stages_->stress_at(step);
+  }
+  // Whether `step` must be sampled besides the cadence: a stage's last.
+  bool must_sample(long step) const { return stages_ && stages_->ends_at(step); }
+  nlohmann::json stages_json() const { return stages_ ? stages_->stages_json() : json(); }
   void maybe_dump(const Simulation& sim) {
     if (dump_.is_open() && sim.step_count() % config_.dump_every == 0) {
       write_lammps_dump(dump_, sim.step_count(), sim.particles(), sim.box());
     }
   }
-  bool stop_early() const { return judge_ && judge_->stop_early(); }
+  bool stop_early() const { return (judge_ && judge_->stop_early()) || (stages_ && stages_->finished()); }
 
   // The outputs so far are flushed, then the state that continues them is written. Valid
   // after any step: the tally level of a step changes only observables, never the trajectory,
@@ -219,6 +235,7 @@ class RunRecorder {
     w.put<std::uint64_t>(dump_.is_open() ? file_size(dir_ / "dump.lammpstrj") : 0);
     sim.save(w);
     if (judge_) judge_->save(w);
+    else if (stages_) stages_->save(w);
     else save_unjudged(w);
     engine::internal::put_sample(w, last_);
     write_checkpoint_file(dir_ / "checkpoint.bin", w.bytes());
@@ -245,6 +262,7 @@ class RunRecorder {
       const auto dump_size = r.get<std::uint64_t>();
       sim.restore(r);
       if (judge_) judge_->restore(r);
+      else if (stages_) stages_->restore(r);
       else restore_unjudged(r);
       last_ = engine::internal::get_sample(r);
       if (!r.at_end()) throw engine::internal::TruncatedData("trailing data");
@@ -258,8 +276,10 @@ class RunRecorder {
 
   void finish(RunResult& r) {
     r.final = last_;
-    if (!judge_) return;
-    const Judgement j = judge_->judge(last_.time, !r.failure.empty());
+    if (!judge_ && !stages_) return;
+    // A staged run's outcome is its last stage's, on that stage's clock.
+    if (stages_) stages_->finish(last_, !r.failure.empty());
+    const Judgement j = stages_ ? stages_->last_judgement() : judge_->judge(last_.time, !r.failure.empty());
     r.has_outcome = true;
     r.outcome = j.outcome;
     r.arrest_time = j.arrest_time;
@@ -317,7 +337,15 @@ class RunRecorder {
   const RunOptions& options_;
   fs::path dir_;
   double tc_;
-  std::optional<RunJudge> judge_;  // stress control only
+  // The stage, p_a and tau_a/p_a of a staged run's sample, for its time series row.
+  std::string stage_columns(long step) const {
+    if (!stages_) return "";
+    const AppliedStress a = stages_->stress_of_sample(step);
+    return fmt::format(",{},{:.17g},{:.17g}", stages_->stage_of_sample(), a.pressure, a.stress_ratio);
+  }
+
+  std::optional<RunJudge> judge_;  // stress control only, unstaged
+  std::optional<engine::internal::StagedJudge> stages_;  // stress control in stages
   std::ofstream series_, dump_;
   Sample last_;
   bool has_checkpoint_ = false;
@@ -346,7 +374,8 @@ class CheckpointClock {
   std::chrono::steady_clock::time_point last_;
 };
 
-json summary_json(const RunConfig& config, const Simulation& sim, const RunResult& r, double tc) {
+json summary_json(const RunConfig& config, const Simulation& sim, const RunResult& r, double tc,
+                  const json& stages) {
   json j = {{"engine_version", kEngineVersion},
             {"status", r.failure.empty() ? "completed" : "failed"},
             {"protocol", protocol_name(config.protocol)},
@@ -365,6 +394,7 @@ json summary_json(const RunConfig& config, const Simulation& sim, const RunResul
   if (r.has_outcome) {
     j.update(judgement_json({r.outcome, r.arrest_time, r.steady}, tc));
   }
+  if (!stages.is_null()) j["stages"] = stages;
   return j;
 }
 
@@ -524,7 +554,8 @@ RunResult advance(const RunConfig& config, const RunOptions& options, Simulation
   const auto t0 = std::chrono::steady_clock::now();
   while (!failure && sim.step_count() < config.steps && !recorder.stop_early()) {
     const long step = sim.step_count() + 1;
-    const bool sample = step % config.sample_every == 0 || step == config.steps;
+    if (const auto stress = recorder.applied_stress(step)) sim.set_applied_stress(stress->pressure, stress->stress_ratio);
+    const bool sample = step % config.sample_every == 0 || step == config.steps || recorder.must_sample(step);
     try {
       sim.step(sample);
     } catch (const CellTooSmallError& e) {
@@ -540,7 +571,8 @@ RunResult advance(const RunConfig& config, const RunOptions& options, Simulation
     if (sample) failure = recorder.record(take_sample(sim));
     recorder.maybe_dump(sim);
     if (options.on_step) options.on_step(step);
-    if (failure || step == config.steps) continue;
+    // No checkpoint once the run is over: its last sample ends it.
+    if (failure || step == config.steps || recorder.stop_early()) continue;
     // A requested stop is honoured at any step; the checkpoint must then be written.
     if (options.stop_requested && options.stop_requested->load()) {
       write_checkpoint_to_stop(recorder, sim);
@@ -595,7 +627,7 @@ RunResult run_to_directory(const RunConfig& config, const fs::path& out_dir,
     recorder.finish(result);
     // What a child run starts from; a failed run's state is no start.
     if (result.failure.empty()) write_final_state_or_throw(partial, config, sim);
-    write_output(partial / "summary.json", summary_json(config, sim, result, recorder.tc()).dump(2) + "\n");
+    write_output(partial / "summary.json", summary_json(config, sim, result, recorder.tc(), recorder.stages_json()).dump(2) + "\n");
     recorder.close();
     publish(partial, out_dir);
     return result;

@@ -191,25 +191,36 @@ void resolve_run_start(RunConfig& c, const std::string& file) {
   }
 }
 
+// The applied stress read from r's pressure and stress_ratio, `fallback` where they are
+// absent, checked against the bounds every stress-controlled run shares.
+AppliedStress parse_applied_stress(JsonObjectReader& r, AppliedStress fallback) {
+  AppliedStress a;
+  a.pressure = r.number("pressure", fallback.pressure);
+  a.stress_ratio = r.number("stress_ratio", fallback.stress_ratio);
+  r.require(a.pressure > 0, "pressure", "must be positive");
+  r.require(a.pressure <= 1, "pressure", "must be <= 1 (in units of k_n/d; a larger pressure squeezes overlaps to the order of the diameter)");
+  r.require(a.pressure >= 1e-9, "pressure",
+            "must be >= 1e-9 (in units of k_n/d: the overlaps, ~ p_a d, must stay far above "
+            "the round-off of the positions)");
+  // Negative: the shear reversed (the xy tilt shrinks).
+  r.require(std::fabs(a.stress_ratio) <= 10, "stress_ratio",
+            "must be within [-10, 10] (a granular packing's macroscopic friction tau/p stays below ~1; "
+            "far above it only drives a dilute gas)");
+  r.require(std::fabs(a.stress_ratio * a.pressure) <= 1, "stress_ratio",
+            fmt::format("gives |tau_a| = |{}stress_ratio * {}pressure| = {:g}, which must be <= 1 k_n/d, as the "
+                        "pressure", r.path(""), r.path(""), std::fabs(a.stress_ratio * a.pressure)));
+  return a;
+}
+
 StressControlled parse_stress_control(JsonObjectReader& r) {
   StressControlled s;
-  s.pressure = r.number("pressure", s.pressure);
-  s.stress_ratio = r.number("stress_ratio", s.stress_ratio);
+  const AppliedStress applied = parse_applied_stress(r, {s.pressure, s.stress_ratio});
+  s.pressure = applied.pressure;
+  s.stress_ratio = applied.stress_ratio;
   s.cell_dof = r.choice("cell_dof", kCellDofNames);
   s.drive_stress = r.choice("drive_stress", kDriveStressNames);
   s.cell_mass = r.number("cell_mass", s.cell_mass);
-  r.require(s.pressure > 0, "pressure", "must be positive");
-  r.require(s.pressure <= 1, "pressure", "must be <= 1 (in units of k_n/d; a larger pressure squeezes overlaps to the order of the diameter)");
-  r.require(s.pressure >= 1e-9, "pressure",
-            "must be >= 1e-9 (in units of k_n/d: the overlaps, ~ p_a d, must stay far above "
-            "the round-off of the positions)");
-  r.require(s.stress_ratio >= 0, "stress_ratio", "must be >= 0");
-  r.require(s.stress_ratio <= 10, "stress_ratio",
-            "must be <= 10 (a granular packing's macroscopic friction tau/p stays below ~1; "
-            "far above it only drives a dilute gas)");
-  r.require(s.stress_ratio * s.pressure <= 1, "stress_ratio",
-            fmt::format("gives tau_a = protocol.stress_ratio * protocol.pressure = {:g}, which "
-                        "must be <= 1 k_n/d, as the pressure", s.stress_ratio * s.pressure));
+  r.ignore("stages");  // parse_stages reads them, knowing the time step
   r.require(s.cell_mass >= 1e-3, "cell_mass",
             "must be >= 1e-3 (a lighter cell diverges within a few steps)");
   r.require(s.cell_mass <= 1e6, "cell_mass",
@@ -222,10 +233,12 @@ Protocol parse_protocol(const json* node, const std::string& file) {
   if (!node) return FixedCell{};
   JsonObjectReader r(*node, file, "protocol");
   const std::string kind = r.text("kind", "nve");
-  Protocol protocol;
-  if (kind == "nve") {
-    protocol = FixedCell{};
-  } else if (kind == "shear_rate") {
+  if (kind != "nve" && kind != "shear_rate" && kind != "stress") {
+    r.fail("kind", "must be \"nve\", \"shear_rate\" or \"stress\" (got \"" + kind + "\")");
+  }
+  r.require(kind == "stress" || !r.has("stages"), "stages", "apply only to the \"stress\" protocol");
+  Protocol protocol = FixedCell{};
+  if (kind == "shear_rate") {
     RateControlledShear s;
     s.shear_rate = r.number("shear_rate", s.shear_rate);
     r.require(std::fabs(s.shear_rate) <= 1, "shear_rate",
@@ -234,11 +247,65 @@ Protocol parse_protocol(const json* node, const std::string& file) {
     protocol = s;
   } else if (kind == "stress") {
     protocol = parse_stress_control(r);
-  } else {
-    r.fail("kind", "must be \"nve\", \"shear_rate\" or \"stress\" (got \"" + kind + "\")");
   }
   r.reject_unknown();
   return protocol;
+}
+
+struct RunLength {
+  long steps;
+  std::string description;  // where the length comes from, for the messages of what it bounds
+};
+
+// A length given as steps or as duration_tc (never both) in steps of dt_tc, `fallback` steps
+// when neither is given.
+RunLength parse_run_length(JsonObjectReader& r, double dt_tc, long fallback) {
+  const bool has_steps = r.has("steps");
+  RunLength length{r.integer("steps", fallback), ""};
+  length.description = fmt::format("steps = {}", length.steps);
+  if (r.has("duration_tc")) {
+    r.require(!has_steps, "duration_tc", "give either steps or duration_tc, not both");
+    const double duration = r.number("duration_tc", 0);
+    r.require(duration >= 0, "duration_tc", "must be >= 0");
+    r.require(duration / dt_tc <= kMaxSteps, "duration_tc",
+              fmt::format("gives more than 9e15 steps at dt_tc = {:g}", dt_tc));
+    length.steps = std::lround(duration / dt_tc);
+    length.description =
+        fmt::format("duration_tc = {:g} t_c at dt_tc = {:g} gives {} steps", duration, dt_tc, length.steps);
+  }
+  r.require(length.steps <= kMaxSteps, "steps",
+            "must be <= 9e15 (beyond 2^53 a step count loses precision as a time)");
+  return length;
+}
+
+// protocol.stages of a stress-controlled run: each stage's length, its stress (the previous
+// stage's where a field is absent, the protocol's own before the first), whether it ramps
+// there, and what else may end it.
+std::vector<StressStage> parse_stages(const json* protocol, const std::string& file, const RunConfig& c) {
+  const auto* stress = std::get_if<StressControlled>(&c.protocol);
+  if (protocol == nullptr || stress == nullptr) return {};
+  JsonObjectReader p(*protocol, file, "protocol");
+  const json* list = p.array("stages");
+  if (list == nullptr) return {};
+  AppliedStress previous{stress->pressure, stress->stress_ratio};
+  std::vector<StressStage> stages;
+  for (std::size_t i = 0; i < list->size(); ++i) {
+    JsonObjectReader r((*list)[i], file, fmt::format("protocol.stages[{}]", i));
+    StressStage stage;
+    r.require(r.has("steps") || r.has("duration_tc"), "duration_tc", "is required (or steps): the stage's length");
+    stage.steps = parse_run_length(r, c.dt_tc, 0).steps;
+    r.require(stage.steps >= 1, r.has("steps") ? "steps" : "duration_tc", "must give at least one step");
+    stage.target = parse_applied_stress(r, previous);
+    stage.ramp = r.boolean("ramp", false);
+    stage.until = r.choice<StageEnd>("until", "duration",
+                                     {{"duration", StageEnd::kDuration},
+                                      {"arrest", StageEnd::kArrest},
+                                      {"steady_flow", StageEnd::kSteadyFlow}});
+    r.reject_unknown();
+    previous = stage.target;
+    stages.push_back(stage);
+  }
+  return stages;
 }
 
 void parse_outcome(const json* node, const std::string& file, RunConfig& c) {
@@ -301,22 +368,24 @@ RunConfig parse_run_config(const std::string& text, const std::string& file) {
   }
   c.skin = top.number("skin", c.skin);
   c.protocol = parse_protocol(top.object("protocol"), file);
-  const bool has_steps = top.has("steps");
-  c.steps = top.integer("steps", c.steps);
+  c.stages = parse_stages(top.object("protocol"), file, c);
   // Where the run's length comes from, for the messages of the fields it bounds.
-  std::string run_length = fmt::format("steps = {}", c.steps);
-  if (top.has("duration_tc")) {
-    top.require(!has_steps, "duration_tc", "give either steps or duration_tc, not both");
-    const double duration = top.number("duration_tc", 0);
-    top.require(duration >= 0, "duration_tc", "must be >= 0");
-    top.require(duration / c.dt_tc <= kMaxSteps, "duration_tc",
-                fmt::format("gives more than 9e15 steps at dt_tc = {:g}", c.dt_tc));
-    c.steps = std::lround(duration / c.dt_tc);
-    run_length = fmt::format("duration_tc = {:g} t_c at dt_tc = {:g} gives {} steps", duration,
-                             c.dt_tc, c.steps);
+  std::string run_length;
+  if (c.stages.empty()) {
+    const RunLength length = parse_run_length(top, c.dt_tc, c.steps);
+    c.steps = length.steps;
+    run_length = length.description;
+  } else {
+    for (const char* key : {"steps", "duration_tc"}) {
+      top.require(!top.has(key), key, "must be omitted with protocol.stages (each stage gives its own length)");
+    }
+    c.steps = 0;
+    for (const auto& stage : c.stages) {
+      c.steps += stage.steps;
+      top.require(c.steps <= kMaxSteps, "protocol.stages", "give more than 9e15 steps in all");
+    }
+    run_length = fmt::format("protocol.stages give {} steps", c.steps);
   }
-  top.require(c.steps <= kMaxSteps, "steps",
-              "must be <= 9e15 (beyond 2^53 a step count loses precision as a time)");
   top.require(!top.has("outcome") || std::holds_alternative<StressControlled>(c.protocol),
               "outcome", "applies only to the \"stress\" protocol");
   parse_outcome(top.object("outcome"), file, c);
@@ -396,7 +465,15 @@ json to_json(const RunConfig& c) {
         }
       },
       c.protocol);
-  j["steps"] = c.steps;
+  // A staged run's length is its stages'.
+  if (c.stages.empty()) j["steps"] = c.steps;
+  for (const auto& stage : c.stages) {
+    j["protocol"]["stages"].push_back({{"steps", stage.steps},
+                                       {"pressure", stage.target.pressure},
+                                       {"stress_ratio", stage.target.stress_ratio},
+                                       {"ramp", stage.ramp},
+                                       {"until", to_string(stage.until)}});
+  }
   j["sample_every"] = c.sample_every;
   j["dump_every"] = c.dump_every;
   j["checkpoint_every"] = c.checkpoint_every;

@@ -7,11 +7,13 @@
 #include <stdexcept>
 #include <string>
 #include <variant>
+#include <vector>
 
 #include "engine/contact_law.h"
 #include "engine/outcome.h"
 #include "engine/protocol.h"
 #include "engine/random_start.h"
+#include "engine/stress_schedule.h"
 
 namespace flowarrest {
 
@@ -45,6 +47,9 @@ struct RunConfig {
   double dt_tc = 0.02;  // time step in units of the binary collision time t_c
   double skin = 0.2;
   Protocol protocol = FixedCell{};
+  // Stress control only: the run as stages (protocol.stages); empty, it is one stage at the
+  // protocol's stress. With stages, steps is their sum, the longest the run can last.
+  std::vector<StressStage> stages;
   long steps = 10000;  // or given as duration_tc (the run's length in collision times)
   long sample_every = 100;
   long dump_every = 0;  // 0: no dumps

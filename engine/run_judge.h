@@ -37,7 +37,12 @@ class RunJudge {
   explicit RunJudge(const RunConfig& config);
 
   void add(const Sample& s);
+  // The applied pressure the inertial number is judged at from the next sample on (a staged
+  // run's changes by stage).
+  void set_applied_pressure(double pressure) { pressure_ = pressure; }
   bool arrest_confirmed() const { return detector_.arrest_confirmed(); }
+  // Whether the samples so far already show a steady flow, as the verdict at the end would.
+  bool flowing_steadily() const { return detector_.classify() == Outcome::kFlow; }
   // Whether the run should end now: arrest confirmed and outcome.stop_at_arrest set.
   bool stop_early() const { return arrest_confirmed() && stop_at_arrest_; }
   // The verdict on the run that ended at t_end (the last sample's time, also when that

@@ -350,6 +350,13 @@ void Simulation::restore(engine::internal::BinaryReader& r) {
   list_.select_candidates(p_, box_);
 }
 
+void Simulation::set_applied_stress(double pressure, double stress_ratio) {
+  auto* s = std::get_if<StressControlled>(&params_.protocol);
+  if (s == nullptr) throw std::logic_error("set_applied_stress: the protocol is not stress control");
+  s->pressure = pressure;
+  s->stress_ratio = stress_ratio;
+}
+
 SystemState Simulation::saved_system(const std::string& saved) {
   engine::internal::BinaryReader r(saved);
   SystemState s;

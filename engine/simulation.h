@@ -74,6 +74,10 @@ class Simulation {
   // still reset, and a history beyond the Coulomb cap is rescaled onto it.
   void refresh();
 
+  // Stress control only (std::logic_error otherwise): the applied pressure and tau_a/p_a from
+  // the next step on, for runs whose stress changes by stages.
+  void set_applied_stress(double pressure, double stress_ratio);
+
   long step_count() const { return step_; }
   double time() const { return step_ * params_.dt; }
   long flips() const { return flips_; }

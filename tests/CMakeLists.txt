@@ -40,6 +40,7 @@ add_executable(flowarrest_tests
   size_scaling_cli_test.cc
   start_cli_test.cc
   steady_state_test.cc
+  stress_schedule_test.cc
   store_disk_test.cc
   store_critical_values_test.cc
   store_done_runs_test.cc

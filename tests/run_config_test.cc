@@ -247,7 +247,8 @@ const ErrorCase kErrorCases[] = {
     {"RandomFieldInDataFileStart",
      R"({"start": {"kind": "data_file", "path": "a.data", "phi": 0.2}})", "start.phi"},
     {"ZeroPressure", R"({"protocol": {"kind": "stress", "pressure": 0}})", "protocol.pressure"},
-    {"NegativeStressRatio", R"({"protocol": {"kind": "stress", "stress_ratio": -0.1}})",
+    // Negative ratios reverse the shear; beyond -10 they only drive a gas, as beyond +10.
+    {"StressRatioBelowMinusTen", R"({"protocol": {"kind": "stress", "stress_ratio": -10.5}})",
      "protocol.stress_ratio"},
     {"UnknownCellDof", R"({"protocol": {"kind": "stress", "cell_dof": "volume"}})",
      "protocol.cell_dof"},
