@@ -4,6 +4,8 @@
 #include <csignal>
 #include <filesystem>
 #include <fmt/format.h>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
@@ -102,6 +104,27 @@ extern "C" void request_stop(int signal) {
   std::signal(signal, SIG_DFL);
 }
 
+// A staged run's stages, one line each, from its summary.json; the outcome lines that follow
+// are the last stage's, on its own clock.
+void print_stages(const std::string& out_dir) {
+  std::ifstream in(std::filesystem::path(out_dir) / "summary.json");
+  const auto summary = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (!summary.is_object() || !summary.contains("stages")) return;
+  std::cout << "stages (times of the run; each stage judged on its own clock):\n";
+  for (const auto& stage : summary["stages"]) {
+    const auto& end = stage["applied_at_end"];
+    const std::string arrest = stage["t_arrest_tc"].is_number()
+                                   ? fmt::format(" at {:.6g} t_c into it", stage["t_arrest_tc"].get<double>())
+                                   : "";
+    std::cout << fmt::format("  {}: t = {:.6g} .. {:.6g} t_c, p_a = {:.6g}, tau_a/p_a = {:.6g}{}: {}{} (ended by {})\n",
+                             stage["stage"].get<int>(), stage["from_tc"].get<double>(), stage["to_tc"].get<double>(),
+                             end["pressure"].get<double>(), end["stress_ratio"].get<double>(),
+                             stage["ramp"].get<bool>() ? " (ramped)" : "", stage["outcome"].get<std::string>(), arrest,
+                             stage["ended_by"].get<std::string>());
+  }
+  std::cout << "the last stage's ";
+}
+
 void print_summary(const RunResult& r, const std::string& out_dir, double tc) {
   const Sample& s = r.final;
   std::cout << fmt::format(
@@ -114,6 +137,7 @@ void print_summary(const RunResult& r, const std::string& out_dir, double tc) {
       s.shear_stress, s.stress_ratio, s.inertial_number,
       s.kinetic_translational + s.kinetic_rotational, s.kinetic_rotational, s.flips,
       s.neighbor_builds);
+  print_stages(out_dir);
   if (r.has_outcome) std::cout << judgement_text({r.outcome, r.arrest_time, r.steady}, tc);
   std::cout << fmt::format("results in {}/\n", out_dir);
 }

@@ -55,7 +55,8 @@ struct FuzzCase {
   std::string field;
 };
 
-// The dotted path error messages use: object keys only (an array element is its array's).
+// The dotted path error messages use: object keys, and an array's index only for an object in
+// it (a number in a list is its list's).
 std::string field_name(const json::json_pointer& pointer, const json& doc) {
   std::vector<std::string> tokens;
   for (json::json_pointer p = pointer; !p.empty(); p = p.parent_pointer()) tokens.push_back(p.back());
@@ -63,8 +64,11 @@ std::string field_name(const json::json_pointer& pointer, const json& doc) {
   std::string name;
   json::json_pointer at;
   for (const std::string& token : tokens) {
-    if (doc.at(at).is_object()) name += (name.empty() ? "" : ".") + token;
+    const json& parent = doc.at(at);
     at /= token;
+    if (parent.is_object()) name += (name.empty() ? "" : ".") + token;
+    // An object in an array (a stage of protocol.stages) is named by its index.
+    if (parent.is_array() && doc.at(at).is_object()) name += "[" + token + "]";
   }
   return name;
 }

@@ -229,5 +229,16 @@ TEST_F(StagedCli, BadStageIsOneLineAndExitTwo) {
   EXPECT_FALSE(fs::exists(dir_ / "out"));
 }
 
+TEST_F(StagedCli, RunPrintsEachStage) {
+  const fs::path config = write_config("staged.json", R"({"N": 200, "seed": 2, "sample_every": 100,
+    "protocol": {"kind": "stress", "stress_ratio": 0.5,
+      "stages": [{"steps": 2000}, {"steps": 1000, "ramp": true, "stress_ratio": -0.5}]}})");
+  const auto r = run_cli({"run", config.string(), "--out", (dir_ / "out").string(), "--quiet"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("\n  0: t = 0 .. 40 t_c, p_a = 0.0001, tau_a/p_a = 0.5: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\n  1: t = 40 .. 60 t_c, p_a = 0.0001, tau_a/p_a = -0.5 (ramped): "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(ended by duration)\nthe last stage's outcome: "), std::string::npos) << r.out;
+}
+
 }  // namespace
 }  // namespace flowarrest
