@@ -170,6 +170,21 @@ void check_every_run(const CampaignConfig& c) {
   }
 }
 
+std::optional<ParentsSpec> parse_parents(const json* node, const std::string& file) {
+  if (!node) return std::nullopt;
+  JsonObjectReader r(*node, file, "parents");
+  ParentsSpec p;
+  p.campaign = r.text("campaign", "");
+  r.require(!p.campaign.empty(), "campaign", "is required: the campaign whose runs are the parents");
+  r.require(r.has("stress_ratio"), "stress_ratio", "is required: the parents' tau_a/p_a");
+  p.stress_ratio = r.number("stress_ratio", 0);
+  p.outcome = r.text("outcome", p.outcome);
+  r.require(p.outcome == "any" || p.outcome == "arrest" || p.outcome == "flow" || p.outcome == "undecided", "outcome",
+            "must be \"any\", \"arrest\", \"flow\" or \"undecided\" (got \"" + p.outcome + "\")");
+  r.reject_unknown();
+  return p;
+}
+
 }  // namespace
 
 CampaignConfig parse_campaign_config(const std::string& text, const std::string& file) {
@@ -187,6 +202,9 @@ CampaignConfig parse_campaign_config(const std::string& text, const std::string&
   top.require(c.duration_tc > 0, "duration_tc", "must be positive");
   c.refinement = parse_refinement(top.object("refinement"), file);
   c.executor = parse_executor(top.object("executor"), file);
+  c.parents = parse_parents(top.object("parents"), file);
+  top.require(!c.parents || !c.base.contains("start"), "base.start",
+              "must be omitted with parents (each run starts from its parent's final state)");
   top.reject_unknown();
   check_every_run(c);
   return c;
@@ -197,7 +215,7 @@ CampaignConfig load_campaign_config(const std::string& path) {
 }
 
 json to_json(const CampaignConfig& c) {
-  return {{"name", c.name},
+  json j = {{"name", c.name},
           {"base", c.base},
           {"sweep", {{"mu_s", c.sweep.mu_s},
                      {"stress_ratio", c.sweep.stress_ratio},
@@ -210,13 +228,23 @@ json to_json(const CampaignConfig& c) {
                           {"seeds", c.refinement.seeds},
                           {"max_points", c.refinement.max_points}}},
           {"executor", {{"workers", c.executor.workers}, {"max_attempts", c.executor.max_attempts}}}};
+  if (c.parents) {
+    j["parents"] = {{"campaign", c.parents->campaign},
+                    {"stress_ratio", c.parents->stress_ratio},
+                    {"outcome", c.parents->outcome}};
+  }
+  return j;
 }
 
 json run_spec(const CampaignConfig& c, double mu_s, double stress_ratio, double pressure, long n,
-              std::uint64_t seed) {
+              std::uint64_t seed, const std::string& parent_dir) {
   json spec = c.base;
-  spec["N"] = n;
-  spec["seed"] = seed;
+  if (parent_dir.empty()) {
+    spec["N"] = n;
+    spec["seed"] = seed;
+  } else {
+    spec["start"] = {{"kind", "run"}, {"path", parent_dir}};
+  }
   spec["duration_tc"] = c.duration_tc;
   spec["contact"]["mu_s"] = mu_s;
   spec["protocol"]["kind"] = "stress";

@@ -5,6 +5,7 @@
 // for run configs: errors name the file and the field.
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,17 @@ struct ExecutorSpec {
   int max_attempts = 3;  // a run that crashes is retried until it has had this many attempts
 };
 
+// A campaign of protocol paths: each run starts from the final state of a run of another
+// campaign in the same database (docs/protocol-paths.md). The parent of the run at (mu_s, p_a,
+// N, seed) is that campaign's done run at the same mu_s, p_a, N and seed and at tau_a/p_a =
+// stress_ratio, if its outcome is `outcome`; a run without one is not planned (until a later
+// launch finds it).
+struct ParentsSpec {
+  std::string campaign;
+  double stress_ratio = 0;
+  std::string outcome = "any";  // any | arrest | flow | undecided
+};
+
 struct CampaignConfig {
   std::string name;
   nlohmann::json base = nlohmann::json::object();  // a run config without the swept fields
@@ -39,6 +51,7 @@ struct CampaignConfig {
   double duration_tc = 3000;  // the run budget t_max, in collision times
   RefinementSpec refinement;
   ExecutorSpec executor;
+  std::optional<ParentsSpec> parents;
   std::string file;  // where it was read from, for messages
 };
 
@@ -46,8 +59,10 @@ CampaignConfig parse_campaign_config(const std::string& text, const std::string&
 CampaignConfig load_campaign_config(const std::string& path);
 nlohmann::json to_json(const CampaignConfig& c);
 
-// The run config of one run of the campaign: the base with the sweep's values filled in.
+// The run config of one run of the campaign: the base with the sweep's values filled in; for
+// a run with a parent, started from the parent's output directory instead (its N and seed are
+// the parent's).
 nlohmann::json run_spec(const CampaignConfig& c, double mu_s, double stress_ratio,
-                        double pressure, long n, std::uint64_t seed);
+                        double pressure, long n, std::uint64_t seed, const std::string& parent_dir = "");
 
 }  // namespace flowarrest

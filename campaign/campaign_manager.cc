@@ -21,6 +21,7 @@
 #include "campaign/refinement.h"
 #include "campaign/run_identity.h"
 #include "campaign/run_results.h"
+#include "engine/run_config.h"
 
 namespace flowarrest {
 
@@ -42,15 +43,77 @@ int default_workers(const CampaignConfig& config, const CampaignOptions& options
   return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
 
-db::PlannedRun planned_run(const CampaignConfig& config, const db::RunCoordinates& at) {
+// A run's parent, for a campaign of protocol paths: its hash and its output directory.
+struct ParentRun {
+  std::string hash;
+  std::string dir;
+};
+
+db::PlannedRun planned_run(const CampaignConfig& config, const db::RunCoordinates& at,
+                           const std::optional<ParentRun>& parent = std::nullopt) {
   const auto spec = run_spec(config, at.mu_s, at.stress_ratio, at.pressure, at.n,
-                             static_cast<std::uint64_t>(at.seed));
-  return {run_hash(spec, config.file), spec.dump(), at};
+                             static_cast<std::uint64_t>(at.seed), parent ? parent->dir : "");
+  return {run_hash(spec, config.file), spec.dump(), at, parent ? parent->hash : ""};
 }
 
+// Where the runs of a protocol-path campaign find their parents (config.parents): the parent
+// campaign's done run at the same mu_s, p_a, N and seed, at the parents' stress ratio, with
+// the outcome asked for. Read serially: the store is not shared among threads.
+class ParentFinder {
+ public:
+  ParentFinder(const db::Store& store, const CampaignConfig& config, fs::path work_dir)
+      : store_(store), config_(config), work_dir_(std::move(work_dir)) {
+    if (!config.parents) return;
+    const auto id = store.find_campaign(config.parents->campaign);
+    if (!id) {
+      throw ConfigError(config.file, "parents.campaign",
+                        fmt::format("no campaign '{}' in the database: launch the parents' campaign first",
+                                    config.parents->campaign));
+    }
+    parent_campaign_ = *id;
+  }
+
+  // Nothing for a campaign without parents; for one with them, the parent or, when there is
+  // none yet, nothing and a log line saying why.
+  std::optional<ParentRun> find(const db::RunCoordinates& at) const {
+    if (!config_.parents) return std::nullopt;
+    db::RunCoordinates parent_at = at;
+    parent_at.stress_ratio = config_.parents->stress_ratio;
+    const auto done = store_.done_run_at(parent_campaign_, parent_at);
+    const std::string& wanted = config_.parents->outcome;
+    if (done && (wanted == "any" || done->outcome == wanted)) {
+      return ParentRun{done->hash, (work_dir_ / done->hash / "out").string()};
+    }
+    spdlog::info("no parent for mu_s = {}, p_a = {}, N = {}, seed {} yet: {}'s run at tau_a/p_a = {} {}", at.mu_s,
+                 at.pressure, at.n, at.seed, config_.parents->campaign, parent_at.stress_ratio,
+                 done ? "ended " + done->outcome + ", not " + wanted : std::string("is not done"));
+    return std::nullopt;
+  }
+  bool has_parents() const { return config_.parents.has_value(); }
+
+ private:
+  const db::Store& store_;
+  const CampaignConfig& config_;
+  fs::path work_dir_;
+  std::int64_t parent_campaign_ = 0;
+};
+
 // Resolving each run's config for its hash is most of planning's time at 10^5 runs, so it is
-// shared among the cores; the runs keep their order.
-std::vector<db::PlannedRun> planned_runs(const CampaignConfig& config, const std::vector<db::RunCoordinates>& grid) {
+// shared among the cores; the runs keep their order. A run of a protocol path without a parent
+// yet is left out.
+std::vector<db::PlannedRun> planned_runs(const CampaignConfig& config, std::vector<db::RunCoordinates> grid,
+                                         const ParentFinder& parents) {
+  std::vector<std::optional<ParentRun>> parent_of;
+  if (parents.has_parents()) {
+    std::vector<db::RunCoordinates> with_parents;
+    for (const auto& at : grid) {
+      if (auto parent = parents.find(at)) {
+        with_parents.push_back(at);
+        parent_of.push_back(std::move(parent));
+      }
+    }
+    grid = std::move(with_parents);
+  }
   std::vector<db::PlannedRun> runs(grid.size());
   const std::size_t threads = std::clamp<std::size_t>(std::thread::hardware_concurrency(), 1, 16);
   const std::size_t share = (grid.size() + threads - 1) / threads;
@@ -60,7 +123,7 @@ std::vector<db::PlannedRun> planned_runs(const CampaignConfig& config, const std
     pool.emplace_back([&, t] {
       try {
         for (std::size_t i = t * share; i < std::min(grid.size(), (t + 1) * share); ++i) {
-          runs[i] = planned_run(config, grid[i]);
+          runs[i] = planned_run(config, grid[i], parent_of.empty() ? std::nullopt : parent_of[i]);
         }
       } catch (...) {
         errors[t] = std::current_exception();
@@ -328,9 +391,12 @@ class Manager {
       spdlog::info("refining mu_s = {}, p_a = {}, N = {} by {}: tau_a/p_a = {}, seeds {}..{} ({})", at.mu_s,
                    at.pressure, at.n, campaign::to_string(settings.design), at.stress_ratio, first_seed,
                    first_seed + settings.seeds - 1, choice->reason);
+      const ParentFinder parents(store_, config_, executor_.work_dir());
       for (int seed = first_seed; seed < first_seed + settings.seeds; ++seed) {
         at.seed = seed;
-        runs.push_back(planned_run(config_, at));
+        const auto parent = parents.find(at);
+        if (parents.has_parents() && !parent) continue;  // a seed the parents' campaign has no parent for
+        runs.push_back(planned_run(config_, at, parent));
       }
       at.seed = first_seed;
       chosen.push_back({at, settings.seeds, added, campaign::to_string(settings.design), choice->reason});
@@ -368,7 +434,11 @@ class Manager {
 
 fs::path campaign_work_dir(const std::string& db_path) { return fs::path(db_path + ".runs"); }
 
-std::int64_t plan_campaign(db::Store& store, const CampaignConfig& config) {
+std::int64_t plan_campaign(db::Store& store, const CampaignConfig& config, const fs::path& work_dir) {
+  if (config.parents && work_dir.empty()) {
+    throw std::invalid_argument("plan_campaign: a campaign of protocol paths needs the runs' work directory");
+  }
+  const ParentFinder parents(store, config, work_dir);
   const std::int64_t id = store.create_or_get_campaign(config.name, to_json(config).dump());
   std::vector<db::RunCoordinates> grid;
   for (double mu : config.sweep.mu_s)
@@ -376,7 +446,7 @@ std::int64_t plan_campaign(db::Store& store, const CampaignConfig& config) {
       for (long n : config.sweep.n)
         for (double r : config.sweep.stress_ratio)
           for (int seed = 1; seed <= config.sweep.seeds; ++seed) grid.push_back({mu, r, p, n, seed});
-  store.add_runs(id, planned_runs(config, grid));  // one transaction, not one a run
+  store.add_runs(id, planned_runs(config, std::move(grid), parents));  // one transaction, not one a run
   return id;
 }
 

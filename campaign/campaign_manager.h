@@ -33,8 +33,12 @@ struct CampaignOutcome {
 std::filesystem::path campaign_work_dir(const std::string& db_path);
 
 // Adds the initial grid (idempotent: runs already present are reused) and returns the
-// campaign's id.
-std::int64_t plan_campaign(db::Store& store, const CampaignConfig& config);
+// campaign's id. A campaign of protocol paths (config.parents) needs the runs' work directory,
+// where its parents' output directories are, and plans only the runs whose parent is done with
+// the outcome asked for: a later launch adds the others once theirs are. Throws ConfigError
+// when the parents' campaign is not in the database.
+std::int64_t plan_campaign(db::Store& store, const CampaignConfig& config,
+                           const std::filesystem::path& work_dir = {});
 
 CampaignOutcome run_campaign(db::Store& store, std::int64_t campaign_id, const CampaignConfig& config,
                              const std::filesystem::path& work_dir, const CampaignOptions& options);

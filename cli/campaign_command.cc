@@ -148,9 +148,10 @@ int run_and_report(db::Store& store, std::int64_t id, const CampaignConfig& conf
 // campaign without runs, which would otherwise "finish" at once. Only then: a campaign with
 // runs goes on as it was planned, also under a build whose runs hash otherwise (planning
 // again would give its state points a second set of seeds).
-void plan_if_never_planned(db::Store& store, std::int64_t id, const CampaignConfig& config) {
+void plan_if_never_planned(db::Store& store, std::int64_t id, const CampaignConfig& config,
+                           const std::string& db_path) {
   const db::StatusCounts c = store.counts(id);
-  if (c.queued + c.running + c.done + c.failed + c.lost == 0) plan_campaign(store, config);
+  if (c.queued + c.running + c.done + c.failed + c.lost == 0) plan_campaign(store, config, campaign_work_dir(db_path));
 }
 
 // Resume and sync continue a campaign: they never make a database of an empty file.
@@ -306,7 +307,7 @@ int campaign_launch(const CampaignCommandOptions& o) {
         o.executor == "slurm" ? std::optional<SlurmSettings>(slurm_settings(o, config)) : std::nullopt;
     ManagerLock lock(o.db_path);
     db::Store store = db::Store::open(o.db_path);
-    const std::int64_t id = plan_campaign(store, config);
+    const std::int64_t id = plan_campaign(store, config, campaign_work_dir(o.db_path));
     const auto work_dir = campaign_work_dir(o.db_path);
     if (!slurm) {
       if (has_slurm_settings(work_dir)) std::filesystem::remove(work_dir / "slurm" / "settings.json");
@@ -325,7 +326,7 @@ int campaign_resume(const CampaignCommandOptions& o) {
     const std::int64_t id = resolve_campaign(store, o.db_path, o.campaign);
     const CampaignConfig config =
         parse_campaign_config(store.campaign_config(id), o.db_path + " (campaign config)");
-    plan_if_never_planned(store, id, config);
+    plan_if_never_planned(store, id, config, o.db_path);
     const auto work_dir = campaign_work_dir(o.db_path);
     if (has_slurm_settings(work_dir)) return run_on_slurm(store, id, config, o, load_slurm_settings(work_dir));
     return run_and_report(store, id, config, o);
@@ -352,7 +353,7 @@ int campaign_sync(const CampaignCommandOptions& o) {
     const std::int64_t id = resolve_campaign(store, o.db_path, o.campaign);
     const CampaignConfig config =
         parse_campaign_config(store.campaign_config(id), o.db_path + " (campaign config)");
-    plan_if_never_planned(store, id, config);
+    plan_if_never_planned(store, id, config, o.db_path);
     CampaignCommandOptions detached = o;
     detached.detach = true;
     return run_on_slurm(store, id, config, detached, load_slurm_settings(work_dir));

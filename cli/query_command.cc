@@ -42,6 +42,20 @@ std::string where_clause(const QueryCommandOptions& o, const FilterColumns& c, s
     add(fmt::format("{} = ?", c.outcome));
     params.push_back(o.outcome);
   }
+  if (!o.children_of.empty()) {
+    add("r.parent_run_id = (SELECT id FROM runs WHERE hash = ?)");
+    params.push_back(o.children_of);
+  }
+  if (!o.lineage.empty()) {
+    // Up the parent links from the run, and down its children's.
+    add("r.id IN (WITH RECURSIVE"
+        " up(id) AS (SELECT id FROM runs WHERE hash = ?"
+        "   UNION SELECT p.parent_run_id FROM runs p JOIN up ON p.id = up.id WHERE p.parent_run_id IS NOT NULL),"
+        " down(id) AS (SELECT id FROM runs WHERE hash = ? UNION SELECT k.id FROM runs k JOIN down ON k.parent_run_id = down.id)"
+        " SELECT id FROM up UNION SELECT id FROM down)");
+    params.push_back(o.lineage);
+    params.push_back(o.lineage);
+  }
   return where;
 }
 
@@ -53,8 +67,9 @@ std::string filtered_sql(const QueryCommandOptions& o, std::vector<std::string>&
   }
   return "SELECT r.id, c.name AS campaign, r.mu_s, r.stress_ratio, r.pressure, r.n, r.seed, r.status, "
          "r.attempts, res.outcome, res.t_arrest_tc, res.phi, res.phi_err, res.mu, res.mu_err, res.Z, "
-         "res.ac, res.I, r.hash FROM runs r JOIN campaign_runs cr ON cr.run_id = r.id "
-         "JOIN campaigns c ON c.id = cr.campaign_id LEFT JOIN results res ON res.run_id = r.id" +
+         "res.ac, res.I, r.hash, parent.hash AS parent FROM runs r JOIN campaign_runs cr ON cr.run_id = r.id "
+         "JOIN campaigns c ON c.id = cr.campaign_id LEFT JOIN results res ON res.run_id = r.id "
+         "LEFT JOIN runs parent ON parent.id = r.parent_run_id" +
          where_clause(o, {"c.name", "r.mu_s", "r.stress_ratio", "res.outcome"}, params) +
          " ORDER BY c.name, r.mu_s, r.pressure, r.n, r.stress_ratio, r.seed";
 }
@@ -70,6 +85,14 @@ int query_command(const QueryCommandOptions& o) {
       throw std::invalid_argument(
           fmt::format("--outcome must be arrest, flow, undecided, failed (runs) or mixed, pending (state points); got '{}'",
                       o.outcome));
+    }
+    if (o.state_points && (!o.children_of.empty() || !o.lineage.empty())) {
+      throw std::invalid_argument("--children-of and --lineage list runs, not state points (drop --state-points)");
+    }
+    for (const auto& [option, hash] : {std::pair{"--children-of", &o.children_of}, {"--lineage", &o.lineage}}) {
+      if (!hash->empty() && store.query("SELECT 1 FROM runs WHERE hash = ?", {*hash}).rows.empty()) {
+        throw db::StoreError(fmt::format("{}: {}: no run with hash '{}'", o.db_path, option, *hash));
+      }
     }
     if (!o.campaign.empty() && !store.find_campaign(o.campaign)) {
       throw db::StoreError(fmt::format("{}: no campaign named '{}'", o.db_path, o.campaign));
@@ -91,6 +114,9 @@ void add_query_command(CLI::App& app, QueryCommandOptions& q) {
   query->add_option("--stress-ratio", q.stress_ratio, "Only these tau_a/p_a");
   query->add_option("--outcome", q.outcome, "Only this outcome: arrest, flow, undecided, failed; mixed or pending with --state-points");
   query->add_flag("--state-points", q.state_points, "List state points (aggregated over seeds) instead of runs");
+  query->add_option("--children-of", q.children_of, "Only the runs started from this run's final state (its hash)");
+  query->add_option("--lineage", q.lineage,
+                    "Only this run's protocol path: its parents back to the first, itself, and every run started from it or its descendants");
   query->add_option("--format", q.format, "table, csv or json")->default_str("table");
   query->add_option("--sql", q.sql, "A read-only SQL query (the database is opened read-only; writes fail)");
   query->add_option("--param", q.parameters, "A value bound to the next ? of --sql (repeatable), never spliced");

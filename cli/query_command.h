@@ -13,6 +13,9 @@ struct QueryCommandOptions {
   std::vector<double> mu_s, stress_ratio;
   std::string outcome;
   bool state_points = false;
+  std::string children_of;  // a run's hash: the runs started from its final state
+  std::string lineage;      // a run's hash: its ancestors, itself and its descendants
+
   std::string format = "table";
   std::string sql;
   std::vector<std::string> parameters;

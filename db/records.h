@@ -30,6 +30,7 @@ struct PlannedRun {
   std::string hash;
   std::string spec_json;
   RunCoordinates at;
+  std::string parent_hash;  // the run it starts from (a protocol path); empty for none
 };
 
 // Seeds that refinement added at a state point, and the design that chose them.
@@ -113,6 +114,11 @@ struct StatusCounts {
 };
 
 // A done run as the estimators see it: where it lies, what it did and how long it ran.
+struct DoneRun {
+  std::string hash;
+  std::string outcome;  // arrest | flow | undecided | failed
+};
+
 struct BoundaryRunRecord {
   RunCoordinates at;
   std::string outcome;  // arrest | flow | undecided

@@ -111,6 +111,23 @@ std::optional<std::int64_t> Store::find_campaign(const std::string& name) const 
   });
 }
 
+std::optional<DoneRun> Store::done_run_at(std::int64_t campaign_id, const RunCoordinates& at) const {
+  return impl_->guarded([&]() -> std::optional<DoneRun> {
+    SQLite::Statement s(impl_->db,
+                        "SELECT r.hash, res.outcome FROM campaign_runs cr JOIN runs r ON r.id = cr.run_id"
+                        " JOIN results res ON res.run_id = r.id WHERE cr.campaign_id = ? AND r.status = 'done'"
+                        " AND r.mu_s = ? AND r.stress_ratio = ? AND r.pressure = ? AND r.n = ? AND r.seed = ?");
+    s.bind(1, campaign_id);
+    s.bind(2, at.mu_s);
+    s.bind(3, at.stress_ratio);
+    s.bind(4, at.pressure);
+    s.bind(5, at.n);
+    s.bind(6, at.seed);
+    if (!s.executeStep()) return std::nullopt;
+    return DoneRun{s.getColumn(0).getString(), s.getColumn(1).getString()};
+  });
+}
+
 std::vector<std::string> Store::campaign_names() const {
   return impl_->guarded([&] {
     SQLite::Statement s(impl_->db, "SELECT name FROM campaigns ORDER BY name");

@@ -93,6 +93,9 @@ class Store {
   // undecided), ordered by (mu_s, pressure, n, stress_ratio, seed): what the estimators fit.
   // Reads index entries only, no run's or result's row.
   std::vector<BoundaryRunRecord> done_runs(std::int64_t campaign_id) const;
+  // The campaign's done run at these coordinates (hash and outcome), or nothing: where a run of
+  // a protocol path finds its parent.
+  std::optional<DoneRun> done_run_at(std::int64_t campaign_id, const RunCoordinates& at) const;
 
   // Replaced as a whole for the campaign, every method's together.
   void replace_critical_values(std::int64_t campaign_id, const std::vector<CriticalValueRecord>& values);

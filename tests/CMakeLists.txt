@@ -3,6 +3,7 @@ add_executable(flowarrest_tests
   box_test.cc
   campaign_bookkeeping_test.cc
   campaign_chaos_test.cc
+  campaign_paths_test.cc
   campaign_disk_full_test.cc
   campaign_test.cc
   checkpoint_test.cc

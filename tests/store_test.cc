@@ -94,8 +94,15 @@ void write_file(const std::string& path, const std::string& bytes) {
   std::ofstream(path, std::ios::binary) << bytes;
 }
 
+// What migration 7 added, taken away again: a file as version 6 left it.
+void back_to_version_6(SQLite::Database& raw) {
+  raw.exec("DROP INDEX runs_by_parent; ALTER TABLE runs DROP COLUMN parent_run_id;"
+           " DELETE FROM schema_migrations WHERE version = 7");
+}
+
 // What migration 6 added, taken away again: a file as version 5 left it.
 void back_to_version_5(SQLite::Database& raw) {
+  back_to_version_6(raw);
   raw.exec("DROP TABLE refinement_points; DELETE FROM schema_migrations WHERE version = 6");
 }
 
@@ -180,8 +187,8 @@ TEST(Store, CreatesTheSchemaAndReopensWithoutChangingIt) {
     Store store = Store::open(path);
     EXPECT_EQ(store.campaign_names(), std::vector<std::string>{"sweep"});
   }
-  EXPECT_EQ(Store::schema_version(), 6);
-  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4,5,6");
+  EXPECT_EQ(Store::schema_version(), 7);
+  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4,5,6,7");
   EXPECT_EQ(query_one(path, "PRAGMA journal_mode"), "wal");
   EXPECT_EQ(query_one(path, "SELECT count(*) FROM sqlite_master WHERE type = 'view'"), "2");
 }
@@ -215,11 +222,32 @@ TEST(Store, MigratesAVersion1DatabaseToStatePointsWithoutFailedRuns) {
     raw.exec("CREATE VIEW state_points AS SELECT 'version 1' AS outcome");
   }
   expect_store_error([&] { Store::open(path, Store::Mode::kReadOnly); }, path,
-                     "schema version 1 is older than this build's 6; open it once for writing to migrate it");
+                     "schema version 1 is older than this build's 7; open it once for writing to migrate it");
   Store::open(path);
-  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4,5,6");
+  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4,5,6,7");
   EXPECT_EQ(query_one(path, "SELECT outcome || ' ' || failed || ' ' || ifnull(phi, 'none') FROM state_points"),
             "failed 2 none");
+}
+
+// A version 6 file gains the runs' parent column, empty: none of its runs had a parent.
+TEST(Store, MigratesAVersion6DatabaseToRunsWithParents) {
+  const std::string path = scratch_file("version6");
+  {
+    Store store = Store::open(path);
+    const auto campaign = store.create_or_get_campaign("sweep", "{}");
+    finish(store, store.add_run(campaign, "a", "{}", at(0.3, 0.1, 1)).first, distinct_result("arrest"));
+  }
+  {
+    SQLite::Database raw(path, SQLite::OPEN_READWRITE);
+    back_to_version_6(raw);
+  }
+  expect_store_error([&] { Store::open(path, Store::Mode::kReadOnly); }, path,
+                     "schema version 6 is older than this build's 7; open it once for writing to migrate it");
+  const Store store = Store::open(path);
+  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4,5,6,7");
+  EXPECT_EQ(query_one(path, "SELECT count(*) FROM runs WHERE parent_run_id IS NULL"), "1");
+  EXPECT_EQ(store.done_run_at(*store.find_campaign("sweep"), at(0.3, 0.1, 1))->outcome, "arrest");
+  EXPECT_FALSE(store.done_run_at(*store.find_campaign("sweep"), at(0.3, 0.1, 2)).has_value());
 }
 
 TEST(Store, RefusesANewerSchemaVersion) {
@@ -227,9 +255,9 @@ TEST(Store, RefusesANewerSchemaVersion) {
   Store::open(path);
   {
     SQLite::Database raw(path, SQLite::OPEN_READWRITE);
-    raw.exec("INSERT INTO schema_migrations (version, description) VALUES (7, 'from the future')");
+    raw.exec("INSERT INTO schema_migrations (version, description) VALUES (8, 'from the future')");
   }
-  const std::string expected = "schema version 7 is newer than this build's 6";
+  const std::string expected = "schema version 8 is newer than this build's 7";
   expect_store_error([&] { Store::open(path); }, path, expected);
   expect_store_error([&] { Store::open(path, Store::Mode::kReadOnly); }, path, expected);
 }
@@ -516,7 +544,7 @@ TEST(Store, MigratesAVersion2DatabaseToCountsKeptByTheDatabase) {
     back_to_version_2(raw);
   }
   Store store = Store::open(path);
-  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4,5,6");
+  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4,5,6,7");
   const auto mine = *store.find_campaign("mine"), other = *store.find_campaign("other");
   expect_counts(store.counts(mine), {1, 1, 1, 0, 0}, "mine, migrated");
   expect_counts(store.counts(other), {0, 0, 1, 0, 0}, "other, migrated");
@@ -545,7 +573,7 @@ TEST(Store, MigratesAVersion3DatabaseToTheFasterStatePointsView) {
     raw.exec("CREATE VIEW state_points AS SELECT 'version 3' AS outcome");
   }
   Store::open(path);
-  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4,5,6");
+  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4,5,6,7");
   EXPECT_EQ(query_one(path, "SELECT group_concat(outcome || ' ' || runs || ' ' || done || ' ' || ifnull(phi, 'none') || ' '"
                             " || ifnull(mean_t_arrest_tc, 'none'), '; ') FROM state_points"),
             "arrest 2 2 2.0 20.0; pending 2 1 none none");

@@ -480,6 +480,13 @@ CREATE TABLE refinement_points (
 ) WITHOUT ROWID;
 )sql";
 
+// A run started from another run's final state (a protocol path) records its parent, so that a
+// path can be followed through the database both ways.
+constexpr std::string_view kVersion7 = R"sql(
+ALTER TABLE runs ADD COLUMN parent_run_id INTEGER REFERENCES runs (id);
+CREATE INDEX runs_by_parent ON runs (parent_run_id) WHERE parent_run_id IS NOT NULL;
+)sql";
+
 }  // namespace
 
 const std::vector<Migration>& migrations() {
@@ -490,6 +497,7 @@ const std::vector<Migration>& migrations() {
       {4, "the state points view joins a result only for a done run", kVersion4},
       {5, "critical values carry their method, confidence intervals and settings; run durations kept for the estimators", kVersion5},
       {6, "the design that chose each state point refinement added", kVersion6},
+      {7, "each run's parent run, for runs started from another's final state", kVersion7},
   };
   return all;
 }

@@ -39,8 +39,9 @@ RunRecord read_run(const SQLite::Statement& s, const std::string& path) {
 RunInserter::RunInserter(SQLite::Database& db, std::int64_t campaign_id)
     : db_(db),
       campaign_id_(campaign_id),
-      insert_(db, "INSERT INTO runs (hash, spec_json, mu_s, stress_ratio, pressure, n, seed)"
-                  " VALUES (?, ?, ?, ?, ?, ?, ?) ON CONFLICT (hash) DO NOTHING"),
+      insert_(db, "INSERT INTO runs (hash, spec_json, mu_s, stress_ratio, pressure, n, seed, parent_run_id)"
+                  " VALUES (?, ?, ?, ?, ?, ?, ?, (SELECT id FROM runs WHERE hash = ?))"
+                  " ON CONFLICT (hash) DO NOTHING"),
       find_(db, "SELECT id FROM runs WHERE hash = ?"),
       link_(db, "INSERT OR IGNORE INTO campaign_runs (campaign_id, run_id) VALUES (?, ?)") {}
 
@@ -53,6 +54,11 @@ std::pair<std::int64_t, bool> RunInserter::add(const PlannedRun& run) {
   insert_.bind(5, run.at.pressure);
   insert_.bind(6, run.at.n);
   insert_.bind(7, run.at.seed);
+  if (run.parent_hash.empty()) {
+    insert_.bind(8);  // NULL: no parent
+  } else {
+    insert_.bind(8, run.parent_hash);
+  }
   const bool is_new = insert_.exec() == 1;
   const std::int64_t run_id = is_new ? db_.getLastInsertRowid() : id_of(run.hash);
   link_.reset();
