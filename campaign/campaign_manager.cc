@@ -61,8 +61,9 @@ db::PlannedRun planned_run(const CampaignConfig& config, const db::RunCoordinate
 // the outcome asked for. Read serially: the store is not shared among threads.
 class ParentFinder {
  public:
-  ParentFinder(const db::Store& store, const CampaignConfig& config, fs::path work_dir)
-      : store_(store), config_(config), work_dir_(std::move(work_dir)) {
+  // The parents' directories are absolute: a child's spec is read from its own run directory.
+  ParentFinder(const db::Store& store, const CampaignConfig& config, const fs::path& work_dir)
+      : store_(store), config_(config), work_dir_(work_dir.empty() ? work_dir : fs::absolute(work_dir)) {
     if (!config.parents) return;
     const auto id = store.find_campaign(config.parents->campaign);
     if (!id) {

@@ -75,7 +75,7 @@ add_test(NAME slurm.cluster_down
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/slurm-cluster.sh down ${FLOWARREST_SLURM_BASE})
 set_tests_properties(slurm.cluster_up PROPERTIES FIXTURES_SETUP slurm_cluster SKIP_RETURN_CODE 77 RESOURCE_LOCK slurm)
 set_tests_properties(slurm.cluster_down PROPERTIES FIXTURES_CLEANUP slurm_cluster RESOURCE_LOCK slurm)
-foreach(case end-to-end detached time-limit failed-task)
+foreach(case end-to-end detached time-limit failed-task paths)
   add_test(NAME slurm.${case}
            COMMAND ${PROJECT_SOURCE_DIR}/tests/slurm/slurm_campaign_test.sh ${case} $<TARGET_FILE:flowarrest>
                    ${FLOWARREST_SLURM_SCRATCH})

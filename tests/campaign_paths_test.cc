@@ -27,6 +27,12 @@ class CampaignPaths : public testing::CliScratchTest {
   CampaignPaths() : CliScratchTest("campaign_paths") {}
 
   std::string db() const { return (dir_ / "paths.sqlite").string(); }
+  // The database named relative to the scratch directory, as a user would from its own.
+  testing::CliResult run_here(const std::string& args) const {
+    return testing::run_shell("cd " + testing::shell_quote(dir_.string()) + " && " +
+                                  testing::shell_quote(FLOWARREST_BINARY) + " " + args,
+                              dir_);
+  }
 
   testing::CliResult launch(const std::string& name, const json& config) const {
     const fs::path path = write_config(name + ".json", config.dump());
@@ -66,7 +72,8 @@ TEST_F(CampaignPaths, ChildrenStartFromTheirParentsAndThePathIsRecorded) {
       " ORDER BY r.seed");
   ASSERT_FALSE(arrested.rows.empty()) << "no parent arrested: the test has nothing to load";
 
-  const auto r = launch("start-up", start_up());
+  write_config("start-up.json", start_up().dump());
+  const auto r = run_here("campaign launch start-up.json --db paths.sqlite --quiet");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto children = sql(
       "SELECT r.hash, r.spec_json, r.seed, r.status, parent.hash FROM runs r JOIN campaign_runs cr ON cr.run_id = r.id"
@@ -81,7 +88,7 @@ TEST_F(CampaignPaths, ChildrenStartFromTheirParentsAndThePathIsRecorded) {
     EXPECT_FALSE(spec.contains("N"));
     const std::string parent = child.at(4);
     ASSERT_FALSE(parent.empty()) << "the parent is recorded";
-    EXPECT_EQ(spec["start"]["path"], (fs::path(db() + ".runs") / parent / "out").string());
+    EXPECT_EQ(spec["start"]["path"], (fs::path(db() + ".runs") / parent / "out").string()) << "absolute";
     bool is_arrested_parent = false;
     for (const auto& p : arrested.rows) is_arrested_parent = is_arrested_parent || p.at(0) == parent;
     EXPECT_TRUE(is_arrested_parent) << parent;

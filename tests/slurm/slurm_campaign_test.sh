@@ -9,6 +9,8 @@
 #                resubmitted and resumed from its checkpoint, bit-identical to an uninterrupted run
 #   failed-task  array tasks that fail are recorded with the reason from their log, retried up
 #                to max_attempts, then the run is failed
+#   paths        a campaign of protocol paths (parents) after its parents' campaign, both on
+#                Slurm: every child records its parent, and the results are the local executor's
 #   bad-input    command-line mistakes of the Slurm options: one line, exit 2 (no cluster needed)
 # Exit 77 (skipped) only when Slurm is not installed.
 set -uo pipefail
@@ -64,6 +66,29 @@ case "$CASE" in
     # Each task ran 2 runs in turn.
     log=$(ls s.sqlite.runs/slurm/logs/*.out | head -1)
     [ "$(grep -c ': finished' "$log")" = 2 ] || fail "a task did not run 2 runs: $(cat "$log")"
+    ;;
+  paths)
+    need_cluster
+    tiny_config prep >prep.json
+    cat >kids.json <<JSON
+{"name": "kids", "base": {"sample_every": 200},
+ "parents": {"campaign": "prep", "stress_ratio": 0.1, "outcome": "arrest"},
+ "sweep": {"mu_s": [0.3], "stress_ratio": [0.3, 0.8], "pressure": [1e-4], "N": [120], "seeds": 2},
+ "duration_tc": 400, "refinement": {"max_points": 0}, "executor": {"workers": 2}}
+JSON
+    for db in slurm local; do
+      args=(--quiet)
+      [ "$db" = slurm ] && args+=(--executor slurm --runs-per-task 2 --poll 1)
+      for c in prep kids; do
+        "$FA" campaign launch $c.json --db $db.sqlite "${args[@]}" >$c-$db.out 2>&1 || fail "$c on $db: $(tail -5 $c-$db.out)"
+      done
+      "$FA" query --db $db.sqlite --campaign kids --format csv | cut -d, -f2-8,10- >kids-$db.csv || fail "query $db"
+    done
+    diff kids-local.csv kids-slurm.csv >diff.txt || fail "Slurm and local children differ: $(head -20 diff.txt)"
+    [ "$(wc -l <kids-slurm.csv)" -ge 3 ] || fail "no children: $(cat kids-slurm.csv)"
+    head -1 kids-slurm.csv | grep -q ',parent$' || fail "no parent column: $(head -1 kids-slurm.csv)"
+    tail -n +2 kids-slurm.csv | awk -F, '$NF == ""' | grep -q . && fail "a child without its parent: $(cat kids-slurm.csv)"
+    tail -n +2 kids-slurm.csv | awk -F, '$7 != "done"' | grep -q . && fail "a child did not run: $(cat kids-slurm.csv)"
     ;;
   detached)
     need_cluster
