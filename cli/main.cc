@@ -126,6 +126,7 @@ int dispatch(CLI::App& app, int argc, char** argv) {
     if (report->got_subcommand("all")) return cli::report_all(report_options);
     if (report->got_subcommand("compare")) return cli::report_compare(report_options);
     if (report->got_subcommand("finite-size")) return cli::report_finite_size(report_options);
+    if (report->got_subcommand("hysteresis")) return cli::report_hysteresis(report_options);
   }
   if (CLI::App* campaign = app.get_subcommand("campaign"); campaign->parsed()) {
     if (campaign->got_subcommand("launch")) return cli::campaign_launch(campaign_options);

@@ -18,6 +18,7 @@
 #include "reports/estimates_table.h"
 #include "reports/figures.h"
 #include "reports/finite_size_table.h"
+#include "reports/hysteresis_table.h"
 #include "reports/flow_scaling.h"
 #include "reports/reference_comparison.h"
 #include "reports/gnuplot.h"
@@ -232,6 +233,21 @@ int report_finite_size(const ReportCommandOptions& o) {
   });
 }
 
+int report_hysteresis(const ReportCommandOptions& o) {
+  return exit_status_of([&] {
+    if (o.format != "md" && o.format != "csv") throw std::invalid_argument("--format: must be md or csv (got \"" + o.format + "\")");
+    return with_store(o, [&](const db::Store& store) {
+      const auto stop = critical_records_of(store, resolve_campaign(store, o.db_path, o.stop_campaign), o.stop_campaign);
+      const auto start =
+          critical_records_of(store, resolve_campaign(store, o.db_path, o.start_campaign), o.start_campaign);
+      const auto table = reports::build_hysteresis_table(stop, start, o.hysteresis_estimate);
+      write_or_print(o, o.format == "csv" ? reports::render_hysteresis_csv(table)
+                                          : reports::render_hysteresis_markdown(table));
+      return 0;
+    });
+  });
+}
+
 namespace {
 
 // --critical-from, for the reports that fit the flowing states' scaling laws.
@@ -329,6 +345,18 @@ void add_report_commands(CLI::App& app, ReportCommandOptions& o) {
                     "as finite_size_QUANTITY.png|svg");
   sizes->add_option("--format", o.format, "md (Markdown) or csv")->default_str("md");
   sizes->add_option("--out", o.out, "Write the table to this file (atomically) instead of standard output");
+  CLI::App* hysteresis = report->add_subcommand(
+      "hysteresis", "mu_stop (a campaign from the dilute gas) beside mu_start (a campaign of protocol paths whose "
+                    "arrested parents are loaded from rest) at every boundary both have, and mu_start - mu_stop "
+                    "with its interval (docs/protocol-paths.md)");
+  hysteresis->add_option("--db", o.db_path, "Results database (SQLite), opened read-only")->required();
+  hysteresis->add_option("--stop", o.stop_campaign, "The campaign whose mu_c is mu_stop")->required();
+  hysteresis->add_option("--start", o.start_campaign, "The campaign whose mu_c is mu_start")->required();
+  hysteresis->add_option("--estimate", o.hysteresis_estimate, "Estimator: outcome_model (default), arrest_time or bracket")
+      ->check(CLI::IsMember(reports::kEstimators))
+      ->default_str("outcome_model");
+  hysteresis->add_option("--format", o.format, "md (Markdown) or csv")->default_str("md");
+  hysteresis->add_option("--out", o.out, "Write the table to this file (atomically) instead of standard output");
 }
 
 }  // namespace flowarrest::cli

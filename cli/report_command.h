@@ -25,6 +25,9 @@ struct ReportCommandOptions {
   double exponent = 0;  // 0: fitted
   double min_exponent = 0.1, max_exponent = 3.0;
   std::string size_figures;  // a directory for finite_size_<quantity>.png|svg; empty: none
+  // report hysteresis: the dilute-start campaign (mu_stop) and the loaded-from-rest one (mu_start)
+  std::string stop_campaign, start_campaign;
+  std::string hysteresis_estimate = "outcome_model";
 };
 
 void add_report_commands(CLI::App& app, ReportCommandOptions& options);
@@ -44,5 +47,8 @@ int report_all(const ReportCommandOptions& o);
 // One critical value at every N the campaigns measured at --mu-s, and its limit as N grows
 // (reports/finite_size_table.h). Exit status as report_critical.
 int report_finite_size(const ReportCommandOptions& o);
+// mu_stop of one campaign beside mu_start of a campaign of protocol paths, and their
+// difference (reports/hysteresis_table.h). Exit status as report_critical.
+int report_hysteresis(const ReportCommandOptions& o);
 
 }  // namespace flowarrest::cli

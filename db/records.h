@@ -113,12 +113,13 @@ struct StatusCounts {
   std::int64_t queued = 0, running = 0, done = 0, failed = 0, lost = 0;
 };
 
-// A done run as the estimators see it: where it lies, what it did and how long it ran.
+// A done run as a child run finds its parent: its identity and how it ended.
 struct DoneRun {
   std::string hash;
   std::string outcome;  // arrest | flow | undecided | failed
 };
 
+// A done run as the estimators see it: where it lies, what it did and how long it ran.
 struct BoundaryRunRecord {
   RunCoordinates at;
   std::string outcome;  // arrest | flow | undecided

@@ -3,6 +3,7 @@ add_library(flowarrest_reports
   bundle.cc
   critical_table.cc
   estimates_table.cc
+  hysteresis_table.cc
   figures.cc
   finite_size_table.cc
   flow_scaling.cc

@@ -76,6 +76,9 @@ std::string csv_number(const std::optional<double>& v) { return v ? full_precisi
 
 }  // namespace
 
+std::string estimate_text(const Estimate& e) { return shown(e); }
+std::string interval_text(const Estimate& e) { return interval(e); }
+
 EstimatesTable build_estimates_table(const std::vector<db::CriticalValueRecord>& records) {
   std::map<Key, ByName> by_boundary;
   for (const auto& r : records) by_boundary[{r.mu_s, r.pressure, r.n}][{r.method, r.name}] = &r;

@@ -38,6 +38,10 @@ struct EstimatesTable {
 };
 
 EstimatesTable build_estimates_table(const std::vector<db::CriticalValueRecord>& records);
+// An estimate as the tables show it ("0.3760 ± 0.0073", its bound, or "-"), and its 95%
+// interval ("[0.3648, 0.3924]", or "" when it has none).
+std::string estimate_text(const Estimate& e);
+std::string interval_text(const Estimate& e);
 std::string render_estimates_markdown(const EstimatesTable& table);
 // Columns mu_s,p_a,N,quantity, then per estimator E: E,E_err,E_low95,E_high95,E_bound.
 std::string render_estimates_csv(const EstimatesTable& table);

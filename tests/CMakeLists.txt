@@ -20,6 +20,7 @@ add_executable(flowarrest_tests
   determinism_test.cc
   fabric_test.cc
   finite_size_table_test.cc
+  hysteresis_table_test.cc
   flow_scaling_test.cc
   lammps_io_test.cc
   lammps_log_fuzz_test.cc

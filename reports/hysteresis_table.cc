@@ -1,0 +1,97 @@
+#include "reports/hysteresis_table.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "reports/critical_table.h"
+#include "reports/table_text.h"
+
+namespace flowarrest::reports {
+
+namespace {
+
+// The mu_c rows of a campaign's estimates, the chosen estimator's.
+std::vector<std::pair<EstimatesRow, Estimate>> mu_c_of(const std::vector<db::CriticalValueRecord>& records,
+                                                       std::size_t estimator) {
+  std::vector<std::pair<EstimatesRow, Estimate>> out;
+  for (const auto& row : build_estimates_table(records).rows) {
+    if (row.quantity == "mu_c") out.emplace_back(row, row.estimates.at(estimator));
+  }
+  return out;
+}
+
+void fill_difference(HysteresisRow& row) {
+  if (!row.stop.value || !row.start.value) return;
+  if (!std::isfinite(row.stop.error) || !std::isfinite(row.start.error)) return;
+  row.difference = *row.start.value - *row.stop.value;
+  row.error = std::hypot(row.start.error, row.stop.error);
+  row.low95 = *row.difference - 1.96 * *row.error;
+  row.high95 = *row.difference + 1.96 * *row.error;
+}
+
+std::string csv_number(const std::optional<double>& v) { return v ? full_precision(*v) : std::string(); }
+
+std::string csv_estimate(const Estimate& e) {
+  return fmt::format("{},{},{},{}", csv_number(e.value), e.value ? full_precision(e.error) : std::string(),
+                     csv_number(e.low95), csv_number(e.high95));
+}
+
+}  // namespace
+
+HysteresisTable build_hysteresis_table(const std::vector<db::CriticalValueRecord>& stop,
+                                       const std::vector<db::CriticalValueRecord>& start, const std::string& estimate) {
+  HysteresisTable table;
+  table.estimate = parse_estimator(estimate);
+  const auto index = static_cast<std::size_t>(
+      std::find(kEstimators.begin(), kEstimators.end(), table.estimate) - kEstimators.begin());
+  const auto starts = mu_c_of(start, index);
+  for (const auto& [stop_row, stop_estimate] : mu_c_of(stop, index)) {
+    for (const auto& [start_row, start_estimate] : starts) {
+      if (start_row.mu_s != stop_row.mu_s || start_row.pressure != stop_row.pressure || start_row.n != stop_row.n) {
+        continue;
+      }
+      HysteresisRow row{stop_row.mu_s, stop_row.pressure, stop_row.n, stop_estimate, start_estimate, {}, {}, {}, {}};
+      fill_difference(row);
+      table.rows.push_back(row);
+    }
+  }
+  if (table.rows.empty()) {
+    throw std::invalid_argument("the two campaigns share no boundary (mu_s, p_a, N): nothing to compare");
+  }
+  return table;
+}
+
+std::string render_hysteresis_markdown(const HysteresisTable& t) {
+  std::string out = fmt::format(
+      "mu_stop (the flow from a dilute gas stops) and mu_start (an arrested packing loaded from rest flows), "
+      "{} estimates with their 95% intervals, and mu_start - mu_stop (the two 68% half-widths in quadrature; "
+      "95%: 1.96 of that).\n\n"
+      "| mu_s | p_a | N | mu_stop | 95% | mu_start | 95% | mu_start - mu_stop | 95% |\n"
+      "|---:|---:|---:|---|---|---|---|---|---|\n",
+      t.estimate);
+  for (const auto& r : t.rows) {
+    const std::string difference = r.difference ? with_error(*r.difference, *r.error) : "not measured";
+    const std::string interval = r.difference ? fmt::format("[{:.4g}, {:.4g}]", *r.low95, *r.high95) : "";
+    out += fmt::format("| {:g} | {:g} | {} | {} | {} | {} | {} | {} | {} |\n", r.mu_s, r.pressure, r.n,
+                       estimate_text(r.stop), interval_text(r.stop), estimate_text(r.start), interval_text(r.start),
+                       difference, interval);
+  }
+  return out;
+}
+
+std::string render_hysteresis_csv(const HysteresisTable& t) {
+  std::string out =
+      "mu_s,p_a,N,mu_stop,mu_stop_err,mu_stop_low95,mu_stop_high95,mu_start,mu_start_err,mu_start_low95,"
+      "mu_start_high95,difference,difference_err,difference_low95,difference_high95\n";
+  for (const auto& r : t.rows) {
+    out += fmt::format("{},{},{},{},{},{},{},{},{}\n", full_precision(r.mu_s), full_precision(r.pressure), r.n,
+                       csv_estimate(r.stop), csv_estimate(r.start), csv_number(r.difference), csv_number(r.error),
+                       csv_number(r.low95), csv_number(r.high95));
+  }
+  return out;
+}
+
+}  // namespace flowarrest::reports
