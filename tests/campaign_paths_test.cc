@@ -120,6 +120,38 @@ TEST_F(CampaignPaths, ChildrenStartFromTheirParentsAndThePathIsRecorded) {
             std::to_string(children.rows.size()));
 }
 
+// The manager of a campaign of paths killed while its children run: resume finishes them, each
+// once and with its parent.
+TEST_F(CampaignPaths, AKilledManagerResumesWithTheLineageKept) {
+  ASSERT_EQ(launch("prep", preparation()).status, 0);
+  json children = start_up();
+  children["duration_tc"] = 3000;  // children still running when the manager dies
+  const fs::path config = write_config("start-up.json", children.dump());
+  const std::string worker = "'^[^ ]*flowarrest run spec[.]json'";
+  const auto r = testing::run_shell(
+      testing::flowarrest_command({"campaign", "launch", config.string(), "--db", db(), "--quiet"}) +
+          " & manager=$!; for i in $(seq 1 3000); do pgrep -P $manager -f " + worker +
+          " >/dev/null && break; sleep 0.02; done; sleep 0.3; kill -9 $manager; wait $manager; " +
+          testing::flowarrest_command({"campaign", "resume", "--db", db(), "--campaign", "start-up", "--quiet"}),
+      dir_);
+  ASSERT_EQ(r.status, 0) << r.err << r.out;
+  const auto children_rows = sql(
+      "SELECT r.status, r.attempts >= 1, parent.hash IS NOT NULL FROM runs r JOIN campaign_runs cr ON cr.run_id = r.id"
+      " JOIN campaigns c ON c.id = cr.campaign_id LEFT JOIN runs parent ON parent.id = r.parent_run_id"
+      " WHERE c.name = 'start-up'");
+  ASSERT_FALSE(children_rows.rows.empty());
+  EXPECT_NE(sql("SELECT count(*) FROM runs WHERE error IS NOT NULL AND parent_run_id IS NOT NULL").rows.at(0).at(0), "0")
+      << "a child was running when the manager died, and was requeued";
+  for (const auto& row : children_rows.rows) {
+    EXPECT_EQ(row.at(0), "done");
+    EXPECT_EQ(row.at(2), "1") << "the parent survives the resume";
+  }
+  EXPECT_EQ(sql("SELECT count(*) FROM results res JOIN campaign_runs cr ON cr.run_id = res.run_id"
+                " JOIN campaigns c ON c.id = cr.campaign_id WHERE c.name = 'start-up'").rows.at(0).at(0),
+            std::to_string(children_rows.rows.size()))
+      << "one result a child";
+}
+
 TEST_F(CampaignPaths, MissingParentsOrAStartInTheBaseAreRefused) {
   const auto no_parents = launch("start-up", start_up());
   testing::expect_usage_error(no_parents, {"parents.campaign", "no campaign 'prep' in the database"});
