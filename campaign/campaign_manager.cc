@@ -379,6 +379,7 @@ class Manager {
                                                                    : std::vector<db::BoundaryRunRecord>{};
     std::vector<db::PlannedRun> runs;
     std::vector<db::RefinementPoint> chosen;
+    const ParentFinder parents(store_, config_, executor_.work_dir());
     for (const auto& group : groups) {
       if (group.empty()) continue;
       const db::Boundary boundary = boundary_of(group.front().at);
@@ -392,7 +393,6 @@ class Manager {
       spdlog::info("refining mu_s = {}, p_a = {}, N = {} by {}: tau_a/p_a = {}, seeds {}..{} ({})", at.mu_s,
                    at.pressure, at.n, campaign::to_string(settings.design), at.stress_ratio, first_seed,
                    first_seed + settings.seeds - 1, choice->reason);
-      const ParentFinder parents(store_, config_, executor_.work_dir());
       for (int seed = first_seed; seed < first_seed + settings.seeds; ++seed) {
         at.seed = seed;
         const auto parent = parents.find(at);

@@ -118,11 +118,7 @@ std::optional<DoneRun> Store::done_run_at(std::int64_t campaign_id, const RunCoo
                         " JOIN results res ON res.run_id = r.id WHERE cr.campaign_id = ? AND r.status = 'done'"
                         " AND r.mu_s = ? AND r.stress_ratio = ? AND r.pressure = ? AND r.n = ? AND r.seed = ?");
     s.bind(1, campaign_id);
-    s.bind(2, at.mu_s);
-    s.bind(3, at.stress_ratio);
-    s.bind(4, at.pressure);
-    s.bind(5, at.n);
-    s.bind(6, at.seed);
+    internal::bind_coordinates(s, 2, at);
     if (!s.executeStep()) return std::nullopt;
     return DoneRun{s.getColumn(0).getString(), s.getColumn(1).getString()};
   });

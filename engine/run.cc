@@ -43,7 +43,7 @@ SimulationParams simulation_params(const RunConfig& c) {
 constexpr const char* kTimeseriesHeader =
     "step,time,ke_trans,ke_rot,potential,contacts,sliding,Z,phi,volume,"
     "sxx,syy,szz,sxy,sxz,syz,p,tau,mu,Axx,Ayy,Azz,Axy,Axz,Ayz,ac,"
-    "Dxx,Dyy,Dzz,Dxy,Dxz,Dyz,gdot,I,lx,ly,lz,xy,xz,yz,flips,neighbor_builds\n";
+    "Dxx,Dyy,Dzz,Dxy,Dxz,Dyz,gdot,I,lx,ly,lz,xy,xz,yz,flips,neighbor_builds";
 
 // Six components of a symmetric tensor, xx yy zz xy xz yz.
 std::string tensor_columns(const Mat3& t) {
@@ -191,8 +191,7 @@ class RunRecorder {
 
   void open_fresh() {
     series_ = open_output(dir_ / "timeseries.csv", std::ios::trunc);
-    series_ << std::string(kTimeseriesHeader, std::strlen(kTimeseriesHeader) - 1)
-            << (stages_ ? ",stage,p_a,stress_ratio_a" : "") << "\n";
+    series_ << kTimeseriesHeader << (stages_ ? ",stage,p_a,stress_ratio_a" : "") << "\n";
     if (config_.dump_every > 0) dump_ = open_output(dir_ / "dump.lammpstrj", std::ios::trunc);
   }
 
@@ -434,12 +433,27 @@ FinalState parent_final_state(const RunStart& start) {
   return state;
 }
 
-SystemState parent_system(const RunStart& start) {
+RunStartError not_a_saved_state(const RunStart& start, const std::exception& e) {
+  return RunStartError(fmt::format("{}: {}: not a saved state ({})", start.path, kFinalStateFileName, e.what()));
+}
+
+SystemState parent_system(const RunStart& start, const std::string& saved) {
   try {
-    return Simulation::saved_system(parent_final_state(start).simulation);
+    return Simulation::saved_system(saved);
   } catch (const engine::internal::TruncatedData& e) {
-    throw RunStartError(fmt::format("{}: {}: not a saved state ({})", start.path, kFinalStateFileName, e.what()));
+    throw not_a_saved_state(start, e);
   }
+}
+
+// The parent's state, continued under the child's own config.
+Simulation continued_run(const RunConfig& config, const RunStart& start, SystemState state, const std::string& saved) {
+  Simulation sim(std::move(state.particles), state.box, simulation_params(config));
+  try {
+    sim.restore_as_new_run(saved);
+  } catch (const engine::internal::TruncatedData& e) {
+    throw not_a_saved_state(start, e);
+  }
+  return sim;
 }
 
 }  // namespace
@@ -452,7 +466,7 @@ SystemState initial_state(const RunConfig& config) {
           RandomStart s = make_random_start(start);
           return SystemState{std::move(s.particles), s.box};
         } else if constexpr (std::is_same_v<T, RunStart>) {
-          return parent_system(start);
+          return parent_system(start, parent_final_state(start).simulation);
         } else {
           SystemState s = read_lammps_data(start.path);
           if (s.particles.size() < 2) {
@@ -467,13 +481,7 @@ SystemState initial_state(const RunConfig& config) {
 
 Simulation make_simulation(const RunConfig& config, SystemState state) {
   if (const auto* run = std::get_if<RunStart>(&config.start)) {
-    Simulation sim(std::move(state.particles), state.box, simulation_params(config));
-    try {
-      sim.restore_as_new_run(parent_final_state(*run).simulation);
-    } catch (const engine::internal::TruncatedData& e) {
-      throw RunStartError(fmt::format("{}: {}: not a saved state ({})", run->path, kFinalStateFileName, e.what()));
-    }
-    return sim;
+    return continued_run(config, *run, std::move(state), parent_final_state(*run).simulation);
   }
   const auto* file = std::get_if<DataFileStart>(&config.start);
   if (file == nullptr) return Simulation(std::move(state.particles), state.box, simulation_params(config));
@@ -487,7 +495,14 @@ Simulation make_simulation(const RunConfig& config, SystemState state) {
   }
 }
 
-Simulation make_simulation(const RunConfig& config) { return make_simulation(config, initial_state(config)); }
+Simulation make_simulation(const RunConfig& config) {
+  // A child reads its parent's final state once, for both its particles and the rest.
+  if (const auto* run = std::get_if<RunStart>(&config.start)) {
+    const FinalState parent = parent_final_state(*run);
+    return continued_run(config, *run, parent_system(*run, parent.simulation), parent.simulation);
+  }
+  return make_simulation(config, initial_state(config));
+}
 
 std::optional<std::string> start_error_field(const std::exception& e) {
   // Only the start's data file or parent run is read: name the config field that points to it.

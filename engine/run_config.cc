@@ -297,10 +297,7 @@ std::vector<StressStage> parse_stages(const json* protocol, const std::string& f
     r.require(stage.steps >= 1, r.has("steps") ? "steps" : "duration_tc", "must give at least one step");
     stage.target = parse_applied_stress(r, previous);
     stage.ramp = r.boolean("ramp", false);
-    stage.until = r.choice<StageEnd>("until", "duration",
-                                     {{"duration", StageEnd::kDuration},
-                                      {"arrest", StageEnd::kArrest},
-                                      {"steady_flow", StageEnd::kSteadyFlow}});
+    stage.until = r.choice("until", kStageEndNames);
     r.reject_unknown();
     previous = stage.target;
     stages.push_back(stage);

@@ -7,10 +7,8 @@
 namespace flowarrest {
 
 std::string to_string(StageEnd e) {
-  switch (e) {
-    case StageEnd::kDuration: return "duration";
-    case StageEnd::kArrest: return "arrest";
-    case StageEnd::kSteadyFlow: return "steady_flow";
+  for (const auto& [name, value] : kStageEndNames) {
+    if (value == e) return name;
   }
   return "?";
 }

@@ -4,8 +4,10 @@
 // stage left them, and ending after its duration or earlier, at arrest or at steady flow as
 // the outcome detector judges it (docs/protocol-paths.md). Step-ups start an arrested packing,
 // step-downs stop a flow, a sign change reverses the shear.
+#include <array>
 #include <cstddef>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/internal/binary_io_fwd.h"
@@ -17,6 +19,9 @@ enum class StageEnd {
   kArrest,      // at confirmed arrest, or after its steps
   kSteadyFlow,  // at steady flow, or after its steps
 };
+// Each choice's name in a run config, the default first: one table for reading and writing.
+inline constexpr std::array<std::pair<const char*, StageEnd>, 3> kStageEndNames{
+    {{"duration", StageEnd::kDuration}, {"arrest", StageEnd::kArrest}, {"steady_flow", StageEnd::kSteadyFlow}}};
 std::string to_string(StageEnd e);
 
 struct AppliedStress {

@@ -72,7 +72,6 @@ std::string interval(const Estimate& e) {
   return fmt::format("[{}, {}]", end(e.low95), end(e.high95));
 }
 
-std::string csv_number(const std::optional<double>& v) { return v ? full_precision(*v) : std::string(); }
 
 }  // namespace
 
@@ -131,8 +130,8 @@ std::string render_estimates_csv(const EstimatesTable& table) {
   for (const auto& row : table.rows) {
     out += fmt::format("{},{},{},{}", full_precision(row.mu_s), full_precision(row.pressure), row.n, row.quantity);
     for (const auto& e : row.estimates) {
-      out += fmt::format(",{},{},{},{},{}", csv_number(e.value), e.value ? full_precision(e.error) : std::string(),
-                         csv_number(e.low95), csv_number(e.high95), csv_field(e.bound));
+      out += fmt::format(",{},{},{},{},{}", full_precision_or_empty(e.value), e.value ? full_precision(e.error) : std::string(),
+                         full_precision_or_empty(e.low95), full_precision_or_empty(e.high95), csv_field(e.bound));
     }
     out += "\n";
   }

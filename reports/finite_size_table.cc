@@ -117,12 +117,11 @@ std::string render_finite_size_markdown(const FiniteSizeTable& t) {
 }
 
 std::string render_finite_size_csv(const FiniteSizeTable& t) {
-  auto optional = [](const std::optional<double>& v) { return v ? full_precision(*v) : std::string(); };
   std::string csv = "quantity,campaign,N,p_a,value,error,low95,high95\n";
   for (const auto& row : t.rows) {
     for (const auto& p : row.points) {
       csv += fmt::format("{},{},{},{},{},{},{},{}\n", row.quantity, csv_field(p.campaign), p.n, full_precision(p.pressure),
-                         full_precision(p.value), full_precision(p.error), optional(p.low95), optional(p.high95));
+                         full_precision(p.value), full_precision(p.error), full_precision_or_empty(p.low95), full_precision_or_empty(p.high95));
     }
     if (row.fit.has_value()) {
       const auto& e = row.fit;

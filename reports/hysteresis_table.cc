@@ -32,11 +32,10 @@ void fill_difference(HysteresisRow& row) {
   row.high95 = *row.difference + 1.96 * *row.error;
 }
 
-std::string csv_number(const std::optional<double>& v) { return v ? full_precision(*v) : std::string(); }
 
 std::string csv_estimate(const Estimate& e) {
-  return fmt::format("{},{},{},{}", csv_number(e.value), e.value ? full_precision(e.error) : std::string(),
-                     csv_number(e.low95), csv_number(e.high95));
+  return fmt::format("{},{},{},{}", full_precision_or_empty(e.value), e.value ? full_precision(e.error) : std::string(),
+                     full_precision_or_empty(e.low95), full_precision_or_empty(e.high95));
 }
 
 }  // namespace
@@ -88,8 +87,8 @@ std::string render_hysteresis_csv(const HysteresisTable& t) {
       "mu_start_high95,difference,difference_err,difference_low95,difference_high95\n";
   for (const auto& r : t.rows) {
     out += fmt::format("{},{},{},{},{},{},{},{},{}\n", full_precision(r.mu_s), full_precision(r.pressure), r.n,
-                       csv_estimate(r.stop), csv_estimate(r.start), csv_number(r.difference), csv_number(r.error),
-                       csv_number(r.low95), csv_number(r.high95));
+                       csv_estimate(r.stop), csv_estimate(r.start), full_precision_or_empty(r.difference), full_precision_or_empty(r.error),
+                       full_precision_or_empty(r.low95), full_precision_or_empty(r.high95));
   }
   return out;
 }

@@ -19,4 +19,6 @@ std::string markdown_escape(const std::string& s) {
 
 std::string full_precision(double v) { return fmt::format("{:.17g}", v); }
 
+std::string full_precision_or_empty(const std::optional<double>& v) { return v ? full_precision(*v) : std::string(); }
+
 }  // namespace flowarrest::reports

@@ -141,6 +141,25 @@ TEST(StagedRun, AStageEndsAtArrestAndTheNextStartsThere) {
   fs::remove_all(dir);
 }
 
+// A flow at tau_a/p_a = 0.6 is steady long before 2 10^5 steps: the stage ends at the first
+// sample that shows it, but not before outcome.confirmation_tc (200 t_c = 10^4 steps).
+TEST(StagedRun, AStageEndsAtSteadyFlowOnceItHasLastedTheConfirmation) {
+  const fs::path dir = testing::scratch_dir("staged_steady_flow");
+  const char* text = R"({"N": 200, "seed": 2, "contact": {"mu_s": 0.3}, "sample_every": 100,
+    "start": {"kind": "random", "phi": 0.1},
+    "protocol": {"kind": "stress", "pressure": 1e-4, "stress_ratio": 0.6,
+      "stages": [{"steps": 200000, "until": "steady_flow"}, {"steps": 1000, "stress_ratio": 0.1}]}})";
+  run_to_directory(parse_run_config(text, "steady.json"), dir / "out");
+  const json summary = json::parse(read_text(dir / "out" / "summary.json"));
+  const json& first = summary["stages"][0];
+  EXPECT_EQ(first["ended_by"], "steady_flow");
+  EXPECT_EQ(first["outcome"], "flow");
+  EXPECT_GE(first["last_step"].get<long>(), 10000);
+  EXPECT_LT(first["last_step"].get<long>(), 200000);
+  EXPECT_EQ(summary["stages"][1]["first_step"], first["last_step"].get<long>() + 1);
+  fs::remove_all(dir);
+}
+
 // Stopped mid-ramp and resumed, a staged run writes the same bytes as an uninterrupted one.
 TEST(StagedRun, ResumesBitIdenticallyFromAMidStageCheckpoint) {
   const RunConfig config = parse_run_config(kStaged, "staged.json");

@@ -36,6 +36,14 @@ RunRecord read_run(const SQLite::Statement& s, const std::string& path) {
   return run;
 }
 
+void bind_coordinates(SQLite::Statement& s, int first, const RunCoordinates& at) {
+  s.bind(first, at.mu_s);
+  s.bind(first + 1, at.stress_ratio);
+  s.bind(first + 2, at.pressure);
+  s.bind(first + 3, at.n);
+  s.bind(first + 4, at.seed);
+}
+
 RunInserter::RunInserter(SQLite::Database& db, std::int64_t campaign_id)
     : db_(db),
       campaign_id_(campaign_id),
@@ -49,11 +57,7 @@ std::pair<std::int64_t, bool> RunInserter::add(const PlannedRun& run) {
   insert_.reset();
   insert_.bind(1, run.hash);
   insert_.bind(2, run.spec_json);
-  insert_.bind(3, run.at.mu_s);
-  insert_.bind(4, run.at.stress_ratio);
-  insert_.bind(5, run.at.pressure);
-  insert_.bind(6, run.at.n);
-  insert_.bind(7, run.at.seed);
+  bind_coordinates(insert_, 3, run.at);
   if (run.parent_hash.empty()) {
     insert_.bind(8);  // NULL: no parent
   } else {

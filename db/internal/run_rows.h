@@ -20,6 +20,10 @@ std::string select_runs_sql(std::string_view campaign_id, std::string_view rest)
 
 RunRecord read_run(const SQLite::Statement& s, const std::string& path);
 
+// Binds mu_s, stress_ratio, pressure, n and seed, in the runs table's column order, to the
+// parameters from `first` on.
+void bind_coordinates(SQLite::Statement& s, int first, const RunCoordinates& at);
+
 // Adds runs to a campaign inside the caller's transaction, each statement prepared once.
 class RunInserter {
  public:
