@@ -1,5 +1,7 @@
 #include "campaign/campaign_manager.h"
 
+#include "engine/final_state.h"
+
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -21,6 +23,7 @@
 #include "campaign/refinement.h"
 #include "campaign/run_identity.h"
 #include "campaign/run_results.h"
+#include "engine/final_state.h"
 #include "engine/run_config.h"
 
 namespace flowarrest {
@@ -82,12 +85,17 @@ class ParentFinder {
     parent_at.stress_ratio = config_.parents->stress_ratio;
     const auto done = store_.done_run_at(parent_campaign_, parent_at);
     const std::string& wanted = config_.parents->outcome;
+    std::string why = done ? "ended " + done->outcome + ", not " + wanted : std::string("is not done");
     if (done && (wanted == "any" || done->outcome == wanted)) {
-      return ParentRun{done->hash, (work_dir_ / done->hash / "out").string()};
+      const fs::path dir = work_dir_ / done->hash / "out";
+      if (fs::exists(dir / kFinalStateFileName)) return ParentRun{done->hash, dir.string()};
+      // A run done before runs wrote their final states, or one whose directory was not
+      // restored with the database, cannot be continued; the rest of the campaign can.
+      why = fmt::format("{} has no {}: it was done by an older build, or its run directory is not on this machine",
+                        done->hash, kFinalStateFileName);
     }
     spdlog::info("no parent for mu_s = {}, p_a = {}, N = {}, seed {} yet: {}'s run at tau_a/p_a = {} {}", at.mu_s,
-                 at.pressure, at.n, at.seed, config_.parents->campaign, parent_at.stress_ratio,
-                 done ? "ended " + done->outcome + ", not " + wanted : std::string("is not done"));
+                 at.pressure, at.n, at.seed, config_.parents->campaign, parent_at.stress_ratio, why);
     return std::nullopt;
   }
   bool has_parents() const { return config_.parents.has_value(); }

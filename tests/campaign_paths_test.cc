@@ -152,6 +152,27 @@ TEST_F(CampaignPaths, AKilledManagerResumesWithTheLineageKept) {
       << "one result a child";
 }
 
+// A parent without a final state (done by a build that wrote none, or whose run directory was
+// not restored with the database) gets no children, says so, and does not stop the others.
+TEST_F(CampaignPaths, AParentWithoutItsFinalStateIsSkippedAndNamed) {
+  ASSERT_EQ(launch("prep", preparation()).status, 0);
+  const auto arrested = sql(
+      "SELECT r.hash FROM runs r JOIN results res ON res.run_id = r.id WHERE r.stress_ratio = 0.1"
+      " AND res.outcome = 'arrest' ORDER BY r.seed");
+  ASSERT_EQ(arrested.rows.size(), 2u) << "both packings at 0.1 arrest";
+  const std::string lost = arrested.rows.front().at(0);
+  ASSERT_TRUE(fs::remove(fs::path(db() + ".runs") / lost / "out" / "final_state.bin"));
+
+  const fs::path config = write_config("start-up.json", start_up().dump());
+  const auto r = run_cli({"campaign", "launch", config.string(), "--db", db()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE((r.out + r.err).find(lost + " has no final_state.bin"), std::string::npos) << r.out << r.err;
+  const auto parents = sql(
+      "SELECT DISTINCT parent.hash FROM runs r JOIN runs parent ON parent.id = r.parent_run_id");
+  ASSERT_EQ(parents.rows.size(), 1u) << "the other parent's children run";
+  EXPECT_EQ(parents.rows.front().at(0), arrested.rows.back().at(0));
+}
+
 TEST_F(CampaignPaths, MissingParentsOrAStartInTheBaseAreRefused) {
   const auto no_parents = launch("start-up", start_up());
   testing::expect_usage_error(no_parents, {"parents.campaign", "no campaign 'prep' in the database"});
