@@ -75,22 +75,30 @@ std::vector<db::TimeseriesPoint> read_downsampled_timeseries(const fs::path& run
   std::map<std::string, std::size_t> column;
   const auto header = split_csv(line);
   for (std::size_t k = 0; k < header.size(); ++k) column[header[k]] = k;
-  for (const char* name : {"time", "phi", "mu", "p", "gdot", "I", "Z"}) {
+  for (const char* name : {"time", "phi", "mu", "p", "gdot", "I", "Z", "sxy", "Axy", "ac", "Dxy"}) {
     if (!column.count(name)) {
       throw RunResultError(fmt::format("{}: no column '{}'", (run_dir / "timeseries.csv").string(), name));
     }
   }
   std::vector<std::vector<std::string>> rows;
   while (std::getline(in, line)) rows.push_back(split_csv(line));
-  const std::size_t stride = std::max<std::size_t>(1, (rows.size() + max_points - 1) / max_points);
-  std::vector<db::TimeseriesPoint> out;
   auto value = [&](const std::vector<std::string>& row, const char* name) {
     return std::stod(row.at(column[name]));
   };
+  // The engineering shear strain, 2 D_xy integrated (trapezoid) over every sample before any is
+  // thinned out: signed, so that it counts a reversal's strain the other way.
+  std::vector<double> strain(rows.size(), 0.0);
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const double dt = value(rows[i], "time") - value(rows[i - 1], "time");
+    strain[i] = strain[i - 1] + dt * (value(rows[i], "Dxy") + value(rows[i - 1], "Dxy"));
+  }
+  const std::size_t stride = std::max<std::size_t>(1, (rows.size() + max_points - 1) / max_points);
+  std::vector<db::TimeseriesPoint> out;
   for (std::size_t i = 0; i < rows.size(); i += stride) {
     const auto& row = rows[i];
     out.push_back({value(row, "time") / tc, value(row, "phi"), value(row, "mu"), value(row, "p"),
-                   value(row, "gdot"), value(row, "I"), value(row, "Z")});
+                   value(row, "gdot"), value(row, "I"), value(row, "Z"), strain[i], value(row, "sxy"),
+                   value(row, "Axy"), value(row, "ac")});
   }
   return out;
 }

@@ -79,6 +79,8 @@ struct ResultRecord {
 
 struct TimeseriesPoint {
   double time_tc, phi, mu, p, gdot, inertial_number, z;
+  // Signed: the shear strain since the run's start, the xy stress and fabric components.
+  double strain, sxy, axy, anisotropy;
 };
 
 // A state point (mu_s, stress_ratio, pressure, n) of a campaign, aggregated over its seeds.

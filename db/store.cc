@@ -147,7 +147,7 @@ std::string Store::campaign_config(std::int64_t campaign_id) const {
 std::pair<std::int64_t, bool> Store::add_run(std::int64_t campaign_id, const std::string& hash,
                                              const std::string& spec_json,
                                              const RunCoordinates& at) {
-  return add_runs(campaign_id, {{hash, spec_json, at}}).front();
+  return add_runs(campaign_id, {{hash, spec_json, at, {}}}).front();
 }
 
 std::vector<std::pair<std::int64_t, bool>> Store::add_runs(std::int64_t campaign_id,

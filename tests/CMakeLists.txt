@@ -37,6 +37,7 @@ add_executable(flowarrest_tests
   report_test.cc
   run_config_test.cc
   run_judge_test.cc
+  run_results_test.cc
   run_start_test.cc
   shear_test.cc
   size_scaling_cli_test.cc

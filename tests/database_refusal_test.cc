@@ -80,7 +80,7 @@ const fs::path& good_database() {
       r.measured.assign(db::kMeasuredNames.size(), {0.5 + 1e-3 * k, 1e-3});
       r.summary_json = json{{"outcome", r.outcome}, {"padding", std::string(500, 'x')}}.dump();
       std::vector<db::TimeseriesPoint> series;
-      for (int t = 0; t < 100; ++t) series.push_back({1.0 * t, 0.6, 0.1, 1e-4, 1e-3, 1e-2, 4.0 + k});
+      for (int t = 0; t < 100; ++t) series.push_back({1.0 * t, 0.6, 0.1, 1e-4, 1e-3, 1e-2, 4.0 + k, 0, 0, 0, 0});
       store.mark_running(run, "host", 1);
       store.mark_done(run, r, series);
     }

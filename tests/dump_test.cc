@@ -67,7 +67,8 @@ ResultRecord result(const std::string& outcome, double offset, const std::string
 }
 
 std::vector<TimeseriesPoint> series(double offset) {
-  return {{0.0, 0.1 + offset, 0.3, 1e-4, 1e-3, 1e-2, 4.0}, {1.0 / 3.0, 0.58, 0.31, 1.0000000000000002e-4, 0, 0, 5.5}};
+  return {{0.0, 0.1 + offset, 0.3, 1e-4, 1e-3, 1e-2, 4.0, 0, 0, 0, 0},
+          {1.0 / 3.0, 0.58, 0.31, 1.0000000000000002e-4, 0, 0, 5.5, 0.125, -1e-5, -0.25, 0.25}};
 }
 
 CriticalValueRecord with_intervals() {
@@ -193,7 +194,7 @@ TEST_F(Dump, ARoundTripKeepsEveryRecordAndDumpsToTheSameBytes) {
   EXPECT_EQ(dump_of(file("b.sqlite")), dump) << "restored, it dumps to the same bytes";
   expect_same_store(file("b.sqlite"), file("a.sqlite"));
   EXPECT_EQ(Store::open(file("b.sqlite"), Store::Mode::kReadOnly).query("SELECT group_concat(version) FROM schema_migrations").rows[0][0],
-            "1,2,3,4,5,6,7");
+            "1,2,3,4,5,6,7,8");
 }
 
 TEST_F(Dump, IsOneLinePerRowBetweenAHeaderAndACountingLastLine) {
@@ -202,7 +203,7 @@ TEST_F(Dump, IsOneLinePerRowBetweenAHeaderAndACountingLastLine) {
   std::vector<std::string> all;
   for (std::string line; std::getline(lines, line);) all.push_back(line);
   ASSERT_GE(all.size(), 3u);
-  EXPECT_EQ(all.front(), "-- flowarrest campaign dump, schema version 7, tables: campaigns runs campaign_runs results "
+  EXPECT_EQ(all.front(), "-- flowarrest campaign dump, schema version 8, tables: campaigns runs campaign_runs results "
                          "timeseries critical_values refinement_points");
   EXPECT_EQ(all.back(), "-- end of flowarrest campaign dump: " + std::to_string(all.size() - 2) + " rows");
   for (std::size_t k = 1; k + 1 < all.size(); ++k) EXPECT_EQ(all[k].rfind("INSERT INTO ", 0), 0u) << all[k];
@@ -225,7 +226,7 @@ TEST_F(Dump, IsSqlThatSqliteReadsAsTheSameRows) {
   const std::string dump = dump_of(file("a.sqlite"));
   {
     SQLite::Database raw(file("b.sqlite"), SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
-    internal::migrate_schema(raw, 0, 7);
+    internal::migrate_schema(raw, 0, 8);
     raw.exec("PRAGMA foreign_keys = ON");
     raw.exec(dump);
   }
@@ -236,7 +237,7 @@ TEST_F(Dump, LeavesTheTimeSeriesOutOnRequest) {
   fill(file("a.sqlite"));
   const std::string dump = dump_of(file("a.sqlite"), DumpOptions{false});
   EXPECT_EQ(dump.find("INSERT INTO timeseries"), std::string::npos);
-  EXPECT_EQ(dump.rfind("-- flowarrest campaign dump, schema version 7, tables: campaigns runs campaign_runs results "
+  EXPECT_EQ(dump.rfind("-- flowarrest campaign dump, schema version 8, tables: campaigns runs campaign_runs results "
                        "critical_values refinement_points\n", 0),
             0u);
   restore_database(write("a.sql", dump), file("b.sqlite"));
@@ -306,8 +307,8 @@ std::vector<BadDump> bad_dumps() {
       {"empty", "", 0, "empty: not a flowarrest campaign dump"},
       {"not_a_dump", "PRAGMA foo;\n", 1, "not a flowarrest campaign dump"},
       {"sqlite_shell_dump", "PRAGMA foreign_keys=OFF;\nBEGIN TRANSACTION;\n", 1, "not a flowarrest campaign dump"},
-      {"newer_schema", "-- flowarrest campaign dump, schema version 8, tables: campaigns\n", 1,
-       "schema version 8 is newer than this build's 7"},
+      {"newer_schema", "-- flowarrest campaign dump, schema version 9, tables: campaigns\n", 1,
+       "schema version 9 is newer than this build's 8"},
       {"version_zero", "-- flowarrest campaign dump, schema version 0, tables: campaigns\n", 1, "is not a version"},
       {"version_text", "-- flowarrest campaign dump, schema version five, tables: campaigns\n", 1, "is not a version"},
       {"unknown_table_in_header", "-- flowarrest campaign dump, schema version 5, tables: campaigns notes\n", 1,

@@ -69,7 +69,7 @@ void add_done_run(Store& store, std::int64_t campaign, double mu_s, double ratio
   for (int k = 0; k < 60; ++k) {
     const double t = 10.0 * k;
     const double gdot = arrests ? 0.01 * std::exp(-t / 50.0) + 1e-7 : 0.01 + 0.001 * std::sin(t);
-    series.push_back({t, 0.58 + 0.01 * (1 - std::exp(-t / 100.0)), ratio, 1e-4, gdot, gdot * 3, 4.2});
+    series.push_back({t, 0.58 + 0.01 * (1 - std::exp(-t / 100.0)), ratio, 1e-4, gdot, gdot * 3, 4.2, 0, 0, 0, 0});
   }
   store.mark_done(id, result, series);
 }

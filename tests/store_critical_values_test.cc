@@ -134,7 +134,7 @@ TEST(StoreMigration, AVersion4FileKeepsItsCriticalValuesAsTheBracketsAndGetsItsR
 
   Store store = Store::open(path);
   EXPECT_EQ(rows_of(path, "SELECT group_concat(version) FROM schema_migrations"),
-            (std::vector<std::vector<std::string>>{{"1,2,3,4,5,6,7"}}));
+            (std::vector<std::vector<std::string>>{{"1,2,3,4,5,6,7,8"}}));
   CriticalValueRecord phi_c{0.3, 1e-4, 1000, "phi_c", std::nullopt, 0, "> 0.45", "no flow side"};
   const auto read = store.critical_values(1);
   ASSERT_EQ(read.size(), 2u);

@@ -95,7 +95,15 @@ void write_file(const std::string& path, const std::string& bytes) {
 }
 
 // What migration 7 added, taken away again: a file as version 6 left it.
+// What migration 8 added, taken away again: a file as version 7 left it.
+void back_to_version_7(SQLite::Database& raw) {
+  raw.exec("ALTER TABLE timeseries DROP COLUMN strain; ALTER TABLE timeseries DROP COLUMN sxy;"
+           " ALTER TABLE timeseries DROP COLUMN Axy; ALTER TABLE timeseries DROP COLUMN ac;"
+           " DELETE FROM schema_migrations WHERE version = 8; PRAGMA user_version = 7");
+}
+
 void back_to_version_6(SQLite::Database& raw) {
+  back_to_version_7(raw);
   raw.exec("DROP INDEX runs_by_parent; ALTER TABLE runs DROP COLUMN parent_run_id;"
            " DELETE FROM schema_migrations WHERE version = 7");
 }
@@ -187,8 +195,8 @@ TEST(Store, CreatesTheSchemaAndReopensWithoutChangingIt) {
     Store store = Store::open(path);
     EXPECT_EQ(store.campaign_names(), std::vector<std::string>{"sweep"});
   }
-  EXPECT_EQ(Store::schema_version(), 7);
-  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4,5,6,7");
+  EXPECT_EQ(Store::schema_version(), 8);
+  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4,5,6,7,8");
   EXPECT_EQ(query_one(path, "PRAGMA journal_mode"), "wal");
   EXPECT_EQ(query_one(path, "SELECT count(*) FROM sqlite_master WHERE type = 'view'"), "2");
 }
@@ -222,9 +230,9 @@ TEST(Store, MigratesAVersion1DatabaseToStatePointsWithoutFailedRuns) {
     raw.exec("CREATE VIEW state_points AS SELECT 'version 1' AS outcome");
   }
   expect_store_error([&] { Store::open(path, Store::Mode::kReadOnly); }, path,
-                     "schema version 1 is older than this build's 7; open it once for writing to migrate it");
+                     "schema version 1 is older than this build's 8; open it once for writing to migrate it");
   Store::open(path);
-  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4,5,6,7");
+  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4,5,6,7,8");
   EXPECT_EQ(query_one(path, "SELECT outcome || ' ' || failed || ' ' || ifnull(phi, 'none') FROM state_points"),
             "failed 2 none");
 }
@@ -242,12 +250,36 @@ TEST(Store, MigratesAVersion6DatabaseToRunsWithParents) {
     back_to_version_6(raw);
   }
   expect_store_error([&] { Store::open(path, Store::Mode::kReadOnly); }, path,
-                     "schema version 6 is older than this build's 7; open it once for writing to migrate it");
+                     "schema version 6 is older than this build's 8; open it once for writing to migrate it");
   const Store store = Store::open(path);
-  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4,5,6,7");
+  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4,5,6,7,8");
   EXPECT_EQ(query_one(path, "SELECT count(*) FROM runs WHERE parent_run_id IS NULL"), "1");
   EXPECT_EQ(store.done_run_at(*store.find_campaign("sweep"), at(0.3, 0.1, 1))->outcome, "arrest");
   EXPECT_FALSE(store.done_run_at(*store.find_campaign("sweep"), at(0.3, 0.1, 2)).has_value());
+}
+
+// A version 7 file's time series gain the strain, shear and fabric columns, NULL in its rows:
+// its runs never measured them there.
+TEST(Store, MigratesAVersion7DatabaseToTimeSeriesWithStrainAndFabric) {
+  const std::string path = scratch_file("version7");
+  {
+    Store store = Store::open(path);
+    const auto campaign = store.create_or_get_campaign("sweep", "{}");
+    finish(store, store.add_run(campaign, "a", "{}", at(0.3, 0.1, 1)).first, distinct_result("arrest"));
+    SQLite::Database raw(path, SQLite::OPEN_READWRITE);
+    raw.exec("INSERT INTO timeseries (run_id, time_tc, phi, mu, p, gdot, I, Z) VALUES (1, 0, 0.6, 0.1, 1e-4, 0, 0, 4)");
+  }
+  {
+    SQLite::Database raw(path, SQLite::OPEN_READWRITE);
+    back_to_version_7(raw);
+  }
+  expect_store_error([&] { Store::open(path, Store::Mode::kReadOnly); }, path,
+                     "schema version 7 is older than this build's 8; open it once for writing to migrate it");
+  Store::open(path);
+  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4,5,6,7,8");
+  EXPECT_EQ(query_one(path, "SELECT count(*) FROM timeseries WHERE strain IS NULL AND sxy IS NULL AND Axy IS NULL"
+                            " AND ac IS NULL"),
+            query_one(path, "SELECT count(*) FROM timeseries"));
 }
 
 TEST(Store, RefusesANewerSchemaVersion) {
@@ -255,9 +287,9 @@ TEST(Store, RefusesANewerSchemaVersion) {
   Store::open(path);
   {
     SQLite::Database raw(path, SQLite::OPEN_READWRITE);
-    raw.exec("INSERT INTO schema_migrations (version, description) VALUES (8, 'from the future')");
+    raw.exec("INSERT INTO schema_migrations (version, description) VALUES (9, 'from the future')");
   }
-  const std::string expected = "schema version 8 is newer than this build's 7";
+  const std::string expected = "schema version 9 is newer than this build's 8";
   expect_store_error([&] { Store::open(path); }, path, expected);
   expect_store_error([&] { Store::open(path, Store::Mode::kReadOnly); }, path, expected);
 }
@@ -544,7 +576,7 @@ TEST(Store, MigratesAVersion2DatabaseToCountsKeptByTheDatabase) {
     back_to_version_2(raw);
   }
   Store store = Store::open(path);
-  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4,5,6,7");
+  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4,5,6,7,8");
   const auto mine = *store.find_campaign("mine"), other = *store.find_campaign("other");
   expect_counts(store.counts(mine), {1, 1, 1, 0, 0}, "mine, migrated");
   expect_counts(store.counts(other), {0, 0, 1, 0, 0}, "other, migrated");
@@ -573,7 +605,7 @@ TEST(Store, MigratesAVersion3DatabaseToTheFasterStatePointsView) {
     raw.exec("CREATE VIEW state_points AS SELECT 'version 3' AS outcome");
   }
   Store::open(path);
-  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4,5,6,7");
+  EXPECT_EQ(query_one(path, "SELECT group_concat(version) FROM schema_migrations"), "1,2,3,4,5,6,7,8");
   EXPECT_EQ(query_one(path, "SELECT group_concat(outcome || ' ' || runs || ' ' || done || ' ' || ifnull(phi, 'none') || ' '"
                             " || ifnull(mean_t_arrest_tc, 'none'), '; ') FROM state_points"),
             "arrest 2 2 2.0 20.0; pending 2 1 none none");
@@ -639,8 +671,8 @@ TEST(Store, ResultRoundTripsEveryMeasuredValue) {
 
   ResultRecord written = distinct_result("arrest");
   written.measured[7].error = std::numeric_limits<double>::quiet_NaN();  // stored as NULL
-  const std::vector<TimeseriesPoint> series = {{0.5, 0.55, 0.4, 1e-4, 1e-3, 1e-2, 4.5},
-                                               {1.0, 0.56, 0.35, 1.1e-4, 1e-4, 1e-3, 4.9}};
+  const std::vector<TimeseriesPoint> series = {{0.5, 0.55, 0.4, 1e-4, 1e-3, 1e-2, 4.5, 0.25, -4e-5, -0.125, 0.2},
+                                               {1.0, 0.56, 0.35, 1.1e-4, 1e-4, 1e-3, 4.9, -0.5, 3e-5, 0.0625, 0.15}};
   store.mark_running(id, "host", 1);
   store.mark_done(id, written, series);
 
@@ -669,6 +701,8 @@ TEST(Store, ResultRoundTripsEveryMeasuredValue) {
                       {std::to_string(id)}),
             "0.001");
   EXPECT_EQ(query_one(path, "SELECT Z FROM timeseries WHERE time_tc = 0.5"), "4.5");
+  EXPECT_EQ(query_one(path, "SELECT strain || ' ' || sxy || ' ' || Axy || ' ' || ac FROM timeseries WHERE time_tc = 1"),
+            "-0.5 3.0e-05 0.0625 0.15");
 }
 
 TEST(Store, ResultWithTheWrongNumberOfMeasuredValuesIsRefused) {

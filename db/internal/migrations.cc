@@ -487,6 +487,16 @@ ALTER TABLE runs ADD COLUMN parent_run_id INTEGER REFERENCES runs (id);
 CREATE INDEX runs_by_parent ON runs (parent_run_id) WHERE parent_run_id IS NOT NULL;
 )sql";
 
+// What a protocol path's transient is read from: the shear strain accumulated since the run's
+// start (signed, so that a reversal's strain counts from it), the shear stress and the fabric's
+// shear component, both signed, and the fabric anisotropy. Rows of older runs keep NULL there.
+constexpr std::string_view kVersion8 = R"sql(
+ALTER TABLE timeseries ADD COLUMN strain REAL;
+ALTER TABLE timeseries ADD COLUMN sxy REAL;
+ALTER TABLE timeseries ADD COLUMN Axy REAL;
+ALTER TABLE timeseries ADD COLUMN ac REAL;
+)sql";
+
 }  // namespace
 
 const std::vector<Migration>& migrations() {
@@ -498,6 +508,7 @@ const std::vector<Migration>& migrations() {
       {5, "critical values carry their method, confidence intervals and settings; run durations kept for the estimators", kVersion5},
       {6, "the design that chose each state point refinement added", kVersion6},
       {7, "each run's parent run, for runs started from another's final state", kVersion7},
+      {8, "time series carry the signed shear strain, shear stress and fabric shear component, and the anisotropy", kVersion8},
   };
   return all;
 }

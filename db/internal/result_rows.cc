@@ -183,8 +183,8 @@ void insert_result(SQLite::Database& db, std::int64_t run_id, const ResultRecord
 
 void insert_series(SQLite::Database& db, std::int64_t run_id,
                    const std::vector<TimeseriesPoint>& series) {
-  SQLite::Statement s(db, "INSERT INTO timeseries (run_id, time_tc, phi, mu, p, gdot, I, Z)"
-                          " VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+  SQLite::Statement s(db, "INSERT INTO timeseries (run_id, time_tc, phi, mu, p, gdot, I, Z, strain, sxy, Axy, ac)"
+                          " VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   for (const TimeseriesPoint& point : series) {
     s.bind(1, run_id);
     s.bind(2, point.time_tc);
@@ -194,6 +194,10 @@ void insert_series(SQLite::Database& db, std::int64_t run_id,
     s.bind(6, point.gdot);
     s.bind(7, point.inertial_number);
     s.bind(8, point.z);
+    s.bind(9, point.strain);
+    s.bind(10, point.sxy);
+    s.bind(11, point.axy);
+    s.bind(12, point.anisotropy);
     s.exec();
     s.reset();
   }
