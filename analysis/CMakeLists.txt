@@ -8,6 +8,7 @@ add_library(flowarrest_analysis
   design.cc
   finite_size.cc
   line_fit.cc
+  line_offset.cc
   outcome_model.cc
   state_point_groups.cc
 )
@@ -23,6 +24,7 @@ if(FLOWARREST_BUILD_TESTS)
     design_test.cc
     finite_size_test.cc
     line_fit_test.cc
+    line_offset_test.cc
     outcome_model_test.cc
   )
   target_link_libraries(flowarrest_analysis_tests PRIVATE flowarrest_analysis fmt::fmt GTest::gtest_main)

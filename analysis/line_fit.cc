@@ -27,6 +27,7 @@ LineFit fit_line(const std::vector<double>& xs, const std::vector<double>& ys) {
   }
   LineFit line;
   line.points = static_cast<int>(xs.size());
+  line.x_mean = x_mean;
   double xy = 0;
   for (std::size_t i = 0; i < xs.size(); ++i) {
     line.x_sum_of_squares += (xs[i] - x_mean) * (xs[i] - x_mean);

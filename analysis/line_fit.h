@@ -11,6 +11,7 @@ struct LineFit {
   double intercept = 0, slope = 0;
   double residual = 0;          // sum of squared residuals
   double x_sum_of_squares = 0;  // sum (x - mean x)^2
+  double x_mean = 0;
   int points = 0;
   // The slope's standard error with the noise variance estimated from the residual
   // (residual / (points - 2)); 0 when no degree of freedom is left.
