@@ -127,6 +127,7 @@ int dispatch(CLI::App& app, int argc, char** argv) {
     if (report->got_subcommand("compare")) return cli::report_compare(report_options);
     if (report->got_subcommand("finite-size")) return cli::report_finite_size(report_options);
     if (report->got_subcommand("hysteresis")) return cli::report_hysteresis(report_options);
+    if (report->got_subcommand("paths")) return cli::report_paths(report_options);
   }
   if (CLI::App* campaign = app.get_subcommand("campaign"); campaign->parsed()) {
     if (campaign->got_subcommand("launch")) return cli::campaign_launch(campaign_options);

@@ -19,6 +19,8 @@
 #include "reports/figures.h"
 #include "reports/finite_size_table.h"
 #include "reports/hysteresis_table.h"
+#include "reports/path_fabric.h"
+#include "reports/path_transient.h"
 #include "reports/flow_scaling.h"
 #include "reports/reference_comparison.h"
 #include "reports/gnuplot.h"
@@ -250,6 +252,69 @@ int report_hysteresis(const ReportCommandOptions& o) {
 
 namespace {
 
+// LABEL=CAMPAIGN, or CAMPAIGN (labelled by its name).
+reports::PathCampaign path_campaign(const db::Store& store, const std::string& db_path, const std::string& spec) {
+  const auto eq = spec.find('=');
+  const std::string label = eq == std::string::npos ? spec : spec.substr(0, eq);
+  const std::string name = eq == std::string::npos ? spec : spec.substr(eq + 1);
+  if (label.empty() || name.empty()) throw std::invalid_argument("--path: '" + spec + "' is not LABEL=CAMPAIGN");
+  return {label, resolve_campaign(store, db_path, name)};
+}
+
+// NAME.md, NAME.csv and the figure NAME.png|svg into dir; prints each file.
+void write_table_and_figure(const std::filesystem::path& dir, const std::string& name, const std::string& markdown,
+                            const std::string& csv, const reports::Plot& plot) {
+  write_atomically((dir / (name + ".md")).string(), markdown);
+  write_atomically((dir / (name + ".csv")).string(), csv);
+  std::cerr << (dir / (name + ".md")).string() << "\n" << (dir / (name + ".csv")).string() << "\n";
+  for (const auto& path : reports::render(plot, dir, name)) std::cerr << path.string() << "\n";
+}
+
+}  // namespace
+
+int report_paths(const ReportCommandOptions& o) {
+  return exit_status_of([&] {
+    if (o.paths.empty() && o.reversals.empty() && o.stop_campaign.empty()) {
+      throw std::invalid_argument("--path, --reversal or --stop and --start: nothing to report");
+    }
+    if (o.stop_campaign.empty() != o.start_campaign.empty()) throw std::invalid_argument("--stop and --start go together");
+    return with_store(o, [&](const db::Store& store) {
+      const std::filesystem::path dir = o.figures_out;
+      std::filesystem::create_directories(dir);
+      if (!o.paths.empty()) {
+        std::vector<reports::PathCampaign> paths;
+        std::vector<std::string> labels;
+        for (const auto& spec : o.paths) {
+          paths.push_back(path_campaign(store, o.db_path, spec));
+          labels.push_back(paths.back().label);
+        }
+        const auto states = reports::read_path_states(store, paths);
+        const auto table = reports::build_path_fabric_table(states, labels);
+        write_table_and_figure(dir, "fabric_paths", reports::render_path_fabric_markdown(table),
+                               reports::render_path_fabric_csv(table), reports::path_fabric_plot(states, table));
+      }
+      for (const auto& name : o.reversals) {
+        const auto runs = reports::read_transients(store, resolve_campaign(store, o.db_path, name));
+        if (runs.empty()) throw reports::ReportDataError("campaign '" + name + "': no done run with a strain in its time series");
+        const auto rows = reports::build_transient_table(runs);
+        write_table_and_figure(dir, "transient_" + name, reports::render_transient_markdown(rows),
+                               reports::render_transient_csv(rows),
+                               reports::transient_plot(runs, "After the start from the parents' final states, campaign " + name));
+      }
+      if (!o.stop_campaign.empty()) {
+        const auto stop = critical_records_of(store, resolve_campaign(store, o.db_path, o.stop_campaign), o.stop_campaign);
+        const auto start = critical_records_of(store, resolve_campaign(store, o.db_path, o.start_campaign), o.start_campaign);
+        const auto table = reports::build_hysteresis_table(stop, start, o.hysteresis_estimate);
+        write_table_and_figure(dir, "hysteresis", reports::render_hysteresis_markdown(table),
+                               reports::render_hysteresis_csv(table), reports::hysteresis_plot(table));
+      }
+      return 0;
+    });
+  });
+}
+
+namespace {
+
 // --critical-from, for the reports that fit the flowing states' scaling laws.
 void add_critical_from_option(CLI::App& report, ReportCommandOptions& o) {
   report.add_option("--critical-from", o.critical_from,
@@ -357,6 +422,27 @@ void add_report_commands(CLI::App& app, ReportCommandOptions& o) {
       ->default_str("outcome_model");
   hysteresis->add_option("--format", o.format, "md (Markdown) or csv")->default_str("md");
   hysteresis->add_option("--out", o.out, "Write the table to this file (atomically) instead of standard output");
+  CLI::App* paths = report->add_subcommand(
+      "paths", "The protocol paths' report: a^c/Z against mu per path, the transient after a reversal, and mu_start "
+               "beside mu_stop (docs/protocol-paths.md)");
+  paths->add_option("--db", o.db_path, "Results database (SQLite), opened read-only")->required();
+  paths->add_option("--path", o.paths,
+                    "LABEL=CAMPAIGN whose arrested states enter the a^c/Z table (repeatable; the first is the "
+                    "reference whose line the others are measured from, e.g. dilute=validation)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  paths->add_option("--reversal", o.reversals,
+                    "A campaign of runs started from their parents' final states whose transient is drawn against "
+                    "the strain (repeatable)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  paths->add_option("--stop", o.stop_campaign, "With --start: the campaign whose mu_c is mu_stop");
+  paths->add_option("--start", o.start_campaign, "With --stop: the campaign whose mu_c is mu_start");
+  paths->add_option("--estimate", o.hysteresis_estimate, "Estimator of mu_stop and mu_start: outcome_model (default), arrest_time or bracket")
+      ->check(CLI::IsMember(reports::kEstimators))
+      ->default_str("outcome_model");
+  paths->add_option("--out", o.figures_out, "Directory for the tables and figures (created when missing; other files in it are kept)")
+      ->required();
 }
 
 }  // namespace flowarrest::cli

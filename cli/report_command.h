@@ -28,6 +28,8 @@ struct ReportCommandOptions {
   // report hysteresis: the dilute-start campaign (mu_stop) and the loaded-from-rest one (mu_start)
   std::string stop_campaign, start_campaign;
   std::string hysteresis_estimate = "outcome_model";
+  // report paths: LABEL=CAMPAIGN, the first the reference; campaigns of reversals
+  std::vector<std::string> paths, reversals;
 };
 
 void add_report_commands(CLI::App& app, ReportCommandOptions& options);
@@ -50,5 +52,10 @@ int report_finite_size(const ReportCommandOptions& o);
 // mu_stop of one campaign beside mu_start of a campaign of protocol paths, and their
 // difference (reports/hysteresis_table.h). Exit status as report_critical.
 int report_hysteresis(const ReportCommandOptions& o);
+// The protocol paths' report into --out (docs/protocol-paths.md): a^c/Z against mu per path
+// (fabric_paths.md|csv|png|svg), each reversal campaign's transient (transient_NAME.*), and
+// with --stop and --start the hysteresis table and figure (hysteresis.*). Exit status as
+// report_figures.
+int report_paths(const ReportCommandOptions& o);
 
 }  // namespace flowarrest::cli

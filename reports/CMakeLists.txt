@@ -4,6 +4,8 @@ add_library(flowarrest_reports
   critical_table.cc
   estimates_table.cc
   hysteresis_table.cc
+  path_fabric.cc
+  path_transient.cc
   figures.cc
   finite_size_table.cc
   flow_scaling.cc

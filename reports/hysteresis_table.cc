@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "reports/critical_table.h"
+#include "reports/internal/figure_support.h"
 #include "reports/table_text.h"
 
 namespace flowarrest::reports {
@@ -91,6 +92,36 @@ std::string render_hysteresis_csv(const HysteresisTable& t) {
                        full_precision_or_empty(r.low95), full_precision_or_empty(r.high95));
   }
   return out;
+}
+
+Plot hysteresis_plot(const HysteresisTable& t) {
+  Plot plot;
+  std::vector<std::string> terms;
+  const struct {
+    const char* name;
+    Estimate HysteresisRow::*estimate;
+    double shift;
+    int shape;
+    const char* colour;
+  } kinds[] = {{"mu_stop (from a dilute gas)", &HysteresisRow::stop, -0.004, 7, "#c0392b"},
+               {"mu_start (arrested, loaded from rest)", &HysteresisRow::start, 0.004, 9, "#2471a3"}};
+  for (const auto& kind : kinds) {
+    std::string rows;
+    for (const auto& r : t.rows) {
+      const Estimate& e = r.*kind.estimate;
+      if (!e.value) continue;
+      // The 95% interval when the estimator gives one, else 1.96 of the 68% half-width.
+      const double low = e.low95.value_or(*e.value - 1.96 * e.error), high = e.high95.value_or(*e.value + 1.96 * e.error);
+      rows += fmt::format("{:.17g} {:.17g} {:.17g} {:.17g}\n", r.mu_s + kind.shift, *e.value, low, high);
+    }
+    if (rows.empty()) continue;
+    terms.push_back(fmt::format("{} using 1:2:3:4 with yerrorbars pt {} ps 1.5 lw 1.5 lc rgb '{}' title {}",
+                                internal::add_data(plot, rows), kind.shape, kind.colour, gnuplot_quote(kind.name)));
+  }
+  plot.script = "set title " + gnuplot_quote("mu_stop and mu_start against mu_s, " + t.estimate + " estimates, 95%") + "\n";
+  plot.script += "set grid\nset key top left box opaque\nset xlabel 'mu_s'\nset ylabel 'mu'\nset offsets 0.05, 0.05, 0, 0\n";
+  plot.script += terms.empty() ? internal::empty_panel("neither mu_stop nor mu_start measured") : internal::plot_command(terms);
+  return plot;
 }
 
 }  // namespace flowarrest::reports

@@ -9,6 +9,7 @@
 
 #include "db/records.h"
 #include "reports/estimates_table.h"
+#include "reports/gnuplot.h"
 
 namespace flowarrest::reports {
 
@@ -33,5 +34,7 @@ HysteresisTable build_hysteresis_table(const std::vector<db::CriticalValueRecord
 std::string render_hysteresis_markdown(const HysteresisTable& table);
 // Columns mu_s,p_a,N, then mu_stop, mu_start and difference, each value,error,low95,high95.
 std::string render_hysteresis_csv(const HysteresisTable& table);
+// mu_stop and mu_start against mu_s with their 95% intervals, a series a (p_a, N).
+Plot hysteresis_plot(const HysteresisTable& table);
 
 }  // namespace flowarrest::reports
