@@ -401,11 +401,20 @@ class Manager {
       spdlog::info("refining mu_s = {}, p_a = {}, N = {} by {}: tau_a/p_a = {}, seeds {}..{} ({})", at.mu_s,
                    at.pressure, at.n, campaign::to_string(settings.design), at.stress_ratio, first_seed,
                    first_seed + settings.seeds - 1, choice->reason);
+      const std::size_t planned_before = runs.size();
       for (int seed = first_seed; seed < first_seed + settings.seeds; ++seed) {
         at.seed = seed;
         const auto parent = parents.find(at);
         if (parents.has_parents() && !parent) continue;  // a seed the parents' campaign has no parent for
         runs.push_back(planned_run(config_, at, parent));
+      }
+      // A campaign of paths has no more seeds than its parents: a point whose every seed lacks a
+      // parent adds nothing, and refining the boundary again would choose it again, forever.
+      if (runs.size() == planned_before) {
+        spdlog::warn("mu_s = {}, p_a = {}, N = {}: the design's next point (tau_a/p_a = {}, seeds {}..{}) has no "
+                     "parent run; this boundary is refined no further until another of its runs ends",
+                     at.mu_s, at.pressure, at.n, at.stress_ratio, first_seed, first_seed + settings.seeds - 1);
+        continue;
       }
       at.seed = first_seed;
       chosen.push_back({at, settings.seeds, added, campaign::to_string(settings.design), choice->reason});

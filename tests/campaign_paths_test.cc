@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 
 #include "db/store.h"
@@ -150,6 +151,32 @@ TEST_F(CampaignPaths, AKilledManagerResumesWithTheLineageKept) {
                 " JOIN campaigns c ON c.id = cr.campaign_id WHERE c.name = 'start-up'").rows.at(0).at(0),
             std::to_string(children_rows.rows.size()))
       << "one result a child";
+}
+
+// Refinement in a campaign of paths: the likelihood design's new points get children of the
+// parents' seeds only (the design asks for three a point; the parents have two), each with
+// its parent.
+TEST_F(CampaignPaths, RefinementAddsPointsWithTheParentsSeedsOnly) {
+  ASSERT_EQ(launch("prep", preparation()).status, 0);
+  json refined = start_up();
+  refined["sweep"]["stress_ratio"] = {0.1, 0.8};  // at 0.1 the loaded packings stay arrested
+  refined["duration_tc"] = 1500;
+  refined["refinement"] = {{"design", "likelihood"}, {"tolerance", 0.001}, {"seeds", 3}, {"max_points", 2}};
+  const fs::path config = write_config("start-up.json", refined.dump());
+  const auto r = testing::run_shell(
+      "timeout 600 " + testing::flowarrest_command({"campaign", "launch", config.string(), "--db", db()}), dir_);
+  ASSERT_EQ(r.status, 0) << "the launch ends (124: it did not)\n" << r.err.substr(0, 2000);
+  const auto children = sql(
+      "SELECT r.stress_ratio, r.seed, parent.hash FROM runs r JOIN campaign_runs cr ON cr.run_id = r.id"
+      " JOIN campaigns c ON c.id = cr.campaign_id LEFT JOIN runs parent ON parent.id = r.parent_run_id"
+      " WHERE c.name = 'start-up'");
+  std::set<std::string> ratios;
+  for (const auto& child : children.rows) {
+    EXPECT_FALSE(child.at(2).empty()) << "every child has its parent";
+    EXPECT_LE(std::stoi(child.at(1)), 2) << "no seed beyond the parents' two";
+    ratios.insert(child.at(0));
+  }
+  EXPECT_EQ(ratios.size(), 4u) << "the grid's two points and the two refinement added";
 }
 
 // A parent without a final state (done by a build that wrote none, or whose run directory was
