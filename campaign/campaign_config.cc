@@ -93,7 +93,9 @@ constexpr double kMaxPlannedRuns = 1e6;
 // The binomial error of an arrest fraction over 10^4 seeds is already below 1%.
 constexpr long kMaxSeeds = 10000;
 
-SweepSpec parse_sweep(const json* node, const std::string& file) {
+// A negative tau_a/p_a reverses the shear, which only a run that starts from a sheared state
+// (a campaign of paths) can do.
+SweepSpec parse_sweep(const json* node, const std::string& file, bool reversals_allowed) {
   SweepSpec s;
   if (!node) return s;
   JsonObjectReader r(*node, file, "sweep");
@@ -104,7 +106,11 @@ SweepSpec parse_sweep(const json* node, const std::string& file) {
   s.seeds = bounded_int(r, "seeds", s.seeds, 1, kMaxSeeds, "more seeds would not sharpen an arrest fraction");
   r.reject_unknown();
   for (double m : s.mu_s) r.require(m >= 0, "mu_s", "must be >= 0");
-  for (double x : s.stress_ratio) r.require(x >= 0, "stress_ratio", "must be >= 0");
+  for (double x : s.stress_ratio) {
+    r.require(x >= 0 || reversals_allowed, "stress_ratio",
+              "must be >= 0 (a negative one, a shear reversal, needs parents: a campaign of protocol paths)");
+    r.require(x >= -10 && x <= 10, "stress_ratio", "must be within [-10, 10]");
+  }
   for (double p : s.pressure) r.require(p > 0, "pressure", "must be positive");
   for (long n : s.n) r.require(n >= 2, "N", "must be at least 2");
   const double runs = static_cast<double>(s.mu_s.size()) * s.stress_ratio.size() * s.pressure.size() *
@@ -197,12 +203,16 @@ CampaignConfig parse_campaign_config(const std::string& text, const std::string&
   if (const json* base = top.object("base")) c.base = *base;
   check_base(c.base, file);
   anchor_data_file(c.base, file);
-  c.sweep = parse_sweep(top.object("sweep"), file);
+  c.parents = parse_parents(top.object("parents"), file);
+  c.sweep = parse_sweep(top.object("sweep"), file, c.parents.has_value());
   c.duration_tc = top.number("duration_tc", c.duration_tc);
   top.require(c.duration_tc > 0, "duration_tc", "must be positive");
   c.refinement = parse_refinement(top.object("refinement"), file);
+  // The designs and the bracket take flow above the boundary in tau_a/p_a, arrest below.
+  const bool reversed = std::any_of(c.sweep.stress_ratio.begin(), c.sweep.stress_ratio.end(), [](double x) { return x < 0; });
+  top.require(!reversed || c.refinement.max_points == 0, "refinement.max_points",
+              "must be 0 with a negative stress ratio (refinement takes flow above the boundary, arrest below)");
   c.executor = parse_executor(top.object("executor"), file);
-  c.parents = parse_parents(top.object("parents"), file);
   top.require(!c.parents || !c.base.contains("start"), "base.start",
               "must be omitted with parents (each run starts from its parent's final state)");
   top.reject_unknown();

@@ -23,6 +23,9 @@
 #   paper-size   configs/paper-size/*.json: the paper's N = 10^4 at p_a = 1e-4, mu_s = 0.3 with
 #                both contact velocities and mu_s = 0, refined by the likelihood design; tens
 #                of core-hours, so it is run on its own and resumed across sessions
+#   paths        configs/paths/campaign-*.json: arrested packings prepared from the dilute gas
+#                at mu_s = 0 and 0.3 (N = 2000), loaded from rest (mu_start), and flowing and
+#                arrested states reversed (docs/protocol-paths.md); about an hour on two cores
 #   restore      the database from reports/validation/data/validation.sql, when it does not
 #                exist yet: `scripts/validation.sh restore report` rebuilds every report from
 #                what the repository holds, without a simulation, and `restore main ...`
@@ -33,14 +36,14 @@
 # stopped (Ctrl-C) continues where it stopped when it is run again.
 set -euo pipefail
 
-usage() { sed -n '2,33p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,36p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 steps=("$@")
 [ ${#steps[@]} -eq 0 ] && steps=(main sensitivity lammps report dump)
 for step in "${steps[@]}"; do
   case "$step" in
-    restore | main | sensitivity | paper-size | lammps | report | dump) ;;
+    restore | main | sensitivity | paper-size | paths | lammps | report | dump) ;;
     -h | --help) usage; exit 0 ;;
-    *) echo "error: unknown step '$step' (restore, main, sensitivity, paper-size, lammps, report, dump; see --help)" >&2; exit 2 ;;
+    *) echo "error: unknown step '$step' (restore, main, sensitivity, paper-size, paths, lammps, report, dump; see --help)" >&2; exit 2 ;;
   esac
 done
 
@@ -86,6 +89,14 @@ PAPER_SIZE=(mu-s-0.3-full mu-s-0.3-peculiar mu-s-0)
 step_paper_size() {
   local study
   for study in "${PAPER_SIZE[@]}"; do launch "$ROOT_DIR/configs/paper-size/$study.json"; done
+}
+
+# The protocol paths study (docs/protocol-paths.md): arrested packings prepared from the dilute
+# gas, loaded from rest (mu_start), and flowing and arrested states reversed.
+PATHS=(prepare-arrested start-up reversal-of-flow reversal-of-arrest)
+step_paths() {
+  local study
+  for study in "${PATHS[@]}"; do launch "$ROOT_DIR/configs/paths/campaign-$study.json"; done
 }
 
 step_lammps() {
@@ -145,6 +156,22 @@ step_report() {
   compare "$REPORTS/sensitivity/run_length_vs_paper.md" sensitivity-frictionless-long
   compare "$REPORTS/sensitivity/frictionless_jamming_pressure_vs_paper.md" sensitivity-frictionless-jamming-pressure
   report_paper_size
+  report_paths
+}
+
+# The protocol paths' tables and figures (the paths step) beside the reading in
+# reports/validation/paths/README.md: a^c/Z per path, the transients after reversals, and
+# mu_start (loaded from rest) beside mu_stop (from the dilute gas, the same t_max).
+report_paths() {
+  has_values paths-start-up || return 0
+  local out="$REPORTS/paths" args=(--path dilute=validation --path start-up=paths-start-up) name
+  for name in reversal-of-flow reversal-of-arrest; do
+    has_values "paths-$name" || continue
+    args+=(--path "$name=paths-$name" --reversal "paths-$name")
+  done
+  mkdir -p "$out"
+  "$FLOWARREST" report paths --db "$REPORT_DB" "${args[@]}" --stop validation --start paths-start-up --out "$out"
+  critical "$out/critical.md" paths-start-up
 }
 
 has_values() { "$FLOWARREST" report critical --db "$REPORT_DB" --campaign "$1" >/dev/null 2>&1; }

@@ -180,6 +180,20 @@ TEST(CampaignConfig, BadConfigsNameTheField) {
       {"no name", [](json& c) { c.erase("name"); }, "name"},
       {"negative mu_s", [](json& c) { c["sweep"]["mu_s"] = {-0.1}; }, "sweep.mu_s"},
       {"empty ratios", [](json& c) { c["sweep"]["stress_ratio"] = json::array(); }, "sweep.stress_ratio"},
+      // A reversal needs a sheared parent, and refinement takes flow above the boundary.
+      {"negative ratio from the gas", [](json& c) { c["sweep"]["stress_ratio"] = {0.1, -0.2}; }, "sweep.stress_ratio"},
+      {"reversal refined", [](json& c) {
+         c["parents"] = {{"campaign", "prep"}, {"stress_ratio", 0.5}, {"outcome", "flow"}};
+         c["base"].erase("start");
+         c["sweep"]["stress_ratio"] = {-0.2};
+         c["refinement"]["max_points"] = 2;
+       }, "refinement.max_points"},
+      {"reversal beyond -10", [](json& c) {
+         c["parents"] = {{"campaign", "prep"}, {"stress_ratio", 0.5}, {"outcome", "flow"}};
+         c["base"].erase("start");
+         c["sweep"]["stress_ratio"] = {-20};
+         c["refinement"]["max_points"] = 0;
+       }, "sweep.stress_ratio"},
       {"N in base", [](json& c) { c["base"]["N"] = 10; }, "base.N"},
       {"mu_s in base", [](json& c) { c["base"]["contact"] = {{"mu_s", 0.1}}; }, "base.contact.mu_s"},
       {"nve protocol", [](json& c) { c["base"]["protocol"] = {{"kind", "nve"}}; }, "base.protocol.kind"},
@@ -227,6 +241,14 @@ TEST(CampaignConfig, BadConfigsNameTheField) {
       EXPECT_EQ(std::string(e.what()).rfind("bad.json: ", 0), 0u) << e.what();
     }
   }
+}
+
+TEST(CampaignConfig, ACampaignOfPathsMayReverseTheShear) {
+  json c = tiny_campaign("reversal", {-0.5, -0.2});
+  c["parents"] = {{"campaign", "prep"}, {"stress_ratio", 0.5}, {"outcome", "flow"}};
+  c["base"].erase("start");
+  const CampaignConfig parsed = parse_campaign_config(c.dump(), "reversal.json");
+  EXPECT_EQ(parsed.sweep.stress_ratio, (std::vector<double>{-0.5, -0.2}));
 }
 
 TEST(CampaignConfig, TheLikelihoodDesignTakesItsOwnDefaultTargetAndRoundTrips) {
