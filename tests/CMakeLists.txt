@@ -28,6 +28,7 @@ add_executable(flowarrest_tests
   lammps_parity_test.cc
   neighbor_list_test.cc
   outcome_test.cc
+  path_reports_test.cc
   query_filter_test.cc
   random_start_test.cc
   reference_comparison_test.cc
