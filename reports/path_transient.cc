@@ -21,11 +21,20 @@ bool same_point(const TransientRun& a, const TransientRun& b) {
 
 }  // namespace
 
+double TransientRun::backward_strain() const {
+  double least = 0;
+  for (const auto& p : points) least = std::min(least, p.strain);
+  return -least;
+}
+
 std::optional<double> TransientRun::fabric_reversal_strain() const {
+  double least = points.empty() ? 0 : points.front().strain;
   for (std::size_t k = 1; k < points.size(); ++k) {
     const TransientPoint &a = points[k - 1], &b = points[k];
+    least = std::min({least, a.strain, b.strain});
     if (a.shear_fabric < 0 && b.shear_fabric >= 0) {
-      return a.strain + (b.strain - a.strain) * (-a.shear_fabric) / (b.shear_fabric - a.shear_fabric);
+      const double at = a.strain + (b.strain - a.strain) * (-a.shear_fabric) / (b.shear_fabric - a.shear_fabric);
+      return at - least;
     }
   }
   return std::nullopt;
@@ -69,6 +78,7 @@ std::vector<TransientRow> build_transient_table(const std::vector<TransientRun>&
       row.arrested += runs[k].outcome == "arrest";
       row.flowing += runs[k].outcome == "flow";
       if (const auto g = runs[k].fabric_reversal_strain()) strains.push_back(*g);
+      row.backward_strain += runs[k].backward_strain() / static_cast<double>(j - i);
       row.final_stress_ratio += runs[k].points.back().stress_ratio / static_cast<double>(j - i);
       row.final_shear_fabric += runs[k].points.back().shear_fabric / static_cast<double>(j - i);
     }
@@ -88,29 +98,32 @@ std::vector<TransientRow> build_transient_table(const std::vector<TransientRun>&
 
 std::string render_transient_markdown(const std::vector<TransientRow>& rows) {
   std::string out =
-      "Each (mu_s, tau_a/p_a) of the runs started from their parents' final states: the outcomes, how many runs' "
-      "fabric turned to the new shear direction and at what strain (mean and standard deviation over those runs), "
-      "and the stress ratio and fabric shear component at the end (both along the run's own shear).\n\n"
-      "| mu_s | tau_a/p_a | runs | arrested | flowing | fabric turned | at strain | stress ratio at end | "
-      "fabric shear at end |\n|---:|---:|---:|---:|---:|---:|---|---:|---:|\n";
+      "Each (mu_s, tau_a/p_a) of the runs started from their parents' final states: the outcomes; the strain the "
+      "packing still sheared the old way before it turned (mean over the runs); how many runs' fabric turned to the "
+      "new shear direction and after what strain from the packing's turning point (mean and standard deviation over "
+      "those runs); and the stress ratio and fabric shear component at the end (both along the run's own shear).\n\n"
+      "| mu_s | tau_a/p_a | runs | arrested | flowing | old-way strain | fabric turned | after strain | "
+      "stress ratio at end | fabric shear at end |\n|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|\n";
   for (const auto& r : rows) {
     std::string strain = "never";
     if (r.reversal_strain) {
       strain = r.reversal_strain_sd ? fmt::format("{:.3g} (sd {:.2g})", *r.reversal_strain, *r.reversal_strain_sd)
                                     : fmt::format("{:.3g}", *r.reversal_strain);
     }
-    out += fmt::format("| {:g} | {:g} | {} | {} | {} | {} | {} | {:.3f} | {:.3f} |\n", r.mu_s, r.stress_ratio, r.runs,
-                       r.arrested, r.flowing, r.reversed, strain, r.final_stress_ratio, r.final_shear_fabric);
+    out += fmt::format("| {:g} | {:g} | {} | {} | {} | {:.3g} | {} | {} | {:.3f} | {:.3f} |\n", r.mu_s, r.stress_ratio,
+                       r.runs, r.arrested, r.flowing, r.backward_strain, r.reversed, strain, r.final_stress_ratio,
+                       r.final_shear_fabric);
   }
   return out;
 }
 
 std::string render_transient_csv(const std::vector<TransientRow>& rows) {
-  std::string out = "mu_s,stress_ratio,runs,arrested,flowing,fabric_turned,reversal_strain,reversal_strain_sd,"
-                    "final_stress_ratio,final_shear_fabric\n";
+  std::string out = "mu_s,stress_ratio,runs,arrested,flowing,backward_strain,fabric_turned,reversal_strain,"
+                    "reversal_strain_sd,final_stress_ratio,final_shear_fabric\n";
   for (const auto& r : rows) {
-    out += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", full_precision(r.mu_s), full_precision(r.stress_ratio), r.runs,
-                       r.arrested, r.flowing, r.reversed, full_precision_or_empty(r.reversal_strain),
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", full_precision(r.mu_s), full_precision(r.stress_ratio),
+                       r.runs, r.arrested, r.flowing, full_precision(r.backward_strain), r.reversed,
+                       full_precision_or_empty(r.reversal_strain),
                        full_precision_or_empty(r.reversal_strain_sd), full_precision(r.final_stress_ratio),
                        full_precision(r.final_shear_fabric));
   }

@@ -27,8 +27,12 @@ struct TransientRun {
   std::int64_t seed = 0;
   std::string outcome;
   std::vector<TransientPoint> points;
-  // The strain at which the fabric's shear component first turns to the new direction
-  // (crosses zero upwards, interpolated), if it does.
+  // How far the packing still shears the old way after the stress reverses (its own and the
+  // cell's inertia): minus the least strain along the new direction, 0 if it never goes back.
+  double backward_strain() const;
+  // The strain from the flow's turning point (the least strain before it) to where the
+  // fabric's shear component first turns to the new direction (crosses zero upwards,
+  // interpolated), if it does.
   std::optional<double> fabric_reversal_strain() const;
 };
 
@@ -38,6 +42,7 @@ std::vector<TransientRun> read_transients(const db::Store& store, std::int64_t c
 struct TransientRow {
   double mu_s = 0, stress_ratio = 0;
   int runs = 0, arrested = 0, flowing = 0, reversed = 0;  // reversed: fabric turned over
+  double backward_strain = 0;                                 // mean over the runs
   std::optional<double> reversal_strain, reversal_strain_sd;  // over the runs whose fabric turned
   double final_stress_ratio = 0, final_shear_fabric = 0;      // mean of the runs' last samples
 };

@@ -79,6 +79,17 @@ reports::TransientRun reversal(double stress_ratio, std::int64_t seed, double tu
   return run;
 }
 
+// A packing that runs on the old way first: the turning strain counts from where it turned back.
+TEST(PathTransient, TheTurningStrainCountsFromThePackingsTurningPoint) {
+  reports::TransientRun run = reversal(-0.5, 1, 0.4);
+  for (auto& p : run.points) p.strain = (p.strain - 0.4) * (p.strain - 0.4) - 0.16;
+  // strain' = (g - 0.4)^2 - 0.16 goes down to -0.16 at g = 0.4, where the fabric crosses zero.
+  EXPECT_NEAR(run.backward_strain(), 0.16, 1e-12);
+  const auto turn = run.fabric_reversal_strain();
+  ASSERT_TRUE(turn);
+  EXPECT_NEAR(*turn, 0.0, 1e-12) << "the fabric turned right where the packing did";
+}
+
 TEST(PathTransient, TheFabricTurnsWhereItCrossesZero) {
   EXPECT_NEAR(*reversal(-0.5, 1, 0.37).fabric_reversal_strain(), 0.37, 1e-12);
   reports::TransientRun held = reversal(-0.2, 1, 0.37);
@@ -94,7 +105,7 @@ TEST(PathTransient, TheFabricTurnsWhereItCrossesZero) {
   EXPECT_EQ(rows[1].reversed, 2);
   EXPECT_NEAR(*rows[1].reversal_strain, 0.4, 1e-12);
   EXPECT_NEAR(*rows[1].reversal_strain_sd, std::sqrt(0.02), 1e-12);
-  EXPECT_NE(reports::render_transient_markdown(rows).find("| 0.3 | -0.2 | 1 | 1 | 0 | 0 | never |"), std::string::npos)
+  EXPECT_NE(reports::render_transient_markdown(rows).find("| 0.3 | -0.2 | 1 | 1 | 0 | 0 | 0 | never |"), std::string::npos)
       << reports::render_transient_markdown(rows);
 }
 
@@ -129,7 +140,7 @@ TEST_F(PathsCli, WritesTheTransientAndRefusesBadRequests) {
   // Along the run's own (negative) shear: strain 0 to 1, the stress ratio -s_xy/p times -1 =
   // +0.5, and the fabric's shear component -A_xy times -1 from -0.5 (the parent's direction)
   // to +0.5, turning at strain 0.5.
-  EXPECT_NE(table.find("| 0.3 | -0.5 | 1 | 0 | 1 | 1 | 0.5 | 0.500 | 0.500 |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| 0.3 | -0.5 | 1 | 0 | 1 | 0 | 1 | 0.5 | 0.500 | 0.500 |"), std::string::npos) << table;
   EXPECT_TRUE(fs::exists(out / "transient_reversal.svg"));
   EXPECT_TRUE(fs::exists(out / "transient_reversal.csv"));
 
