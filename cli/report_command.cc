@@ -274,10 +274,12 @@ void write_table_and_figure(const std::filesystem::path& dir, const std::string&
 
 int report_paths(const ReportCommandOptions& o) {
   return exit_status_of([&] {
-    if (o.paths.empty() && o.reversals.empty() && o.stop_campaign.empty()) {
+    if (o.paths.empty() && o.reversals.empty() && o.stops.empty() && o.starts.empty()) {
       throw std::invalid_argument("--path, --reversal or --stop and --start: nothing to report");
     }
-    if (o.stop_campaign.empty() != o.start_campaign.empty()) throw std::invalid_argument("--stop and --start go together");
+    if (o.stops.size() != o.starts.size()) {
+      throw std::invalid_argument(fmt::format("--stop and --start go together: {} --stop for {} --start", o.stops.size(), o.starts.size()));
+    }
     return with_store(o, [&](const db::Store& store) {
       const std::filesystem::path dir = o.figures_out;
       std::filesystem::create_directories(dir);
@@ -301,11 +303,11 @@ int report_paths(const ReportCommandOptions& o) {
                                reports::render_transient_csv(rows),
                                reports::transient_plot(runs, "After the start from the parents' final states, campaign " + name));
       }
-      if (!o.stop_campaign.empty()) {
-        const auto stop = critical_records_of(store, resolve_campaign(store, o.db_path, o.stop_campaign), o.stop_campaign);
-        const auto start = critical_records_of(store, resolve_campaign(store, o.db_path, o.start_campaign), o.start_campaign);
+      for (std::size_t k = 0; k < o.stops.size(); ++k) {
+        const auto stop = critical_records_of(store, resolve_campaign(store, o.db_path, o.stops[k]), o.stops[k]);
+        const auto start = critical_records_of(store, resolve_campaign(store, o.db_path, o.starts[k]), o.starts[k]);
         const auto table = reports::build_hysteresis_table(stop, start, o.hysteresis_estimate);
-        write_table_and_figure(dir, "hysteresis", reports::render_hysteresis_markdown(table),
+        write_table_and_figure(dir, "hysteresis_" + o.starts[k], reports::render_hysteresis_markdown(table),
                                reports::render_hysteresis_csv(table), reports::hysteresis_plot(table));
       }
       return 0;
@@ -436,8 +438,12 @@ void add_report_commands(CLI::App& app, ReportCommandOptions& o) {
                     "the strain (repeatable)")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  paths->add_option("--stop", o.stop_campaign, "With --start: the campaign whose mu_c is mu_stop");
-  paths->add_option("--start", o.start_campaign, "With --stop: the campaign whose mu_c is mu_start");
+  paths->add_option("--stop", o.stops, "With --start: a campaign whose mu_c is mu_stop (repeatable, paired in order)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  paths->add_option("--start", o.starts, "With --stop: a campaign whose mu_c is mu_start, into hysteresis_START.*")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   paths->add_option("--estimate", o.hysteresis_estimate, "Estimator of mu_stop and mu_start: outcome_model (default), arrest_time or bracket")
       ->check(CLI::IsMember(reports::kEstimators))
       ->default_str("outcome_model");

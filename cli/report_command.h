@@ -28,8 +28,9 @@ struct ReportCommandOptions {
   // report hysteresis: the dilute-start campaign (mu_stop) and the loaded-from-rest one (mu_start)
   std::string stop_campaign, start_campaign;
   std::string hysteresis_estimate = "outcome_model";
-  // report paths: LABEL=CAMPAIGN, the first the reference; campaigns of reversals
-  std::vector<std::string> paths, reversals;
+  // report paths: LABEL=CAMPAIGN, the first the reference; campaigns of reversals; pairs of
+  // mu_stop and mu_start campaigns, in order
+  std::vector<std::string> paths, reversals, stops, starts;
 };
 
 void add_report_commands(CLI::App& app, ReportCommandOptions& options);
@@ -54,8 +55,8 @@ int report_finite_size(const ReportCommandOptions& o);
 int report_hysteresis(const ReportCommandOptions& o);
 // The protocol paths' report into --out (docs/protocol-paths.md): a^c/Z against mu per path
 // (fabric_paths.md|csv|png|svg), each reversal campaign's transient (transient_NAME.*), and
-// with --stop and --start the hysteresis table and figure (hysteresis.*). Exit status as
-// report_figures.
+// for each --stop and --start pair the hysteresis table and figure (hysteresis_START.*). Exit
+// status as report_figures.
 int report_paths(const ReportCommandOptions& o);
 
 }  // namespace flowarrest::cli

@@ -24,8 +24,9 @@
 #                both contact velocities and mu_s = 0, refined by the likelihood design; tens
 #                of core-hours, so it is run on its own and resumed across sessions
 #   paths        configs/paths/campaign-*.json: arrested packings prepared from the dilute gas
-#                at mu_s = 0 and 0.3 (N = 2000), loaded from rest (mu_start), and flowing and
-#                arrested states reversed (docs/protocol-paths.md); about an hour on two cores
+#                at mu_s = 0 and 0.3 (N = 2000), loaded from rest (mu_start; at mu_s = 0 also
+#                for 4.5 10^4 t_c), and flowing and arrested states reversed
+#                (docs/protocol-paths.md); about two hours on two cores
 #   restore      the database from reports/validation/data/validation.sql, when it does not
 #                exist yet: `scripts/validation.sh restore report` rebuilds every report from
 #                what the repository holds, without a simulation, and `restore main ...`
@@ -93,7 +94,7 @@ step_paper_size() {
 
 # The protocol paths study (docs/protocol-paths.md): arrested packings prepared from the dilute
 # gas, loaded from rest (mu_start), and flowing and arrested states reversed.
-PATHS=(prepare-arrested start-up reversal-of-flow reversal-of-arrest)
+PATHS=(prepare-arrested start-up start-up-frictionless-long reversal-of-flow reversal-of-arrest)
 step_paths() {
   local study
   for study in "${PATHS[@]}"; do launch "$ROOT_DIR/configs/paths/campaign-$study.json"; done
@@ -169,9 +170,15 @@ report_paths() {
     has_values "paths-$name" || continue
     args+=(--path "$name=paths-$name" --reversal "paths-$name")
   done
+  args+=(--stop validation --start paths-start-up)
+  # At mu_s = 0, 1.5 10^4 t_c leaves both unbracketed: the 4.5 10^4 t_c pair as well.
+  if has_values paths-start-up-frictionless-long && has_values sensitivity-frictionless-long; then
+    args+=(--path start-up-long=paths-start-up-frictionless-long)
+    args+=(--stop sensitivity-frictionless-long --start paths-start-up-frictionless-long)
+  fi
   mkdir -p "$out"
-  "$FLOWARREST" report paths --db "$REPORT_DB" "${args[@]}" --stop validation --start paths-start-up --out "$out"
-  critical "$out/critical.md" paths-start-up
+  "$FLOWARREST" report paths --db "$REPORT_DB" "${args[@]}" --out "$out"
+  critical "$out/critical.md" paths-start-up paths-start-up-frictionless-long
 }
 
 has_values() { "$FLOWARREST" report critical --db "$REPORT_DB" --campaign "$1" >/dev/null 2>&1; }

@@ -143,10 +143,16 @@ TEST_F(PathsCli, WritesTheTransientAndRefusesBadRequests) {
   EXPECT_NE(table.find("| 0.3 | -0.5 | 1 | 0 | 1 | 0 | 1 | 0.5 | 0.500 | 0.500 |"), std::string::npos) << table;
   EXPECT_TRUE(fs::exists(out / "transient_reversal.svg"));
   EXPECT_TRUE(fs::exists(out / "transient_reversal.csv"));
+  const auto h = run_cli({"report", "paths", "--db", db(), "--stop", "reversal", "--start", "reversal", "--estimate", "bracket",
+                          "--out", out.string()});
+  ASSERT_EQ(h.status, 0) << h.err;
+  EXPECT_NE(testing::read_text(out / "hysteresis_reversal.md").find("| 0.000 ± 0.014 |"), std::string::npos)
+      << testing::read_text(out / "hysteresis_reversal.md");
+  EXPECT_TRUE(fs::exists(out / "hysteresis_reversal.svg"));
 
   testing::expect_usage_error(run_cli({"report", "paths", "--db", db(), "--out", out.string()}), {"nothing to report"});
   testing::expect_usage_error(run_cli({"report", "paths", "--db", db(), "--stop", "reversal", "--out", out.string()}),
-                              {"--stop and --start go together"});
+                              {"--stop and --start go together: 1 --stop for 0 --start"});
   testing::expect_usage_error(run_cli({"report", "paths", "--db", db(), "--path", "dilute=", "--out", out.string()}),
                               {"--path", "LABEL=CAMPAIGN"});
   testing::expect_usage_error(run_cli({"report", "paths", "--db", db(), "--reversal", "nope", "--out", out.string()}),
