@@ -26,7 +26,7 @@
 #   paths        configs/paths/campaign-*.json: arrested packings prepared from the dilute gas
 #                at mu_s = 0 and 0.3 (N = 2000), loaded from rest (mu_start; at mu_s = 0 also
 #                for 4.5 10^4 t_c), and flowing and arrested states reversed
-#                (docs/protocol-paths.md); about two hours on two cores
+#                (docs/protocol-paths.md); about an hour on two cores
 #   restore      the database from reports/validation/data/validation.sql, when it does not
 #                exist yet: `scripts/validation.sh restore report` rebuilds every report from
 #                what the repository holds, without a simulation, and `restore main ...`
