@@ -22,6 +22,8 @@ find_package(SQLiteCpp REQUIRED)
 find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Math for the statistics
 find_package(GSL REQUIRED)         # the arrest-time model's optimiser
 
+include(GNUInstallDirs)
+
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(FLOWARREST_NATIVE)
   add_compile_options(-march=native)
@@ -45,3 +47,11 @@ add_subdirectory(bench)
 if(FLOWARREST_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
+
+# `cmake --install BUILD --prefix PREFIX`: the program and its man page (cli/), the example
+# configs in share/flowarrest/configs/, and the READMEs as docs. The data file that
+# configs/lammps_packing_shear.json starts from keeps its place relative to it.
+install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/flowarrest/configs)
+install(FILES tests/lammps/data.parity DESTINATION ${CMAKE_INSTALL_DATADIR}/flowarrest/tests/lammps)
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES db/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR}/db)

@@ -1,4 +1,5 @@
 #include "cli/analyze_lammps_command.h"
+#include "cli/help_text.h"
 
 #include <cmath>
 #include <fmt/format.h>
@@ -32,8 +33,8 @@ constexpr double kTimeStepTolerance = 1e-6;
 }  // namespace
 
 void add_analyze_lammps_command(CLI::App& app, AnalyzeLammpsOptions& o) {
-  CLI::App* analyze = app.add_subcommand(
-      "analyze-lammps",
+  CLI::App* analyze = add_described_subcommand(
+      app, "analyze-lammps", "Judge a LAMMPS run's log by the rules of a flowarrest run",
       fmt::format(
           "Judge a stress-controlled LAMMPS run from the thermo table of its log, by the rules "
           "of a flowarrest run: print its outcome and steady-state means in the format of "

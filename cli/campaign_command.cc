@@ -1,4 +1,5 @@
 #include "cli/campaign_command.h"
+#include "cli/help_text.h"
 
 #include <algorithm>
 #include <atomic>
@@ -399,14 +400,17 @@ int campaign_status(const CampaignCommandOptions& o) {
 void add_campaign_commands(CLI::App& app, CampaignCommandOptions& o) {
   CLI::App* campaign = app.add_subcommand("campaign", "Phase-diagram campaigns recorded in SQLite");
   campaign->require_subcommand(1);
-  CLI::App* launch = campaign->add_subcommand(
-      "launch", "Plan and run a campaign (JSON config, documented in README.md); relaunching reuses every run already done");
+  CLI::App* launch = add_described_subcommand(
+      *campaign, "launch", "Plan and run a campaign from its JSON config",
+      "Plan and run a campaign (JSON config, documented in README.md); relaunching reuses every run already done");
   launch->add_option("CONFIG", o.config_path, "Campaign config (JSON)")->required();
-  CLI::App* resume = campaign->add_subcommand(
-      "resume", "Continue a stopped or killed campaign exactly where it stopped; running runs restart from their checkpoints "
+  CLI::App* resume = add_described_subcommand(
+      *campaign, "resume", "Continue a stopped or killed campaign where it stopped",
+      "Continue a stopped or killed campaign exactly where it stopped; running runs restart from their checkpoints "
                 "(a Slurm campaign with the Slurm settings of its launch, collecting the tasks still in Slurm)");
-  CLI::App* status = campaign->add_subcommand(
-      "status", "Counts per status (and a Slurm campaign's array tasks pending and running), the bracket per mu_s and an ETA");
+  CLI::App* status = add_described_subcommand(
+      *campaign, "status", "Run counts, brackets and an ETA of a campaign",
+      "Counts per status (and a Slurm campaign's array tasks pending and running), the bracket per mu_s and an ETA");
   for (CLI::App* sub : {launch, resume, status}) {
     sub->add_option("--db", o.db_path, "Results database (SQLite); run directories go next to it in DB.runs/")
         ->required();
@@ -414,8 +418,9 @@ void add_campaign_commands(CLI::App& app, CampaignCommandOptions& o) {
   for (CLI::App* sub : {resume, status}) {
     sub->add_option("--campaign", o.campaign, "Campaign name (needed when the database holds several)");
   }
-  CLI::App* sync = campaign->add_subcommand(
-      "sync", "For a Slurm campaign: record the tasks that have finished, submit what the next round needs, and "
+  CLI::App* sync = add_described_subcommand(
+      *campaign, "sync", "Record a Slurm campaign's finished tasks and submit the next round",
+      "For a Slurm campaign: record the tasks that have finished, submit what the next round needs, and "
               "return (safe to repeat, or to run from cron)");
   sync->add_option("--db", o.db_path, "Results database (SQLite) of a campaign launched with --executor slurm")
       ->required();

@@ -1,4 +1,5 @@
 #include "cli/dump_command.h"
+#include "cli/help_text.h"
 
 #include <unistd.h>
 
@@ -85,8 +86,9 @@ void print_restored(const DumpCommandOptions& o) {
 }  // namespace
 
 void add_dump_commands(CLI::App& campaign, DumpCommandOptions& o) {
-  CLI::App* dump = campaign.add_subcommand(
-      "dump", "Write the database as SQL text, one INSERT a row, the same bytes for the same database, to commit a "
+  CLI::App* dump = add_described_subcommand(
+      campaign, "dump", "Write the database as diffable SQL text, to commit",
+      "Write the database as SQL text, one INSERT a row, the same bytes for the same database, to commit a "
               "campaign's state to git; `campaign restore` makes a database of it again (run directories and "
               "checkpoints are not in it)");
   dump->add_option("--db", o.db_path, "Results database (SQLite), opened read-only: a campaign may be running on it")
@@ -95,8 +97,9 @@ void add_dump_commands(CLI::App& campaign, DumpCommandOptions& o) {
                    "Write the dump to this file, replaced only once the dump is whole (default: standard output)");
   dump->add_flag("--no-timeseries", o.no_timeseries,
                  "Leave the runs' time series out: most of a dump's size, and a database restored from it has none");
-  CLI::App* restore = campaign.add_subcommand(
-      "restore", "Make a new database from a dump (schema of the dump's version, then migrated to this build's); "
+  CLI::App* restore = add_described_subcommand(
+      campaign, "restore", "Make a new database from a dump",
+      "Make a new database from a dump (schema of the dump's version, then migrated to this build's); "
                  "`campaign resume --db NEW` then goes on with the campaign, running again the runs that were "
                  "running when it was dumped");
   restore->add_option("DUMP", o.dump_path, "The dump (from campaign dump)")->required();

@@ -16,6 +16,7 @@
 #include "cli/run_command.h"
 #include "cli/start_command.h"
 #include "cli/worker_command.h"
+#include "engine/simd_levels.h"
 #include "engine/version.h"
 
 namespace {
@@ -63,14 +64,27 @@ void write_internal_error(const char* what) {
 
 int dispatch(CLI::App& app, int argc, char** argv);
 
+// The version, and what a binary copied to another machine needs to be told apart by: its
+// build type and the instruction-set levels its hot loops were compiled for.
+std::string version_text() {
+  const flowarrest::SimdLevels simd = flowarrest::simd_levels();
+  std::string compiled;
+  for (const std::string& level : simd.compiled) compiled += (compiled.empty() ? "" : ", ") + level;
+  const std::string type = FLOWARREST_BUILD_TYPE;
+  return std::string("flowarrest ") + flowarrest::kEngineVersion + "\nbuild type: " + (type.empty() ? "unspecified" : type) +
+         "\nSIMD levels compiled in: " + compiled + "\nrunning here: " + simd.running;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::set_terminate(terminate_with_one_line);
-  CLI::App app{
-      "flowarrest: maps where sheared granular materials flow and where they arrest, with an "
-      "embedded discrete-element (DEM) engine for frictional spheres in a periodic triclinic "
-      "cell (LAMMPS gran/hooke/history contact law)."};
+  CLI::App app{"flowarrest: where sheared granular materials flow and where they arrest"};
+  app.footer(
+      "\nCampaigns over (mu_s, tau_a/p_a, seed) run by an embedded discrete-element engine for\n"
+      "frictional spheres in a periodic triclinic cell (the LAMMPS gran/hooke/history contact law),\n"
+      "recorded in SQLite, with critical values and reports. `flowarrest SUBCOMMAND --help` gives\n"
+      "each subcommand's details.");
   try {
     return dispatch(app, argc, argv);
   } catch (const std::exception& e) {
@@ -84,7 +98,7 @@ int main(int argc, char** argv) {
 namespace {
 
 int dispatch(CLI::App& app, int argc, char** argv) {
-  app.set_version_flag("--version", std::string("flowarrest ") + flowarrest::kEngineVersion);
+  app.set_version_flag("--version", version_text());
   app.require_subcommand(1);
   cli::RunCommandOptions run_options;
   cli::add_run_command(app, run_options);

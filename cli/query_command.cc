@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "cli/query_command.h"
+#include "cli/help_text.h"
 #include "cli/input_errors.h"
 #include "cli/table_format.h"
 #include "db/store.h"
@@ -106,8 +107,10 @@ int query_command(const QueryCommandOptions& o) {
 }
 
 void add_query_command(CLI::App& app, QueryCommandOptions& q) {
-  CLI::App* query = app.add_subcommand(
-      "query", "List runs or state points of the results database, or run a read-only SQL query");
+  CLI::App* query = add_described_subcommand(
+      app, "query", "List runs or state points, or run a read-only SQL query",
+      "List runs or state points of the results database, or run a read-only SQL query. The database is opened "
+      "read-only: a query never changes it.");
   query->add_option("--db", q.db_path, "Results database (SQLite), opened read-only")->required();
   query->add_option("--campaign", q.campaign, "Only this campaign");
   query->add_option("--mu-s", q.mu_s, "Only these friction coefficients");

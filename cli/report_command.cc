@@ -1,4 +1,5 @@
 #include "cli/report_command.h"
+#include "cli/help_text.h"
 
 #include <filesystem>
 #include <fmt/format.h>
@@ -346,8 +347,9 @@ void add_database_options(CLI::App& report, ReportCommandOptions& o) {
 void add_report_commands(CLI::App& app, ReportCommandOptions& o) {
   CLI::App* report = app.add_subcommand("report", "Tables and figures from the results database");
   report->require_subcommand(1);
-  CLI::App* critical = report->add_subcommand(
-      "critical", "The critical-value table: one row per (mu_s, p_a, N), values with errors, bounds when unbracketed");
+  CLI::App* critical = add_described_subcommand(
+      *report, "critical", "The critical-value table of one or more campaigns",
+      "The critical-value table: one row per (mu_s, p_a, N), values with errors, bounds when unbracketed");
   critical->add_option("--db", o.db_path, "Results database (SQLite), opened read-only")->required();
   critical->add_option("--campaign", o.campaigns,
                        "Campaign name (needed when the database holds several); repeat it to table several "
@@ -357,8 +359,9 @@ void add_report_commands(CLI::App& app, ReportCommandOptions& o) {
   critical->add_option("--format", o.format, "md (Markdown), csv or tex (LaTeX tabular)")->default_str("md");
   critical->add_option("--out", o.out, "Write the table to this file (atomically) instead of standard output");
   add_estimate_option(*critical, o);
-  CLI::App* compare = report->add_subcommand(
-      "compare", "The critical values and flowing-state exponents against published ones (e.g. "
+  CLI::App* compare = add_described_subcommand(
+      *report, "compare", "The critical values against published ones, with verdicts",
+      "The critical values and flowing-state exponents against published ones (e.g. "
                  "configs/paper_values.json), with a verdict each: agrees when the error bars overlap");
   add_database_options(*compare, o);
   compare->add_option("--reference", o.reference, "Published values (JSON, documented in README.md)")->required();
@@ -366,22 +369,24 @@ void add_report_commands(CLI::App& app, ReportCommandOptions& o) {
   add_critical_from_option(*compare, o);
   add_estimate_option(*compare, o);
   compare->add_option("--out", o.out, "Write the table to this file (atomically) instead of standard output");
-  CLI::App* figures = report->add_subcommand(
-      "figures",
+  CLI::App* figures = add_described_subcommand(
+      *report, "figures", "The paper's figures of a campaign (gnuplot, PNG and SVG)",
       "The figures (gnuplot, PNG and SVG): phase_diagram, phase_collapse, flow_rheology, contact_structure, "
       "critical_values, timeseries, arrest_time");
   add_database_options(*figures, o);
   figures->add_option("--out", o.figures_out, "Directory for the figures (created when missing)")->required();
-  CLI::App* all = report->add_subcommand(
-      "all", "The whole report in one directory: README.md with the parameters, tables and figures; "
+  CLI::App* all = add_described_subcommand(
+      *report, "all", "A campaign's whole report in one directory",
+      "The whole report in one directory: README.md with the parameters, tables and figures; "
              "critical.md|csv|tex, flow_scaling.md|csv, figures/, and with --reference comparison.md|csv");
   add_database_options(*all, o);
   all->add_option("--out", o.figures_out, "Directory of the report, e.g. reports/NAME (replaced as a whole)")->required();
   all->add_option("--reference", o.reference,
                   "Published values to compare with (JSON, e.g. configs/paper_values.json): adds comparison.md|csv");
   add_critical_from_option(*all, o);
-  CLI::App* sizes = report->add_subcommand(
-      "finite-size", "One friction coefficient's critical values at every N the campaigns measured, and their limit "
+  CLI::App* sizes = add_described_subcommand(
+      *report, "finite-size", "Critical values against N and their infinite-size limit",
+      "One friction coefficient's critical values at every N the campaigns measured, and their limit "
                      "y(N) = y_inf + a N^-g with a profile-likelihood interval (docs/critical-values.md, section 8)");
   sizes->add_option("--db", o.db_path, "Results database (SQLite), opened read-only")->required();
   sizes->add_option("--campaign", o.campaigns,
@@ -412,8 +417,9 @@ void add_report_commands(CLI::App& app, ReportCommandOptions& o) {
                     "as finite_size_QUANTITY.png|svg");
   sizes->add_option("--format", o.format, "md (Markdown) or csv")->default_str("md");
   sizes->add_option("--out", o.out, "Write the table to this file (atomically) instead of standard output");
-  CLI::App* hysteresis = report->add_subcommand(
-      "hysteresis", "mu_stop (a campaign from the dilute gas) beside mu_start (a campaign of protocol paths whose "
+  CLI::App* hysteresis = add_described_subcommand(
+      *report, "hysteresis", "mu_stop beside mu_start, and their difference",
+      "mu_stop (a campaign from the dilute gas) beside mu_start (a campaign of protocol paths whose "
                     "arrested parents are loaded from rest) at every boundary both have, and mu_start - mu_stop "
                     "with its interval (docs/protocol-paths.md)");
   hysteresis->add_option("--db", o.db_path, "Results database (SQLite), opened read-only")->required();
@@ -424,8 +430,9 @@ void add_report_commands(CLI::App& app, ReportCommandOptions& o) {
       ->default_str("outcome_model");
   hysteresis->add_option("--format", o.format, "md (Markdown) or csv")->default_str("md");
   hysteresis->add_option("--out", o.out, "Write the table to this file (atomically) instead of standard output");
-  CLI::App* paths = report->add_subcommand(
-      "paths", "The protocol paths' report: a^c/Z against mu per path, the transient after a reversal, and mu_start "
+  CLI::App* paths = add_described_subcommand(
+      *report, "paths", "The protocol paths' report: fabric, reversals, hysteresis",
+      "The protocol paths' report: a^c/Z against mu per path, the transient after a reversal, and mu_start "
                "beside mu_stop (docs/protocol-paths.md)");
   paths->add_option("--db", o.db_path, "Results database (SQLite), opened read-only")->required();
   paths->add_option("--path", o.paths,

@@ -1,4 +1,5 @@
 #include "cli/run_command.h"
+#include "cli/help_text.h"
 
 #include <atomic>
 #include <csignal>
@@ -29,8 +30,8 @@ RunConfig load_config_or_demo(const std::string& path) {
 }
 
 void add_run_command(CLI::App& app, RunCommandOptions& o) {
-  CLI::App* run = app.add_subcommand(
-      "run",
+  CLI::App* run = add_described_subcommand(
+      app, "run", "Run one simulation from a JSON config (default: the embedded demo)",
       "Run one simulation from a JSON config and write config.json, summary.json, "
       "timeseries.csv, final_state.bin (what a run with start {\"kind\": \"run\"} continues) "
       "and (with dump_every > 0) dump.lammpstrj into the output directory. "

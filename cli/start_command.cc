@@ -1,4 +1,5 @@
 #include "cli/start_command.h"
+#include "cli/help_text.h"
 
 #include <fmt/format.h>
 #include <iostream>
@@ -15,8 +16,8 @@
 namespace flowarrest::cli {
 
 void add_start_command(CLI::App& app, StartCommandOptions& o) {
-  CLI::App* start = app.add_subcommand(
-      "start",
+  CLI::App* start = add_described_subcommand(
+      app, "start", "Write a run's initial configuration as a LAMMPS data file",
       "Write the initial configuration a run config starts from (its seeded random start, or "
       "its data file) as a LAMMPS data file (atom_style sphere, triclinic, with velocities). "
       "`flowarrest run` with start {\"kind\": \"data_file\", \"path\": FILE} then gives the same "

@@ -1,4 +1,5 @@
 #include "cli/worker_command.h"
+#include "cli/help_text.h"
 
 #include <algorithm>
 #include <atomic>
@@ -23,8 +24,8 @@ namespace flowarrest::cli {
 namespace fs = std::filesystem;
 
 void add_worker_command(CLI::App& app, WorkerCommandOptions& o) {
-  CLI::App* worker = app.add_subcommand(
-      "worker",
+  CLI::App* worker = add_described_subcommand(
+      app, "worker", "Run one Slurm array task's runs (called by the sbatch scripts)",
       "Run the runs of one Slurm array task (what the sbatch scripts of `campaign launch "
       "--executor slurm` call; not needed by hand)");
   worker->add_option("--work-dir", o.work_dir, "The campaign's work directory (the run directories)")->required();

@@ -20,6 +20,7 @@ add_library(flowarrest_engine
   run.cc
   run_config.cc
   run_judge.cc
+  simd_levels.cc
   simulation.cc
   steady_state.cc
   stress_schedule.cc

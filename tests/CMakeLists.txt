@@ -95,3 +95,6 @@ add_test(NAME slurm.bad-input
 add_test(NAME docs.no_outside_citations
          COMMAND ${PROJECT_SOURCE_DIR}/tests/docs_citations_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(docs.no_outside_citations PROPERTIES SKIP_RETURN_CODE 77)
+
+# The installed copy works on its own (cmake --install into a temporary prefix).
+add_test(NAME install.prefix COMMAND ${PROJECT_SOURCE_DIR}/tests/install/install_test.sh ${PROJECT_BINARY_DIR})

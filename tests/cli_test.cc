@@ -90,10 +90,35 @@ TEST_F(CliTest, RunHelpListsEveryOption) {
   }
 }
 
-TEST_F(CliTest, VersionPrintsTheEngineVersion) {
+// One short line a subcommand, as git and cargo list theirs: the details are in each
+// subcommand's own --help.
+TEST_F(CliTest, HelpListsEachSubcommandOnOneShortLine) {
+  for (const char* parent : {"", "campaign", "report"}) {
+    const CliResult r = *parent ? run_cli({parent, "--help"}) : run_cli({"--help"});
+    const std::string args = *parent ? parent : "flowarrest";
+    ASSERT_EQ(r.status, 0) << r.err;
+    std::istringstream lines(r.out);
+    int listed = 0;
+    bool in_list = false;
+    for (std::string line; std::getline(lines, line);) {
+      EXPECT_LE(line.size(), 100u) << args << " --help: " << line;
+      if (line.rfind("Subcommands:", 0) == 0) in_list = true;
+      else if (in_list && line.rfind("  ", 0) == 0) ++listed;
+      else in_list = false;
+    }
+    EXPECT_GE(listed, 2) << r.out;
+  }
+  const CliResult details = run_cli({"analyze-lammps", "--help"});
+  EXPECT_NE(details.out.find("c_vir[1]"), std::string::npos) << "the details stay in the subcommand's help";
+}
+
+TEST_F(CliTest, VersionPrintsTheEngineVersionBuildTypeAndSimdLevels) {
   const CliResult r = run_cli({"--version"});
   EXPECT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.out.find(kEngineVersion), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.rfind(std::string("flowarrest ") + kEngineVersion + "\n", 0), 0u) << r.out;
+  EXPECT_NE(r.out.find("build type: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("SIMD levels compiled in: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("running here: "), std::string::npos) << r.out;
 }
 
 TEST_F(CliTest, NoSubcommandIsAUsageError) { expect_usage_error(run_cli({})); }

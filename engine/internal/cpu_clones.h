@@ -8,6 +8,7 @@
 // version only.
 #if defined(__x86_64__) && defined(__GNUC__) && defined(__ELF__) && !defined(FLOWARREST_NATIVE_BUILD)
 #define FLOWARREST_CPU_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#define FLOWARREST_HAS_CPU_CLONES 1
 #else
 #define FLOWARREST_CPU_CLONES
 #endif
