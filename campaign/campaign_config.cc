@@ -215,6 +215,11 @@ CampaignConfig parse_campaign_config(const std::string& text, const std::string&
   c.executor = parse_executor(top.object("executor"), file);
   top.require(!c.parents || !c.base.contains("start"), "base.start",
               "must be omitted with parents (each run starts from its parent's final state)");
+  // Every run of a campaign of paths has a parent, so its own runs cannot be the first ones:
+  // a path of several generations is a chain of campaigns, each the next one's parents.
+  top.require(!c.parents || c.parents->campaign != c.name, "parents.campaign",
+              "names this campaign itself: its parents must be another campaign's runs (chain campaigns for "
+              "several generations)");
   top.reject_unknown();
   check_every_run(c);
   return c;

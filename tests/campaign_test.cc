@@ -188,6 +188,10 @@ TEST(CampaignConfig, BadConfigsNameTheField) {
          c["sweep"]["stress_ratio"] = {-0.2};
          c["refinement"]["max_points"] = 2;
        }, "refinement.max_points"},
+      {"parents of its own", [](json& c) {
+         c["parents"] = {{"campaign", "bad"}, {"stress_ratio", 0.1}, {"outcome", "arrest"}};
+         c["base"].erase("start");
+       }, "parents.campaign"},
       {"reversal beyond -10", [](json& c) {
          c["parents"] = {{"campaign", "prep"}, {"stress_ratio", 0.5}, {"outcome", "flow"}};
          c["base"].erase("start");
