@@ -11,12 +11,38 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 
 option(FLOWARREST_NATIVE "Optimise for this machine's CPU (-march=native); results may then differ in the last bits from other builds" OFF)
 option(FLOWARREST_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(FLOWARREST_STATIC "Link the program statically, libstdc++ and libc included: one file that runs on another Linux (a cluster's nodes)" OFF)
+
+if(FLOWARREST_STATIC)
+  # Every library found from here on is an archive; fmt and spdlog, which Debian ships as
+  # shared libraries only, are compiled in from their headers (below).
+  set(CMAKE_FIND_LIBRARY_SUFFIXES .a)
+  set(CMAKE_EXE_LINKER_FLAGS "${CMAKE_EXE_LINKER_FLAGS} -static")
+  set(CMAKE_POSITION_INDEPENDENT_CODE OFF)
+endif()
 
 # Every dependency is a Debian package; nothing is downloaded at build time.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(spdlog REQUIRED)
+find_package(Threads REQUIRED)
+# What the code links for fmt and spdlog: their shared libraries, or in a static build their
+# header-only forms (FMT_HEADER_ONLY; spdlog without SPDLOG_COMPILED_LIB).
+if(FLOWARREST_STATIC)
+  add_library(flowarrest_fmt INTERFACE)
+  target_link_libraries(flowarrest_fmt INTERFACE fmt::fmt-header-only)
+  add_library(flowarrest_spdlog INTERFACE)
+  get_target_property(FLOWARREST_SPDLOG_INCLUDES spdlog::spdlog_header_only INTERFACE_INCLUDE_DIRECTORIES)
+  target_include_directories(flowarrest_spdlog INTERFACE ${FLOWARREST_SPDLOG_INCLUDES})
+  target_compile_definitions(flowarrest_spdlog INTERFACE SPDLOG_FMT_EXTERNAL)
+  target_link_libraries(flowarrest_spdlog INTERFACE flowarrest_fmt Threads::Threads)
+else()
+  add_library(flowarrest_fmt INTERFACE)
+  target_link_libraries(flowarrest_fmt INTERFACE fmt::fmt)
+  add_library(flowarrest_spdlog INTERFACE)
+  target_link_libraries(flowarrest_spdlog INTERFACE spdlog::spdlog)
+endif()
 find_package(CLI11 REQUIRED)
 find_package(SQLiteCpp REQUIRED)
 find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Math for the statistics

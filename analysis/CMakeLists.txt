@@ -13,7 +13,7 @@ add_library(flowarrest_analysis
   state_point_groups.cc
 )
 target_include_directories(flowarrest_analysis PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(flowarrest_analysis PUBLIC Boost::headers flowarrest_db PRIVATE GSL::gsl fmt::fmt)
+target_link_libraries(flowarrest_analysis PUBLIC Boost::headers flowarrest_db PRIVATE GSL::gsl flowarrest_fmt)
 
 if(FLOWARREST_BUILD_TESTS)
   add_executable(flowarrest_analysis_tests
@@ -27,6 +27,6 @@ if(FLOWARREST_BUILD_TESTS)
     line_offset_test.cc
     outcome_model_test.cc
   )
-  target_link_libraries(flowarrest_analysis_tests PRIVATE flowarrest_analysis fmt::fmt GTest::gtest_main)
+  target_link_libraries(flowarrest_analysis_tests PRIVATE flowarrest_analysis flowarrest_fmt GTest::gtest_main)
   gtest_discover_tests(flowarrest_analysis_tests DISCOVERY_TIMEOUT 60)
 endif()

@@ -12,4 +12,4 @@ add_library(flowarrest_campaign
   text_file.cc
   worker_record.cc
 )
-target_link_libraries(flowarrest_campaign PUBLIC flowarrest_db flowarrest_engine flowarrest_analysis spdlog::spdlog)
+target_link_libraries(flowarrest_campaign PUBLIC flowarrest_db flowarrest_engine flowarrest_analysis flowarrest_spdlog)

@@ -21,7 +21,7 @@ add_executable(flowarrest
   worker_command.cc
 )
 target_link_libraries(flowarrest PRIVATE flowarrest_campaign flowarrest_reports flowarrest_engine CLI11::CLI11
-                      spdlog::spdlog)
+                      flowarrest_spdlog)
 set_target_properties(flowarrest PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_compile_definitions(flowarrest PRIVATE FLOWARREST_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 

@@ -33,7 +33,7 @@ add_library(flowarrest_engine
 # resume and the batched loop's reference test rely on.
 target_compile_options(flowarrest_engine PRIVATE -fno-math-errno -fno-trapping-math -ffp-contract=off)
 target_include_directories(flowarrest_engine PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
-target_link_libraries(flowarrest_engine PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json spdlog::spdlog)
+target_link_libraries(flowarrest_engine PUBLIC Eigen3::Eigen flowarrest_fmt nlohmann_json::nlohmann_json flowarrest_spdlog)
 
 # The plain pair loop, the oracle the batched one is tested against: test support, linked by the
 # tests and the micro-benchmarks, never by the program. Compiled with the engine's options, so

@@ -23,4 +23,4 @@ add_library(flowarrest_reports
   internal/scaling_panel.cc
   internal/timeseries_figure.cc
 )
-target_link_libraries(flowarrest_reports PUBLIC flowarrest_db flowarrest_analysis PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
+target_link_libraries(flowarrest_reports PUBLIC flowarrest_db flowarrest_analysis PRIVATE flowarrest_fmt nlohmann_json::nlohmann_json)
