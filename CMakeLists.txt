@@ -81,3 +81,25 @@ install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/flowarrest/confi
 install(FILES tests/lammps/data.parity DESTINATION ${CMAKE_INSTALL_DATADIR}/flowarrest/tests/lammps)
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(FILES db/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR}/db)
+
+# Packages (cpack in the build directory): the static build gives a .tar.gz to copy to a
+# cluster (binary, configs, docs, man page); the dynamic build a .deb whose dependencies
+# dpkg-shlibdeps reads off the binary.
+set(CPACK_PACKAGE_NAME flowarrest)
+set(CPACK_PACKAGE_VENDOR "the flowarrest developers")
+set(CPACK_PACKAGE_CONTACT "the flowarrest developers")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Phase-diagram campaigns of where sheared granular materials flow and arrest, with a DEM engine")
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_RESOURCE_FILE_README ${PROJECT_SOURCE_DIR}/README.md)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "gnuplot-nox")
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "slurm-client")
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+if(FLOWARREST_STATIC)
+  set(CPACK_GENERATOR TGZ)
+  set(CPACK_PACKAGE_FILE_NAME flowarrest-${PROJECT_VERSION}-linux-x86_64-static)
+else()
+  set(CPACK_GENERATOR DEB)
+endif()
+include(CPack)

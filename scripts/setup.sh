@@ -13,7 +13,7 @@ PACKAGES=(
   libsqlite3-dev libsqlitecpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libboost-math-dev libgsl-dev
-  gnuplot-nox help2man
+  gnuplot-nox help2man dpkg-dev
 )
 
 # For the Slurm executor's tests: a private single-node cluster (scripts/slurm-cluster.sh).

@@ -98,3 +98,11 @@ set_tests_properties(docs.no_outside_citations PROPERTIES SKIP_RETURN_CODE 77)
 
 # The installed copy works on its own (cmake --install into a temporary prefix).
 add_test(NAME install.prefix COMMAND ${PROJECT_SOURCE_DIR}/tests/install/install_test.sh ${PROJECT_BINARY_DIR})
+
+# The packages (label `package`: scripts/test.sh runs them after the rest). The .deb is
+# installed with dpkg and removed again (root only); the static build compiles for minutes.
+add_test(NAME package.deb COMMAND ${PROJECT_SOURCE_DIR}/tests/install/deb_test.sh ${PROJECT_BINARY_DIR})
+add_test(NAME package.static
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/install/static_build_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(package.deb package.static PROPERTIES LABELS package SKIP_RETURN_CODE 77 RESOURCE_LOCK package)
+set_tests_properties(package.static PROPERTIES TIMEOUT 3600)
