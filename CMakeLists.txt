@@ -68,7 +68,10 @@ add_subdirectory(analysis)
 add_subdirectory(reports)
 add_subdirectory(campaign)
 add_subdirectory(cli)
-add_subdirectory(bench)
+# The benchmarks link Google Benchmark, which Debian ships shared only: not in a static build.
+if(NOT FLOWARREST_STATIC)
+  add_subdirectory(bench)
+endif()
 
 if(FLOWARREST_BUILD_TESTS)
   add_subdirectory(tests)
