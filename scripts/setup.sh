@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Shared set-up for demo.sh and test.sh: installs the Debian packages the build needs (only
-# those missing), then configures and builds the Release tree in build/.
+# those missing), then configures and builds the Release tree in build/. On a system without
+# dpkg and apt it checks for what the build needs instead, and stops naming what is missing.
 # Sourced, not run: it leaves BUILD_DIR set for the caller.
 set -euo pipefail
 
@@ -29,6 +30,7 @@ missing_of() {  # missing_of PACKAGE...: those not installed
 
 apt_install() {  # apt_install PACKAGE...: installs those missing; fails when apt-get fails
   local missing sudo=""
+  have_apt || return 1
   missing=$(missing_of "$@")
   [ -z "$missing" ] && return 0
   echo "==> installing missing packages:" $missing
@@ -39,7 +41,18 @@ apt_install() {  # apt_install PACKAGE...: installs those missing; fails when ap
       -o DPkg::Lock::Timeout=300 $missing
 }
 
-install_missing_packages() { apt_install "${PACKAGES[@]}"; }
+have_apt() { command -v dpkg-query >/dev/null && command -v apt-get >/dev/null; }
+
+# Debian: install what is missing. Elsewhere (no dpkg/apt, e.g. a cluster with modules):
+# check for what the build needs, name what is missing with its package names, and stop.
+install_missing_packages() {
+  if have_apt; then
+    apt_install "${PACKAGES[@]}"
+  else
+    echo "==> no dpkg/apt here: checking for what the build needs (scripts/check-build-deps.sh)"
+    "$ROOT_DIR/scripts/check-build-deps.sh" || exit 1
+  fi
+}
 
 install_slurm_packages() {
   apt_install "${SLURM_PACKAGES[@]}" ||

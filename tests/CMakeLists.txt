@@ -106,3 +106,6 @@ add_test(NAME package.static
          COMMAND ${PROJECT_SOURCE_DIR}/tests/install/static_build_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(package.deb package.static PROPERTIES LABELS package SKIP_RETURN_CODE 77 RESOURCE_LOCK package)
 set_tests_properties(package.static PROPERTIES TIMEOUT 3600)
+
+# scripts/setup.sh on a system without dpkg and apt: names what is missing, tries no apt.
+add_test(NAME setup.without_apt COMMAND ${PROJECT_SOURCE_DIR}/tests/install/setup_without_apt_test.sh ${PROJECT_SOURCE_DIR})
