@@ -47,6 +47,11 @@ find_package(CLI11 REQUIRED)
 find_package(SQLiteCpp REQUIRED)
 find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Math for the statistics
 find_package(GSL REQUIRED)         # the arrest-time model's optimiser
+# cmark-gfm renders a report's Markdown as its web page (Debian libcmark-gfm-dev and
+# libcmark-gfm-extensions-dev; no CMake config of its own).
+find_path(FLOWARREST_CMARK_GFM_INCLUDE_DIR cmark-gfm.h REQUIRED)
+find_library(FLOWARREST_CMARK_GFM_LIBRARY cmark-gfm REQUIRED)
+find_library(FLOWARREST_CMARK_GFM_EXTENSIONS_LIBRARY cmark-gfm-extensions REQUIRED)
 
 include(GNUInstallDirs)
 

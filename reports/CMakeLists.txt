@@ -3,6 +3,7 @@ add_library(flowarrest_reports
   bundle.cc
   critical_table.cc
   estimates_table.cc
+  html_page.cc
   hysteresis_table.cc
   path_fabric.cc
   path_transient.cc
@@ -23,4 +24,6 @@ add_library(flowarrest_reports
   internal/scaling_panel.cc
   internal/timeseries_figure.cc
 )
-target_link_libraries(flowarrest_reports PUBLIC flowarrest_db flowarrest_analysis PRIVATE flowarrest_fmt nlohmann_json::nlohmann_json)
+target_link_libraries(flowarrest_reports PUBLIC flowarrest_db flowarrest_analysis PRIVATE flowarrest_fmt nlohmann_json::nlohmann_json
+                      ${FLOWARREST_CMARK_GFM_EXTENSIONS_LIBRARY} ${FLOWARREST_CMARK_GFM_LIBRARY})
+target_include_directories(flowarrest_reports PRIVATE ${FLOWARREST_CMARK_GFM_INCLUDE_DIR})

@@ -11,6 +11,7 @@
 #include "reports/critical_table.h"
 #include "reports/estimates_table.h"
 #include "reports/flow_scaling.h"
+#include "reports/html_page.h"
 #include "reports/reference_comparison.h"
 
 namespace flowarrest::reports {
@@ -185,6 +186,9 @@ BundleSummary write_bundle(const db::Store& store, std::int64_t campaign_id, con
     readme += scalings.empty() ? "No boundaries with critical values yet.\n\n" : render_flow_scaling_markdown(scalings) + "\n";
     readme += figures_section(summary.figures);
     write_file(staging / "README.md", readme);
+    // The same page for the browser, figures inline: the one file to double-click.
+    write_file(staging / "index.html", render_html_page("Campaign " + campaign, readme, staging));
+    summary.files.emplace_back("index.html");
     write_file(staging / kMarker, "This directory is a flowarrest report; `flowarrest report all` replaces it whole.\n");
     summary.files.emplace_back("README.md");
     for (auto& path : summary.figures.written) {

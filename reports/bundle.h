@@ -7,6 +7,7 @@
 //   comparison.md|csv      with a reference: the values against published ones, a verdict each
 //                          (reference_comparison.h)
 //   figures/NAME.png|svg   the figures (figures.h)
+//   index.html             README.md as one self-contained page, the figures inline (html_page.h)
 // The bundle is built in a sibling staging directory and then swapped into place, so out_dir
 // holds either the previous bundle or the whole new one, never a mixture. A marker file
 // (.flowarrest-report) identifies a bundle: an existing out_dir that is neither a bundle nor

@@ -22,6 +22,7 @@ CLI11|libcli11-dev|cli11-devel|cli11|cli11
 SQLiteCpp|libsqlitecpp-dev|sqlitecpp-devel|-|-
 Boost|libboost-math-dev|boost-devel|boost|boost-cpp
 GSL|libgsl-dev|gsl-devel|gsl|gsl
+cmark-gfm|libcmark-gfm-dev libcmark-gfm-extensions-dev|-|-|-
 GTest|libgtest-dev|gtest-devel|googletest|gtest
 gnuplot|gnuplot-nox|gnuplot|gnuplot|gnuplot"
 
@@ -44,6 +45,14 @@ foreach(spec "Eigen3 3.4 NO_MODULE" "nlohmann_json 3" "fmt" "spdlog" "CLI11" "SQ
     message(STATUS "probe: ${name} missing")
   endif()
 endforeach()
+find_library(cmark_gfm cmark-gfm)
+find_library(cmark_gfm_extensions cmark-gfm-extensions)
+find_path(cmark_gfm_h cmark-gfm.h)
+if(cmark_gfm AND cmark_gfm_extensions AND cmark_gfm_h)
+  message(STATUS "probe: cmark-gfm found")
+else()
+  message(STATUS "probe: cmark-gfm missing")
+endif()
 CMAKE
   if ! cmake -S "$probe" -B "$probe/build" >"$probe/log" 2>&1; then
     grep -q 'CMake 3.25 or higher is required' "$probe/log" && missing+=("cmake")

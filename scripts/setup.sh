@@ -13,7 +13,7 @@ PACKAGES=(
   libeigen3-dev nlohmann-json3-dev libfmt-dev libspdlog-dev libcli11-dev
   libsqlite3-dev libsqlitecpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libboost-math-dev libgsl-dev
+  libboost-math-dev libgsl-dev libcmark-gfm-dev libcmark-gfm-extensions-dev
   gnuplot-nox help2man dpkg-dev
 )
 
@@ -52,6 +52,12 @@ install_missing_packages() {
     echo "==> no dpkg/apt here: checking for what the build needs (scripts/check-build-deps.sh)"
     "$ROOT_DIR/scripts/check-build-deps.sh" || exit 1
   fi
+}
+
+# For report.browser: headless Chromium renders a report's index.html. Optional like Slurm.
+install_browser() {
+  apt_install chromium ||
+    echo "==> warning: Chromium could not be installed; the report.browser test will be skipped" >&2
 }
 
 install_slurm_packages() {

@@ -3,6 +3,7 @@
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 install_slurm_packages
+install_browser
 
 echo "==> ctest"
 cd "$BUILD_DIR"

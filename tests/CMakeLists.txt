@@ -20,6 +20,7 @@ add_executable(flowarrest_tests
   determinism_test.cc
   fabric_test.cc
   finite_size_table_test.cc
+  html_page_test.cc
   hysteresis_table_test.cc
   flow_scaling_test.cc
   lammps_io_test.cc
@@ -109,3 +110,8 @@ set_tests_properties(package.static PROPERTIES TIMEOUT 3600)
 
 # scripts/setup.sh on a system without dpkg and apt: names what is missing, tries no apt.
 add_test(NAME setup.without_apt COMMAND ${PROJECT_SOURCE_DIR}/tests/install/setup_without_apt_test.sh ${PROJECT_SOURCE_DIR})
+
+# report all's index.html in a real browser (headless Chromium; skipped without it).
+add_test(NAME report.browser COMMAND ${PROJECT_SOURCE_DIR}/tests/report/browser_test.sh $<TARGET_FILE:flowarrest>
+                                     ${PROJECT_SOURCE_DIR})
+set_tests_properties(report.browser PROPERTIES SKIP_RETURN_CODE 77)

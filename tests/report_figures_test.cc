@@ -17,6 +17,7 @@
 #include "reports/critical_table.h"
 #include "reports/estimates_table.h"
 #include "reports/figures.h"
+#include "reports/html_page.h"
 #include "reports/gnuplot.h"
 #include "tests/cli_support.h"
 #include "tests/test_support.h"
@@ -259,8 +260,11 @@ TEST_F(ReportFigures, BundleHoldsTablesFiguresAndAReadmeShowingThem) {
   const Store store = Store::open(db_, Store::Mode::kReadOnly);
   const fs::path out = dir_ / "reports" / "sweep";
   const auto summary = reports::write_bundle(store, id_of(store, "sweep"), "results.sqlite", out);
-  EXPECT_EQ(summary.files.size(), 8 + 2 * reports::kFigures.size());
+  EXPECT_EQ(summary.files.size(), 9 + 2 * reports::kFigures.size());  // index.html with the README
   for (const auto& f : summary.files) EXPECT_GT(fs::file_size(out / f), 0u) << f;
+  EXPECT_EQ(read_text(out / "index.html"),
+            reports::render_html_page("Campaign sweep", read_text(out / "README.md"), out))
+      << "the README's page, its figures inline";
   for (const auto& name : figure_names()) expect_valid_figure(out / "figures", name);
 
   // The tables are the database's records, at full precision.
