@@ -7,6 +7,7 @@
 set -euo pipefail
 static=${1:?usage: static_test.sh STATIC_FLOWARREST DYNAMIC_FLOWARREST}
 dynamic=${2:?usage: static_test.sh STATIC_FLOWARREST DYNAMIC_FLOWARREST}
+static=$(realpath "$static") dynamic=$(realpath "$dynamic")
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fail() { echo "static.binary: $*" >&2; exit 1; }
