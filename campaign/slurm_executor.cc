@@ -174,11 +174,16 @@ std::int64_t SlurmExecutor::submit_array(const std::string& name, const std::vec
   }
   write_atomically(list.string(), lines);
   // What sbatch could misparse in a directive (a path with spaces) goes on its command line.
+  // --requeue, explicitly, whatever the cluster's JobRequeue: a task whose node is lost is
+  // rerun by Slurm elsewhere, where its runs continue from their checkpoints and its done
+  // runs are skipped; a stale copy on a node that wakes up finds each run's lock held and
+  // stands down. The manager retries what Slurm does not.
   write_atomically(
       script.string(),
       fmt::format("#!/bin/bash\n"
                   "# flowarrest array: task i runs the runs on line i + 1 of {0}\n"
                   "#SBATCH --open-mode=append\n"
+                  "#SBATCH --requeue\n"
                   "#SBATCH --signal=B:TERM@{1}\n"
                   "exec {2} worker --work-dir {3} --tasks {4} --index \"$SLURM_ARRAY_TASK_ID\"\n",
                   list.string(), settings_.signal_seconds, shell_quoted(settings_.program),

@@ -26,7 +26,8 @@ void write_worker_record(const std::filesystem::path& run_dir, const WorkerRecor
   for (const auto& [k, name] : kKinds) {
     if (k == record.kind) kind = name;
   }
-  const nlohmann::json j{{"task", record.task}, {"kind", kind}, {"reason", record.reason}};
+  const nlohmann::json j{{"task", record.task}, {"kind", kind},         {"reason", record.reason},
+                         {"node", record.node}, {"restarts", record.restarts}};
   write_atomically((run_dir / "worker.json").string(), j.dump() + "\n");
 }
 
@@ -38,6 +39,8 @@ std::optional<WorkerRecord> read_worker_record(const std::filesystem::path& run_
     WorkerRecord r;
     r.task = j.at("task").get<std::string>();
     r.reason = j.at("reason").get<std::string>();
+    r.node = j.value("node", std::string());
+    r.restarts = j.value("restarts", 0);
     const std::string kind = j.at("kind").get<std::string>();
     for (const auto& [k, name] : kKinds) {
       if (kind == name) r.kind = k;

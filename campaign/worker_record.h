@@ -1,6 +1,8 @@
 #pragma once
-// worker.json in a run's directory: how the run ended under `flowarrest worker`, and in which
-// Slurm array task, so that the manager can tell this task's outcome from an earlier one's.
+// worker.json in a run's directory: how the run ended under `flowarrest worker`, in which
+// Slurm array task and on which node, and how often Slurm had requeued that task, so that the
+// manager can tell this task's outcome from an earlier one's. A record written before the node
+// and the restart count were kept reads "" and 0 there.
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -13,6 +15,8 @@ struct WorkerRecord {
   std::string task;  // "<array job id>_<task index>"
   RunCompletion::Kind kind = RunCompletion::Kind::kCrashed;
   std::string reason;
+  std::string node;  // SLURMD_NODENAME: the node the task ran on ("" outside Slurm)
+  int restarts = 0;  // SLURM_RESTART_COUNT: how often Slurm requeued the task before this run
 };
 
 // Written atomically; read as nothing when missing or unreadable (the manager then asks Slurm).

@@ -70,6 +70,8 @@ std::string read_spec(const fs::path& dir) {
   return text;
 }
 
+constexpr const char* kLockHeld = "skipped: another worker holds the run's lock";
+
 // Runs one run to its end, or until asked to stop.
 RunCompletion run_one(LocalExecutor& pool, const std::string& hash) {
   const std::string spec = read_spec(pool.run_dir(hash));
@@ -77,7 +79,7 @@ RunCompletion run_one(LocalExecutor& pool, const std::string& hash) {
     return {0, hash, RunCompletion::Kind::kCrashed, fmt::format("{}: no spec.json", pool.run_dir(hash).string())};
   }
   if (!pool.start_one({0, hash, spec})) {
-    return {0, hash, RunCompletion::Kind::kInterrupted, "skipped: another worker holds the run's lock"};
+    return {0, hash, RunCompletion::Kind::kInterrupted, kLockHeld};
   }
   for (bool stopping = false;;) {
     if (g_worker_stop.load() && !stopping) {
@@ -98,6 +100,10 @@ int worker_command(const WorkerCommandOptions& o) {
     std::signal(SIGTERM, request_worker_stop);
     std::signal(SIGINT, request_worker_stop);
     const std::string task = this_task();
+    const char* node_name = std::getenv("SLURMD_NODENAME");
+    const std::string node = node_name ? node_name : "";
+    const char* restart_count = std::getenv("SLURM_RESTART_COUNT");
+    const int restarts = restart_count ? std::atoi(restart_count) : 0;
     LocalExecutor pool(o.work_dir, fs::read_symlink("/proc/self/exe").string(), 1);
     int status = 0;
     for (const std::string& hash : hashes) {
@@ -107,7 +113,7 @@ int worker_command(const WorkerCommandOptions& o) {
       } else if (!pool.has_result(hash)) {
         c = run_one(pool, hash);
       }
-      write_worker_record(pool.run_dir(hash), {task, c.kind, c.reason});
+      write_worker_record(pool.run_dir(hash), {task, c.kind, c.reason, node, restarts});
       std::cout << fmt::format("{} {}: {}{}\n", task, hash,
                                c.kind == RunCompletion::Kind::kFinished    ? "finished"
                                : c.kind == RunCompletion::Kind::kRunFailed ? "run failed (a result)"

@@ -2,7 +2,8 @@
 # Campaigns through a real single-node Slurm cluster (started by the ctest fixture
 # slurm_cluster with scripts/slurm-cluster.sh). Usage: slurm_campaign_test.sh CASE FLOWARREST SCRATCH
 #   end-to-end   a small refining campaign as job arrays (2 runs a task, 1 task at a time) gives
-#                the same runs, results and critical values as the local executor
+#                the same runs, results and critical values as the local executor; the
+#                scripts say --requeue, and worker.json names the node and the restart count
 #   detached     launch --detach (split into arrays of at most MaxArraySize tasks), then
 #                campaign sync until done: the same again
 #   time-limit   a run longer than its task's time limit is cut (SIGTERM before the limit),
@@ -66,6 +67,12 @@ case "$CASE" in
     # Each task ran 2 runs in turn.
     log=$(ls s.sqlite.runs/slurm/logs/*.out | head -1)
     [ "$(grep -c ': finished' "$log")" = 2 ] || fail "a task did not run 2 runs: $(cat "$log")"
+    # The requeue policy is the script's own, and each run's worker.json names its node and
+    # the task's restart count (this one-node cluster: the node "localhost", none).
+    grep -qx '#SBATCH --requeue' s.sqlite.runs/slurm/arrays/*.sbatch || fail "no explicit requeue policy"
+    record=$(cat "$(ls s.sqlite.runs/*/worker.json | head -1)")
+    grep -q '"node":"localhost"' <<<"$record" || fail "worker.json names no node: $record"
+    grep -q '"restarts":0' <<<"$record" || fail "worker.json has no restart count: $record"
     ;;
   paths)
     need_cluster
