@@ -87,6 +87,23 @@ foreach(case end-to-end detached time-limit failed-task paths)
                        RESOURCE_LOCK slurm TIMEOUT 600
                        ENVIRONMENT SLURM_CONF=${FLOWARREST_SLURM_BASE}/etc/slurm.conf)
 endforeach()
+# The same on three slurmd nodes of this one host (scripts/slurm-cluster.sh with NODES 3), on
+# ports of their own: a cluster to spread tasks over and, later, to lose nodes of.
+set(FLOWARREST_SLURM3_BASE ${CMAKE_BINARY_DIR}/slurm-cluster3)
+add_test(NAME slurm.cluster3_up
+         COMMAND sh -c "command -v slurmctld >/dev/null || { echo 'SKIP: Slurm is not installed'; exit 77; }; \
+                        '${PROJECT_SOURCE_DIR}/scripts/slurm-cluster.sh' down '${FLOWARREST_SLURM3_BASE}'; \
+                        exec '${PROJECT_SOURCE_DIR}/scripts/slurm-cluster.sh' up '${FLOWARREST_SLURM3_BASE}' 16927 16928 3")
+add_test(NAME slurm.cluster3_down
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/slurm-cluster.sh down ${FLOWARREST_SLURM3_BASE})
+set_tests_properties(slurm.cluster3_up PROPERTIES FIXTURES_SETUP slurm_cluster3 SKIP_RETURN_CODE 77 RESOURCE_LOCK slurm)
+set_tests_properties(slurm.cluster3_down PROPERTIES FIXTURES_CLEANUP slurm_cluster3 RESOURCE_LOCK slurm)
+add_test(NAME slurm.spread
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/slurm/slurm_campaign_test.sh spread $<TARGET_FILE:flowarrest>
+                 ${FLOWARREST_SLURM_SCRATCH})
+set_tests_properties(slurm.spread PROPERTIES FIXTURES_REQUIRED slurm_cluster3 SKIP_RETURN_CODE 77
+                     RESOURCE_LOCK slurm TIMEOUT 600
+                     ENVIRONMENT SLURM_CONF=${FLOWARREST_SLURM3_BASE}/etc/slurm.conf)
 add_test(NAME slurm.bad-input
          COMMAND ${PROJECT_SOURCE_DIR}/tests/slurm/slurm_campaign_test.sh bad-input $<TARGET_FILE:flowarrest>
                  ${FLOWARREST_SLURM_SCRATCH})

@@ -12,6 +12,8 @@
 #                to max_attempts, then the run is failed
 #   paths        a campaign of protocol paths (parents) after its parents' campaign, both on
 #                Slurm: every child records its parent, and the results are the local executor's
+#   spread       on a three-node cluster: the tasks of a refining campaign land on at least two
+#                nodes (their worker.json), and the results are the local executor's
 #   bad-input    command-line mistakes of the Slurm options: one line, exit 2 (no cluster needed)
 # Exit 77 (skipped) only when Slurm is not installed.
 set -uo pipefail
@@ -73,6 +75,17 @@ case "$CASE" in
     record=$(cat "$(ls s.sqlite.runs/*/worker.json | head -1)")
     grep -q '"node":"localhost"' <<<"$record" || fail "worker.json names no node: $record"
     grep -q '"restarts":0' <<<"$record" || fail "worker.json has no restart count: $record"
+    ;;
+  spread)
+    # On the three-node cluster (fixture slurm_cluster3): one run a task, so that the tasks of
+    # a round run at once on different nodes.
+    need_cluster
+    tiny_config spread >c.json
+    "$FA" campaign launch c.json --db s.sqlite --executor slurm --runs-per-task 1 --poll 1 --quiet >launch.out 2>&1 ||
+      fail "launch: $(tail -5 launch.out)"
+    nodes=$(cat s.sqlite.runs/*/worker.json | grep -o '"node":"[^"]*"' | sort -u)
+    [ "$(wc -l <<<"$nodes")" -ge 2 ] || fail "every task ran on one node: $nodes"
+    same_as_local c.json s.sqlite
     ;;
   paths)
     need_cluster
