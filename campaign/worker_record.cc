@@ -51,4 +51,15 @@ std::optional<WorkerRecord> read_worker_record(const std::filesystem::path& run_
   }
 }
 
+NodeTally tally_nodes(const std::filesystem::path& work_dir, const std::vector<std::string>& hashes) {
+  NodeTally tally;
+  for (const std::string& hash : hashes) {
+    const auto record = read_worker_record(work_dir / hash);
+    if (!record) continue;
+    ++tally.runs_by_node[record->node];
+    if (record->restarts > 0) ++tally.requeued;
+  }
+  return tally;
+}
+
 }  // namespace flowarrest

@@ -4,8 +4,10 @@
 // manager can tell this task's outcome from an earlier one's. A record written before the node
 // and the restart count were kept reads "" and 0 there.
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "campaign/executor.h"
 
@@ -22,5 +24,13 @@ struct WorkerRecord {
 // Written atomically; read as nothing when missing or unreadable (the manager then asks Slurm).
 void write_worker_record(const std::filesystem::path& run_dir, const WorkerRecord& record);
 std::optional<WorkerRecord> read_worker_record(const std::filesystem::path& run_dir);
+
+// Where a campaign's runs ran, from their worker.json: the runs a node ran (by name, "" for
+// outside Slurm), and how many ran in a task Slurm had requeued.
+struct NodeTally {
+  std::map<std::string, int> runs_by_node;
+  int requeued = 0;
+};
+NodeTally tally_nodes(const std::filesystem::path& work_dir, const std::vector<std::string>& hashes);
 
 }  // namespace flowarrest

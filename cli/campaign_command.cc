@@ -20,6 +20,7 @@
 #include "cli/run_command.h"
 #include "analysis/bracket.h"
 #include "campaign/slurm_executor.h"
+#include "campaign/worker_record.h"
 #include "cli/table_format.h"
 #include "db/store.h"
 #include "engine/run.h"
@@ -381,6 +382,14 @@ int campaign_status(const CampaignCommandOptions& o) {
         const SlurmQueueCounts q = slurm.queue_counts();
         std::cout << fmt::format("slurm: {} array tasks pending, {} running{} in {} jobs\n", q.pending, q.running,
                                  q.other ? fmt::format(", {} in other states", q.other) : "", slurm.job_ids().size());
+        std::vector<std::string> hashes;
+        for (const auto& run : store.runs(id)) hashes.push_back(run.hash);
+        const NodeTally tally = tally_nodes(work_dir, hashes);
+        std::string nodes;
+        for (const auto& [node, runs] : tally.runs_by_node) {
+          nodes += fmt::format("{}{} ({} runs)", nodes.empty() ? "" : ", ", node.empty() ? "outside Slurm" : node, runs);
+        }
+        if (!nodes.empty()) std::cout << fmt::format("nodes: {}; {} runs in a requeued task\n", nodes, tally.requeued);
       } catch (const SlurmError& e) {
         std::cout << "slurm: cannot tell (" << e.what() << ")\n";
       }

@@ -13,7 +13,8 @@
 #   paths        a campaign of protocol paths (parents) after its parents' campaign, both on
 #                Slurm: every child records its parent, and the results are the local executor's
 #   spread       on a three-node cluster: the tasks of a refining campaign land on at least two
-#                nodes (their worker.json), and the results are the local executor's
+#                nodes (their worker.json, and campaign status), and the results are the local
+#                executor's
 #   bad-input    command-line mistakes of the Slurm options: one line, exit 2 (no cluster needed)
 # Exit 77 (skipped) only when Slurm is not installed.
 set -uo pipefail
@@ -85,6 +86,11 @@ case "$CASE" in
       fail "launch: $(tail -5 launch.out)"
     nodes=$(cat s.sqlite.runs/*/worker.json | grep -o '"node":"[^"]*"' | sort -u)
     [ "$(wc -l <<<"$nodes")" -ge 2 ] || fail "every task ran on one node: $nodes"
+    # campaign status counts the runs of each node, and those of requeued tasks (none here).
+    "$FA" campaign status --db s.sqlite >status.out 2>&1 || fail "status: $(cat status.out)"
+    line=$(grep '^nodes: ' status.out) || fail "status names no nodes: $(cat status.out)"
+    [ "$(grep -o '(\([0-9]*\) runs)' <<<"$line" | wc -l)" -ge 2 ] || fail "status: $line"
+    grep -q '; 0 runs in a requeued task$' <<<"$line" || fail "status: $line"
     same_as_local c.json s.sqlite
     ;;
   paths)
