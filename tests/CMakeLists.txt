@@ -98,12 +98,14 @@ add_test(NAME slurm.cluster3_down
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/slurm-cluster.sh down ${FLOWARREST_SLURM3_BASE})
 set_tests_properties(slurm.cluster3_up PROPERTIES FIXTURES_SETUP slurm_cluster3 SKIP_RETURN_CODE 77 RESOURCE_LOCK slurm)
 set_tests_properties(slurm.cluster3_down PROPERTIES FIXTURES_CLEANUP slurm_cluster3 RESOURCE_LOCK slurm)
-add_test(NAME slurm.spread
-         COMMAND ${PROJECT_SOURCE_DIR}/tests/slurm/slurm_campaign_test.sh spread $<TARGET_FILE:flowarrest>
-                 ${FLOWARREST_SLURM_SCRATCH})
-set_tests_properties(slurm.spread PROPERTIES FIXTURES_REQUIRED slurm_cluster3 SKIP_RETURN_CODE 77
-                     RESOURCE_LOCK slurm TIMEOUT 600
-                     ENVIRONMENT SLURM_CONF=${FLOWARREST_SLURM3_BASE}/etc/slurm.conf)
+foreach(case spread lost-node)
+  add_test(NAME slurm.${case}
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/slurm/slurm_campaign_test.sh ${case} $<TARGET_FILE:flowarrest>
+                   ${FLOWARREST_SLURM_SCRATCH})
+  set_tests_properties(slurm.${case} PROPERTIES FIXTURES_REQUIRED slurm_cluster3 SKIP_RETURN_CODE 77
+                       RESOURCE_LOCK slurm TIMEOUT 600
+                       ENVIRONMENT SLURM_CONF=${FLOWARREST_SLURM3_BASE}/etc/slurm.conf)
+endforeach()
 add_test(NAME slurm.bad-input
          COMMAND ${PROJECT_SOURCE_DIR}/tests/slurm/slurm_campaign_test.sh bad-input $<TARGET_FILE:flowarrest>
                  ${FLOWARREST_SLURM_SCRATCH})

@@ -15,6 +15,9 @@
 #   spread       on a three-node cluster: the tasks of a refining campaign land on at least two
 #                nodes (their worker.json, and campaign status), and the results are the local
 #                executor's
+#   lost-node    on the three-node cluster: the node running a task is lost mid-run (slurmd,
+#                slurmstepd and its descendants SIGKILLed); Slurm requeues the task elsewhere, the
+#                run continues from its checkpoint, done once, bit-identical to a local run
 #   bad-input    command-line mistakes of the Slurm options: one line, exit 2 (no cluster needed)
 # Exit 77 (skipped) only when Slurm is not installed.
 set -uo pipefail
@@ -92,6 +95,56 @@ case "$CASE" in
     [ "$(grep -o '(\([0-9]*\) runs)' <<<"$line" | wc -l)" -ge 2 ] || fail "status: $line"
     grep -q '; 0 runs in a requeued task$' <<<"$line" || fail "status: $line"
     same_as_local c.json s.sqlite
+    ;;
+  lost-node)
+    # On the three-node cluster: a node is lost mid-run (its slurmd, the job's slurmstepd and
+    # everything under it SIGKILLed at once). Slurm requeues the task (--requeue) onto another
+    # node, where the run continues from its checkpoint; the campaign completes with every run
+    # done once and the results of an uninterrupted local run.
+    need_cluster
+    cat >c.json <<JSON
+{"name": "lost", "base": {"start": {"kind": "random", "phi": 0.1}, "sample_every": 200, "checkpoint_every_seconds": 2},
+ "sweep": {"mu_s": [0.3], "stress_ratio": [0.8], "pressure": [1e-4], "N": [400], "seeds": 1},
+ "duration_tc": 40000, "refinement": {"max_points": 0}, "executor": {"workers": 1}}
+JSON
+    "$FA" campaign launch c.json --db s.sqlite --executor slurm --poll 1 --quiet >launch.out 2>&1 &
+    manager=$!
+    job="" node=""
+    for _ in $(seq 300); do
+      read -r job node < <(squeue -h -t R -o '%A %N' 2>/dev/null | head -1) && [ -n "$node" ] && break
+      sleep 0.1
+    done
+    [ -n "$node" ] || fail "the task never ran"
+    base=$(dirname "$(dirname "$SLURM_CONF")")
+    for _ in $(seq 300); do ls s.sqlite.runs/*/out.partial/checkpoint.bin >/dev/null 2>&1 && break; sleep 0.1; done
+    sleep 3  # a checkpoint or two into the run
+    lost_at=$(date +%s)
+    pids=$(cat "$base/pids/slurmd.$node.pid")
+    for step in $(pgrep -f "slurmstepd: \[$job"); do pids="$pids $step $(pgrep -P "$step") $(pgrep -P "$(pgrep -P "$step" | tr '\n' ',' | sed 's/,$//')" 2>/dev/null)"; done
+    descendants() { local p; for p in "$@"; do echo "$p"; descendants $(pgrep -P "$p"); done; }
+    all=$(descendants $pids | sort -u)
+    kill -KILL $all 2>/dev/null
+    rm -f "$base/pids/slurmd.$node.pid" "$base/pids/slurmd.$node.pidfile"
+    resumed_at=""
+    for _ in $(seq 1200); do
+      now_on=$(squeue -h -j "$job" -t R -o %N 2>/dev/null)
+      if [ -n "$now_on" ] && [ "$now_on" != "$node" ]; then resumed_at=$(date +%s); break; fi
+      sleep 0.1
+    done
+    [ -n "$resumed_at" ] || fail "the task was not started again on another node within 120 s"
+    wait $manager || fail "the campaign did not complete after node $node was lost: $(tail -5 launch.out)"
+    done_at=$(date +%s)
+    record=$(cat s.sqlite.runs/*/worker.json)
+    grep -q '"restarts":1' <<<"$record" || fail "the task was not requeued once: $record"
+    grep -q "\"node\":\"$node\"" <<<"$record" && fail "the requeued task ran on the lost node again: $record"
+    [ "$("$FA" query --db s.sqlite --sql "SELECT count(*) FROM runs WHERE status = 'done'" --format csv | tail -1)" = 1 ] ||
+      fail "the run is not done once"
+    "$FA" campaign launch c.json --db local.sqlite --quiet >local.out 2>&1 || fail "local campaign: $(tail -3 local.out)"
+    results local.sqlite >local.csv
+    results s.sqlite >slurm.csv
+    diff local.csv slurm.csv >diff.txt || fail "the requeued run differs from the uninterrupted one: $(head -20 diff.txt)"
+    echo "lost-node: node $node lost; the task ran again on $now_on $((resumed_at - lost_at)) s later and was done" \
+         "$((done_at - lost_at)) s after the loss; bit-identical to the local run"
     ;;
   paths)
     need_cluster
