@@ -54,9 +54,14 @@ struct ParentRun {
 
 db::PlannedRun planned_run(const CampaignConfig& config, const db::RunCoordinates& at,
                            const std::optional<ParentRun>& parent = std::nullopt) {
-  const auto spec = run_spec(config, at.mu_s, at.stress_ratio, at.pressure, at.n,
-                             static_cast<std::uint64_t>(at.seed), parent ? parent->dir : "");
-  return {run_hash(spec, config.file), spec.dump(), at, parent ? parent->hash : ""};
+  auto spec = run_spec(config, at.mu_s, at.stress_ratio, at.pressure, at.n, static_cast<std::uint64_t>(at.seed),
+                       parent ? parent->dir : "");
+  const std::string hash = run_hash(spec, config.file);  // of the parent's final state, not its path
+  // The run reads its spec in its own directory, beside its parent's: named from there, the
+  // spec (and the database and its dumps) names no path of this machine, and the work
+  // directory can move.
+  if (parent) spec["start"]["path"] = (fs::path("..") / parent->hash / "out").string();
+  return {hash, spec.dump(), at, parent ? parent->hash : ""};
 }
 
 // Where the runs of a protocol-path campaign find their parents (config.parents): the parent
@@ -64,7 +69,8 @@ db::PlannedRun planned_run(const CampaignConfig& config, const db::RunCoordinate
 // the outcome asked for. Read serially: the store is not shared among threads.
 class ParentFinder {
  public:
-  // The parents' directories are absolute: a child's spec is read from its own run directory.
+  // The parents' directories, absolute for the checks here; a child's spec names its parent
+  // relative to its own run directory (planned_run).
   ParentFinder(const db::Store& store, const CampaignConfig& config, const fs::path& work_dir)
       : store_(store), config_(config), work_dir_(work_dir.empty() ? work_dir : fs::absolute(work_dir)) {
     if (!config.parents) return;

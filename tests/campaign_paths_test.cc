@@ -89,7 +89,8 @@ TEST_F(CampaignPaths, ChildrenStartFromTheirParentsAndThePathIsRecorded) {
     EXPECT_FALSE(spec.contains("N"));
     const std::string parent = child.at(4);
     ASSERT_FALSE(parent.empty()) << "the parent is recorded";
-    EXPECT_EQ(spec["start"]["path"], (fs::path(db() + ".runs") / parent / "out").string()) << "absolute";
+    // Named from the child's own run directory, where it runs: no path of this machine.
+    EXPECT_EQ(spec["start"]["path"], "../" + parent + "/out");
     bool is_arrested_parent = false;
     for (const auto& p : arrested.rows) is_arrested_parent = is_arrested_parent || p.at(0) == parent;
     EXPECT_TRUE(is_arrested_parent) << parent;
