@@ -13,6 +13,11 @@ double LineFit::slope_error() const {
   return std::sqrt(residual / (points - 2) / x_sum_of_squares);
 }
 
+double LineFit::intercept_error() const {
+  if (points <= 2) return 0;
+  return std::sqrt(residual / (points - 2) * (1.0 / points + x_mean * x_mean / x_sum_of_squares));
+}
+
 LineFit fit_line(const std::vector<double>& xs, const std::vector<double>& ys) {
   if (xs.size() != ys.size()) throw std::invalid_argument("fit_line: as many x as y needed");
   // Without building a set: the arrest-time fit calls this some 10^3 times a boundary.

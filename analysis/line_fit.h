@@ -16,6 +16,8 @@ struct LineFit {
   // The slope's standard error with the noise variance estimated from the residual
   // (residual / (points - 2)); 0 when no degree of freedom is left.
   double slope_error() const;
+  // The intercept's, likewise: sigma sqrt(1/n + mean x^2 / Sxx).
+  double intercept_error() const;
 };
 
 // y = intercept + slope x. Throws std::invalid_argument unless xs and ys have the same size

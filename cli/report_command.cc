@@ -336,6 +336,12 @@ void add_estimate_option(CLI::App& report, ReportCommandOptions& o) {
       ->default_str("bracket");
 }
 
+// An option that may be given several times, each once with one value, kept in order.
+CLI::Option* add_repeatable_option(CLI::App& report, const std::string& name, std::vector<std::string>& into,
+                                   const std::string& help) {
+  return report.add_option(name, into, help)->expected(1)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+}
+
 // --db and --campaign, as every report of one campaign takes them.
 void add_database_options(CLI::App& report, ReportCommandOptions& o) {
   report.add_option("--db", o.db_path, "Results database (SQLite), opened read-only")->required();
@@ -351,11 +357,9 @@ void add_report_commands(CLI::App& app, ReportCommandOptions& o) {
       *report, "critical", "The critical-value table of one or more campaigns",
       "The critical-value table: one row per (mu_s, p_a, N), values with errors, bounds when unbracketed");
   critical->add_option("--db", o.db_path, "Results database (SQLite), opened read-only")->required();
-  critical->add_option("--campaign", o.campaigns,
+  add_repeatable_option(*critical, "--campaign", o.campaigns,
                        "Campaign name (needed when the database holds several); repeat it to table several "
-                       "campaigns together, a campaign column first (md or csv), e.g. for a sensitivity study")
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+                       "campaigns together, a campaign column first (md or csv), e.g. for a sensitivity study");
   critical->add_option("--format", o.format, "md (Markdown), csv or tex (LaTeX tabular)")->default_str("md");
   critical->add_option("--out", o.out, "Write the table to this file (atomically) instead of standard output");
   add_estimate_option(*critical, o);
@@ -389,11 +393,9 @@ void add_report_commands(CLI::App& app, ReportCommandOptions& o) {
       "One friction coefficient's critical values at every N the campaigns measured, and their limit "
                      "y(N) = y_inf + a N^-g with a profile-likelihood interval (docs/critical-values.md, section 8)");
   sizes->add_option("--db", o.db_path, "Results database (SQLite), opened read-only")->required();
-  sizes->add_option("--campaign", o.campaigns,
+  add_repeatable_option(*sizes, "--campaign", o.campaigns,
                     "A campaign whose boundaries at --mu-s enter (repeat it: e.g. a system-size study and a campaign "
-                    "at the paper's N); default: the database's only campaign")
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+                    "at the paper's N); default: the database's only campaign");
   sizes->add_option("--mu-s", o.mu_s, "The friction coefficient of the boundaries")->required()->check(CLI::Range(0.0, 1e4));
   sizes->add_option("--pressure", o.pressure, "Only the boundaries at this p_a (needed when they lie at several)")
       ->check(CLI::PositiveNumber);
@@ -435,22 +437,14 @@ void add_report_commands(CLI::App& app, ReportCommandOptions& o) {
       "The protocol paths' report: a^c/Z against mu per path, the transient after a reversal, and mu_start "
                "beside mu_stop (docs/protocol-paths.md)");
   paths->add_option("--db", o.db_path, "Results database (SQLite), opened read-only")->required();
-  paths->add_option("--path", o.paths,
+  add_repeatable_option(*paths, "--path", o.paths,
                     "LABEL=CAMPAIGN whose arrested states enter the a^c/Z table (repeatable; the first is the "
-                    "reference whose line the others are measured from, e.g. dilute=validation)")
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  paths->add_option("--reversal", o.reversals,
+                    "reference whose line the others are measured from, e.g. dilute=validation)");
+  add_repeatable_option(*paths, "--reversal", o.reversals,
                     "A campaign of runs started from their parents' final states whose transient is drawn against "
-                    "the strain (repeatable)")
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  paths->add_option("--stop", o.stops, "With --start: a campaign whose mu_c is mu_stop (repeatable, paired in order)")
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  paths->add_option("--start", o.starts, "With --stop: a campaign whose mu_c is mu_start, into hysteresis_START.*")
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+                    "the strain (repeatable)");
+  add_repeatable_option(*paths, "--stop", o.stops, "With --start: a campaign whose mu_c is mu_stop (repeatable, paired in order)");
+  add_repeatable_option(*paths, "--start", o.starts, "With --stop: a campaign whose mu_c is mu_start, into hysteresis_START.*");
   paths->add_option("--estimate", o.hysteresis_estimate, "Estimator of mu_stop and mu_start: outcome_model (default), arrest_time or bracket")
       ->check(CLI::IsMember(reports::kEstimators))
       ->default_str("outcome_model");

@@ -70,8 +70,6 @@ std::string read_spec(const fs::path& dir) {
   return text;
 }
 
-constexpr const char* kLockHeld = "skipped: another worker holds the run's lock";
-
 // Runs one run to its end, or until asked to stop.
 RunCompletion run_one(LocalExecutor& pool, const std::string& hash) {
   const std::string spec = read_spec(pool.run_dir(hash));
@@ -79,7 +77,7 @@ RunCompletion run_one(LocalExecutor& pool, const std::string& hash) {
     return {0, hash, RunCompletion::Kind::kCrashed, fmt::format("{}: no spec.json", pool.run_dir(hash).string())};
   }
   if (!pool.start_one({0, hash, spec})) {
-    return {0, hash, RunCompletion::Kind::kInterrupted, kLockHeld};
+    return {0, hash, RunCompletion::Kind::kInterrupted, "skipped: another worker holds the run's lock"};
   }
   for (bool stopping = false;;) {
     if (g_worker_stop.load() && !stopping) {

@@ -130,10 +130,7 @@ std::string render_path_fabric_markdown(const PathFabricTable& t) {
   for (const auto& r : t.rows) {
     std::string a = "", b = "";
     if (r.line) {
-      const double n = r.line->points;
-      const double sigma2 = r.line->points > 2 ? r.line->residual / (n - 2) : 0;
-      const double a_error = std::sqrt(sigma2 * (1 / n + r.line->x_mean * r.line->x_mean / r.line->x_sum_of_squares));
-      a = with_error(r.line->intercept, a_error);
+      a = with_error(r.line->intercept, r.line->intercept_error());
       b = with_error(r.line->slope, r.line->slope_error());
     }
     const std::string offset = r.offset ? with_error(r.offset->offset, r.offset->error) : "";

@@ -68,44 +68,33 @@ gtest_discover_tests(flowarrest_tests DISCOVERY_TIMEOUT 60)
 # by PID after them (scripts/slurm-cluster.sh). Its MaxArraySize is 3, so that a round of
 # four tasks has to be split into two arrays. Without Slurm installed they are skipped with
 # a message (exit 77); scripts/test.sh installs it.
-set(FLOWARREST_SLURM_BASE ${CMAKE_BINARY_DIR}/slurm-cluster)
 set(FLOWARREST_SLURM_SCRATCH ${CMAKE_BINARY_DIR}/slurm-tests)
-add_test(NAME slurm.cluster_up
-         COMMAND sh -c "command -v slurmctld >/dev/null || { echo 'SKIP: Slurm is not installed'; exit 77; }; \
-                        '${PROJECT_SOURCE_DIR}/scripts/slurm-cluster.sh' down '${FLOWARREST_SLURM_BASE}'; \
-                        export SLURM_EXTRA_CONF=MaxArraySize=3; \
-                        exec '${PROJECT_SOURCE_DIR}/scripts/slurm-cluster.sh' up '${FLOWARREST_SLURM_BASE}' 16917 16918")
-add_test(NAME slurm.cluster_down
-         COMMAND ${PROJECT_SOURCE_DIR}/scripts/slurm-cluster.sh down ${FLOWARREST_SLURM_BASE})
-set_tests_properties(slurm.cluster_up PROPERTIES FIXTURES_SETUP slurm_cluster SKIP_RETURN_CODE 77 RESOURCE_LOCK slurm)
-set_tests_properties(slurm.cluster_down PROPERTIES FIXTURES_CLEANUP slurm_cluster RESOURCE_LOCK slurm)
-foreach(case end-to-end detached time-limit failed-task paths)
-  add_test(NAME slurm.${case}
-           COMMAND ${PROJECT_SOURCE_DIR}/tests/slurm/slurm_campaign_test.sh ${case} $<TARGET_FILE:flowarrest>
-                   ${FLOWARREST_SLURM_SCRATCH})
-  set_tests_properties(slurm.${case} PROPERTIES FIXTURES_REQUIRED slurm_cluster SKIP_RETURN_CODE 77
-                       RESOURCE_LOCK slurm TIMEOUT 600
-                       ENVIRONMENT SLURM_CONF=${FLOWARREST_SLURM_BASE}/etc/slurm.conf)
-endforeach()
-# The same on three slurmd nodes of this one host (scripts/slurm-cluster.sh with NODES 3), on
-# ports of their own: a cluster to spread tasks over and, later, to lose nodes of.
-set(FLOWARREST_SLURM3_BASE ${CMAKE_BINARY_DIR}/slurm-cluster3)
-add_test(NAME slurm.cluster3_up
-         COMMAND sh -c "command -v slurmctld >/dev/null || { echo 'SKIP: Slurm is not installed'; exit 77; }; \
-                        '${PROJECT_SOURCE_DIR}/scripts/slurm-cluster.sh' down '${FLOWARREST_SLURM3_BASE}'; \
-                        exec '${PROJECT_SOURCE_DIR}/scripts/slurm-cluster.sh' up '${FLOWARREST_SLURM3_BASE}' 16927 16928 3")
-add_test(NAME slurm.cluster3_down
-         COMMAND ${PROJECT_SOURCE_DIR}/scripts/slurm-cluster.sh down ${FLOWARREST_SLURM3_BASE})
-set_tests_properties(slurm.cluster3_up PROPERTIES FIXTURES_SETUP slurm_cluster3 SKIP_RETURN_CODE 77 RESOURCE_LOCK slurm)
-set_tests_properties(slurm.cluster3_down PROPERTIES FIXTURES_CLEANUP slurm_cluster3 RESOURCE_LOCK slurm)
-foreach(case spread lost-node)
-  add_test(NAME slurm.${case}
-           COMMAND ${PROJECT_SOURCE_DIR}/tests/slurm/slurm_campaign_test.sh ${case} $<TARGET_FILE:flowarrest>
-                   ${FLOWARREST_SLURM_SCRATCH})
-  set_tests_properties(slurm.${case} PROPERTIES FIXTURES_REQUIRED slurm_cluster3 SKIP_RETURN_CODE 77
-                       RESOURCE_LOCK slurm TIMEOUT 600
-                       ENVIRONMENT SLURM_CONF=${FLOWARREST_SLURM3_BASE}/etc/slurm.conf)
-endforeach()
+# flowarrest_slurm_cluster(SUFFIX CTLD_PORT SLURMD_PORT NODES EXTRA_CONF CASE...): a private
+# cluster in BUILD/slurm-clusterSUFFIX, up before its cases (fixture slurm_clusterSUFFIX) and
+# down by PID after them, and the cases of slurm_campaign_test.sh that run on it.
+function(flowarrest_slurm_cluster suffix ctld_port slurmd_port nodes extra_conf)
+  set(base ${CMAKE_BINARY_DIR}/slurm-cluster${suffix})
+  set(fixture slurm_cluster${suffix})
+  add_test(NAME slurm.cluster${suffix}_up
+           COMMAND sh -c "command -v slurmctld >/dev/null || { echo 'SKIP: Slurm is not installed'; exit 77; }; \
+                          '${PROJECT_SOURCE_DIR}/scripts/slurm-cluster.sh' down '${base}'; \
+                          export SLURM_EXTRA_CONF='${extra_conf}'; \
+                          exec '${PROJECT_SOURCE_DIR}/scripts/slurm-cluster.sh' up '${base}' ${ctld_port} ${slurmd_port} ${nodes}")
+  add_test(NAME slurm.cluster${suffix}_down COMMAND ${PROJECT_SOURCE_DIR}/scripts/slurm-cluster.sh down ${base})
+  set_tests_properties(slurm.cluster${suffix}_up PROPERTIES FIXTURES_SETUP ${fixture} SKIP_RETURN_CODE 77 RESOURCE_LOCK slurm)
+  set_tests_properties(slurm.cluster${suffix}_down PROPERTIES FIXTURES_CLEANUP ${fixture} RESOURCE_LOCK slurm)
+  foreach(case ${ARGN})
+    add_test(NAME slurm.${case}
+             COMMAND ${PROJECT_SOURCE_DIR}/tests/slurm/slurm_campaign_test.sh ${case} $<TARGET_FILE:flowarrest>
+                     ${FLOWARREST_SLURM_SCRATCH})
+    set_tests_properties(slurm.${case} PROPERTIES FIXTURES_REQUIRED ${fixture} SKIP_RETURN_CODE 77
+                         RESOURCE_LOCK slurm TIMEOUT 600 ENVIRONMENT SLURM_CONF=${base}/etc/slurm.conf)
+  endforeach()
+endfunction()
+flowarrest_slurm_cluster("" 16917 16918 1 MaxArraySize=3 end-to-end detached time-limit failed-task paths)
+# The same on three slurmd nodes of this one host, on ports of their own: a cluster to spread
+# tasks over and to lose a node of.
+flowarrest_slurm_cluster(3 16927 16928 3 "" spread lost-node)
 add_test(NAME slurm.bad-input
          COMMAND ${PROJECT_SOURCE_DIR}/tests/slurm/slurm_campaign_test.sh bad-input $<TARGET_FILE:flowarrest>
                  ${FLOWARREST_SLURM_SCRATCH})

@@ -168,6 +168,12 @@ TEST(CampaignManager, RefinesEachBoundaryOnceItsOwnRunsAreDone) {
   fs::remove_all(dir);
 }
 
+// A campaign of paths: its runs start from the flows of `parents` at 0.5, not from a gas.
+void of_paths(json& c, const std::string& parents) {
+  c["parents"] = {{"campaign", parents}, {"stress_ratio", 0.5}, {"outcome", "flow"}};
+  c["base"].erase("start");
+}
+
 struct BadCampaign {
   const char* name;
   std::function<void(json&)> damage;
@@ -183,18 +189,13 @@ TEST(CampaignConfig, BadConfigsNameTheField) {
       // A reversal needs a sheared parent, and refinement takes flow above the boundary.
       {"negative ratio from the gas", [](json& c) { c["sweep"]["stress_ratio"] = {0.1, -0.2}; }, "sweep.stress_ratio"},
       {"reversal refined", [](json& c) {
-         c["parents"] = {{"campaign", "prep"}, {"stress_ratio", 0.5}, {"outcome", "flow"}};
-         c["base"].erase("start");
+         of_paths(c, "prep");
          c["sweep"]["stress_ratio"] = {-0.2};
          c["refinement"]["max_points"] = 2;
        }, "refinement.max_points"},
-      {"parents of its own", [](json& c) {
-         c["parents"] = {{"campaign", "bad"}, {"stress_ratio", 0.1}, {"outcome", "arrest"}};
-         c["base"].erase("start");
-       }, "parents.campaign"},
+      {"parents of its own", [](json& c) { of_paths(c, "bad"); }, "parents.campaign"},
       {"reversal beyond -10", [](json& c) {
-         c["parents"] = {{"campaign", "prep"}, {"stress_ratio", 0.5}, {"outcome", "flow"}};
-         c["base"].erase("start");
+         of_paths(c, "prep");
          c["sweep"]["stress_ratio"] = {-20};
          c["refinement"]["max_points"] = 0;
        }, "sweep.stress_ratio"},
@@ -249,8 +250,7 @@ TEST(CampaignConfig, BadConfigsNameTheField) {
 
 TEST(CampaignConfig, ACampaignOfPathsMayReverseTheShear) {
   json c = tiny_campaign("reversal", {-0.5, -0.2});
-  c["parents"] = {{"campaign", "prep"}, {"stress_ratio", 0.5}, {"outcome", "flow"}};
-  c["base"].erase("start");
+  of_paths(c, "prep");
   const CampaignConfig parsed = parse_campaign_config(c.dump(), "reversal.json");
   EXPECT_EQ(parsed.sweep.stress_ratio, (std::vector<double>{-0.5, -0.2}));
 }
